@@ -1,0 +1,43 @@
+# pixelreach: `make install` then `make test`. `make help` lists everything.
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+# The torch wheel installed before the package. torch==2.13.0 is a CPU build on this project's
+# machines; elsewhere pick your own, e.g. `make install TORCH=torch`.
+TORCH  ?= torch==2.13.0
+
+.PHONY: help install test test-slow lint format bench bench-learn study clean
+
+help:  ## list the targets
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-12s %s\n", $$1, $$2}'
+
+install:  ## create .venv and install pixelreach (editable) with the dev tools
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet "$(TORCH)" || $(BIN)/pip install --quiet "torch>=2.2"
+	$(BIN)/pip install --quiet -e ".[dev]"
+
+test:  ## the default test suite (a few minutes on 2 cores)
+	$(BIN)/python -m pytest -q
+
+test-slow:  ## the slow tests too (learning and sweeps)
+	$(BIN)/python -m pytest -q -m ""
+
+lint:  ## ruff check and format check
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+format:  ## apply ruff's fixes and formatting
+	$(BIN)/ruff check --fix .
+	$(BIN)/ruff format .
+
+bench:  ## env and render speed -> outputs/bench/env.json
+	$(BIN)/python -m pixelreach.bench env
+
+bench-learn:  ## 5 seeds x both objectives -> outputs/bench/learn.json
+	$(BIN)/python -m pixelreach.bench learn
+
+study:  ## summarise the newest sweep under outputs/multirun (or SWEEP=dir)
+	$(BIN)/python -m pixelreach.study $(or $(SWEEP),latest)
+
+clean:  ## remove caches (keeps outputs/)
+	rm -rf .pytest_cache .ruff_cache build *.egg-info

@@ -1,0 +1,47 @@
+"""Episode videos and frame strips with OpenCV."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+
+def upscale(frame: np.ndarray, factor: int) -> np.ndarray:
+    """Nearest-neighbour enlargement so 64x64 frames stay crisp in a viewer."""
+    return np.repeat(np.repeat(frame, factor, axis=0), factor, axis=1)
+
+
+def frame_strip(frames: list[np.ndarray], max_frames: int = 12) -> np.ndarray:
+    """Evenly spaced frames side by side, (H, k*W, 3) uint8."""
+    if not frames:
+        raise ValueError("frame_strip needs at least one frame")
+    idx = np.linspace(0, len(frames) - 1, min(max_frames, len(frames))).round().astype(int)
+    return np.concatenate([frames[i] for i in idx], axis=1)
+
+
+def write_mp4(frames: list[np.ndarray], path: str | Path, fps: float = 10.0, scale: int = 4) -> Path:
+    """Write RGB frames to an mp4 (written to a temp name, then renamed)."""
+    if not frames:
+        raise ValueError("write_mp4 needs at least one frame")
+    path = Path(path)
+    tmp = path.with_name(path.stem + ".part.mp4")
+    h, w = frames[0].shape[:2]
+    writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w * scale, h * scale))
+    if not writer.isOpened():
+        raise RuntimeError(f"OpenCV could not open a video writer for {path}")
+    try:
+        for f in frames:
+            writer.write(cv2.cvtColor(upscale(f, scale), cv2.COLOR_RGB2BGR))
+    finally:
+        writer.release()
+    tmp.replace(path)
+    return path
+
+
+def write_png(frame: np.ndarray, path: str | Path, scale: int = 1) -> Path:
+    path = Path(path)
+    if not cv2.imwrite(str(path), cv2.cvtColor(upscale(frame, scale), cv2.COLOR_RGB2BGR)):
+        raise RuntimeError(f"OpenCV could not write {path}")
+    return path

@@ -1,0 +1,97 @@
+"""Reward functions: distances and outcomes in, a number and its terms out.
+
+``report`` is the report's (seed 001 §3.a); the other four are the lesson's (seed 000). Every
+mode returns its terms as a dict that sums to the reward, so a test can recompute it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+REWARDS = ("report", "sparse", "shaped", "misshaped", "potential")
+OUTCOMES = ("win", "wrong_contact", "ground", "timeout")
+
+# Table 1 of the report: the continuous reward's parameters per objective.
+TABLE1 = {
+    "arm": {"alpha": 0.8, "epsilon": 0.2, "alpha1": -4.0, "beta": 1.0},
+    "gripper": {"alpha": 0.6, "epsilon": 0.2, "alpha1": -4.0, "beta": 4.0},
+}
+
+
+def win_reward(k: float, t: int, t_max: int) -> float:
+    """K (1 + (1 - t / t_max)): a faster win is worth more, up to 2K."""
+    return k * (1.0 + (1.0 - t / t_max))
+
+
+def low_pass(avg: float, delta: float, alpha: float) -> float:
+    """<d>_t = alpha <d>_{t-1} + (1 - alpha) d_t (the report's code; its eq. 1 misprints alpha-1)."""
+    return alpha * avg + (1.0 - alpha) * delta
+
+
+def exponential_reward(avg_delta: float, alpha1: float, beta: float, epsilon: float) -> float:
+    """beta (1 - exp(alpha1 <d>) - epsilon): grows with approach speed, saturates at beta(1-eps),
+    and is -beta*epsilon when standing still, so idling is never a local optimum."""
+    return beta * (1.0 - math.exp(alpha1 * avg_delta) - epsilon)
+
+
+@dataclass
+class Reward:
+    """One episode's reward bookkeeping (the low-pass state and the previous distance)."""
+
+    mode: str = "report"
+    k: float = 10.0  # REWARD_WIN; losses are -K (ground, wrong contact) and -2K (timeout)
+    alpha: float = 0.8  # low-pass coefficient of the distance change, in [0, 1]
+    epsilon: float = 0.2  # offset that makes standing still cost, in [0, 1]
+    alpha1: float = -4.0  # slope of the exponential, per metre (negative)
+    beta: float = 1.0  # scale of the continuous reward
+    max_steps: int = 100  # t_max of the win reward, agent steps
+    gamma: float = 0.9  # discount of the potential-based shaping term
+    misshape_gain: float = 6.0  # the lesson's approach-speed multiplier
+
+    def __post_init__(self):
+        if self.mode not in REWARDS:
+            raise ValueError(f"reward must be one of {REWARDS}, got {self.mode!r}")
+        checks = {
+            "k": self.k > 0, "alpha": 0.0 <= self.alpha <= 1.0,
+            "epsilon": 0.0 <= self.epsilon <= 1.0, "alpha1": self.alpha1 < 0,
+            "beta": self.beta > 0, "max_steps": self.max_steps >= 1,
+            "gamma": 0.0 <= self.gamma <= 1.0,
+        }
+        for name, ok in checks.items():
+            if not ok:
+                raise ValueError(f"reward {name}={getattr(self, name)!r} is out of range")
+        self.reset(0.0)
+
+    def reset(self, distance: float) -> None:
+        self.prev_distance = distance
+        self.avg_delta = 0.0
+
+    def __call__(self, outcome: str | None, distance: float, t: int) -> tuple[float, dict]:
+        """Reward of step ``t`` (1-based, the winning step included) that ended ``distance``
+        metres from the tube with ``outcome`` (None while the episode goes on)."""
+        delta = self.prev_distance - distance  # > 0 when approaching
+        self.avg_delta = low_pass(self.avg_delta, delta, self.alpha)
+        prev, self.prev_distance = self.prev_distance, distance
+        win = 1.0 if outcome == "win" else 0.0
+        if self.mode == "report":
+            terms = self._report_terms(outcome, t)
+        elif self.mode == "sparse":
+            terms = {"win": win}
+        elif self.mode == "shaped":
+            terms = {"distance": -distance}
+        elif self.mode == "misshaped":
+            terms = {"approach_speed": self.misshape_gain * (prev - distance)}
+        else:  # potential: Phi = -distance, and an absorbing state's potential is 0
+            phi_next = 0.0 if outcome in ("win", "wrong_contact", "ground") else -distance
+            terms = {"win": win, "shaping": self.gamma * phi_next - (-prev)}
+        return float(sum(terms.values())), terms
+
+    def _report_terms(self, outcome: str | None, t: int) -> dict:
+        if outcome == "win":
+            return {"win": win_reward(self.k, t, self.max_steps)}
+        if outcome in ("ground", "wrong_contact"):
+            return {"loss": -self.k}
+        if outcome == "timeout":
+            return {"timeout": -2.0 * self.k}
+        return {"progress": exponential_reward(self.avg_delta, self.alpha1, self.beta, self.epsilon)}

@@ -1,0 +1,158 @@
+"""The one place that talks to pybullet: a client per env, never the module-level default.
+
+Every pybullet function is called with this client's ``physicsClientId``, so two envs in one
+process never share state (the panda-gym pattern). Everything above this layer works on numpy.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet
+import pybullet_data  # noqa: F401  (kept importable for users who want its assets)
+
+RENDERERS = ("tiny", "egl")
+
+
+class BulletSim:
+    """One pybullet physics server (DIRECT by default, GUI on request)."""
+
+    def __init__(self, gui: bool = False, renderer: str = "tiny", timestep: float = 1.0 / 240.0):
+        if renderer not in RENDERERS:
+            raise ValueError(f"renderer must be one of {RENDERERS}, got {renderer!r}")
+        self.gui = gui
+        self.timestep = timestep
+        self._id = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
+        if self._id < 0:
+            raise RuntimeError("could not start a pybullet physics server")
+        self._egl_plugin = None
+        self._renderer_flag = pybullet.ER_TINY_RENDERER
+        if renderer == "egl":
+            self._egl_plugin = self._load_egl()
+            self._renderer_flag = pybullet.ER_BULLET_HARDWARE_OPENGL
+        self.call(pybullet.setGravity, 0.0, 0.0, -9.8)
+        self.call(pybullet.setTimeStep, timestep)
+        if gui:
+            self.call(pybullet.configureDebugVisualizer, pybullet.COV_ENABLE_GUI, 0)
+
+    def _load_egl(self) -> int:
+        import pkgutil
+
+        egl = pkgutil.get_loader("eglRenderer")
+        plugin = -1
+        if egl is not None:
+            plugin = self.call(pybullet.loadPlugin, egl.get_filename(), "_eglRendererPlugin")
+        if plugin < 0:
+            plugin = self.call(pybullet.loadPlugin, "eglRendererPlugin")
+        if plugin < 0:
+            raise RuntimeError("renderer='egl' requested but the EGL plugin did not load")
+        return plugin
+
+    # -- plumbing -------------------------------------------------------------------------------
+    def call(self, fn, *args, **kwargs):
+        return fn(*args, physicsClientId=self._id, **kwargs)
+
+    @property
+    def connected(self) -> bool:
+        return self._id >= 0
+
+    def close(self) -> None:
+        """Disconnect; safe to call more than once."""
+        if self._id >= 0:
+            try:
+                pybullet.disconnect(physicsClientId=self._id)
+            except pybullet.error:
+                pass
+            self._id = -1
+
+    def __del__(self):
+        self.close()
+
+    # -- bodies ---------------------------------------------------------------------------------
+    def load_urdf(self, path: str, base_position=(0.0, 0.0, 0.0)) -> int:
+        return self.call(
+            pybullet.loadURDF, path, basePosition=base_position, useFixedBase=True,
+            flags=pybullet.URDF_USE_INERTIA_FROM_FILE,
+        )
+
+    def create_plane(self, size: float, rgba) -> int:
+        """An infinite collision plane at z = 0 drawn as a large thin slab (TinyRenderer shows it)."""
+        col = self.call(pybullet.createCollisionShape, pybullet.GEOM_PLANE)
+        vis = self.call(
+            pybullet.createVisualShape, pybullet.GEOM_BOX,
+            halfExtents=[size / 2, size / 2, 0.005], visualFramePosition=[0, 0, -0.005],
+            rgbaColor=list(rgba),
+        )
+        return self.call(pybullet.createMultiBody, 0.0, col, vis, [0.0, 0.0, 0.0])
+
+    def create_cylinder(self, radius: float, length: float, position, rgba) -> int:
+        col = self.call(pybullet.createCollisionShape, pybullet.GEOM_CYLINDER,
+                        radius=radius, height=length)
+        vis = self.call(pybullet.createVisualShape, pybullet.GEOM_CYLINDER,
+                        radius=radius, length=length, rgbaColor=list(rgba))
+        return self.call(pybullet.createMultiBody, 0.0, col, vis, list(position))
+
+    def move_body(self, body: int, position) -> None:
+        self.call(pybullet.resetBasePositionAndOrientation, body, list(position), [0, 0, 0, 1])
+
+    def body_position(self, body: int) -> np.ndarray:
+        return np.asarray(self.call(pybullet.getBasePositionAndOrientation, body)[0])
+
+    def set_color(self, body: int, link: int, rgba) -> None:
+        self.call(pybullet.changeVisualShape, body, link, rgbaColor=list(rgba))
+
+    def no_collision(self, body_a: int, body_b: int, link_a: int = -1, link_b: int = -1) -> None:
+        self.call(pybullet.setCollisionFilterPair, body_a, body_b, link_a, link_b, 0)
+
+    # -- joints and links -----------------------------------------------------------------------
+    def joints(self, body: int) -> list[tuple[int, str, str, float, float]]:
+        """(index, joint name, child link name, lower, upper) for every joint of a body."""
+        out = []
+        for j in range(self.call(pybullet.getNumJoints, body)):
+            info = self.call(pybullet.getJointInfo, body, j)
+            out.append((j, info[1].decode(), info[12].decode(), info[8], info[9]))
+        return out
+
+    def teleport_joint(self, body: int, joint: int, angle: float) -> None:
+        self.call(pybullet.resetJointState, body, joint, float(angle), 0.0)
+
+    def joint_states(self, body: int, joints: list[int]) -> tuple[np.ndarray, np.ndarray]:
+        states = self.call(pybullet.getJointStates, body, joints)
+        return np.array([s[0] for s in states]), np.array([s[1] for s in states])
+
+    def link_pose(self, body: int, link: int) -> tuple[np.ndarray, np.ndarray]:
+        """World position and 3x3 rotation of a link frame (its URDF link frame)."""
+        state = self.call(pybullet.getLinkState, body, link, computeForwardKinematics=True)
+        rot = np.asarray(pybullet.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        return np.asarray(state[4]), rot
+
+    def touching_links(self, body_a: int, body_b: int, margin: float = 0.0) -> set[int]:
+        """Links of body_b whose closest distance to body_a is at most ``margin`` (metres)."""
+        points = self.call(pybullet.getClosestPoints, body_a, body_b, margin)
+        return {p[4] for p in points if p[8] <= margin}
+
+    # -- motors (torque mode) -------------------------------------------------------------------
+    def disable_motors(self, body: int, joints: list[int]) -> None:
+        self.call(pybullet.setJointMotorControlArray, body, joints,
+                  pybullet.VELOCITY_CONTROL, forces=[0.0] * len(joints))
+
+    def apply_torques(self, body: int, joints: list[int], torques) -> None:
+        self.call(pybullet.setJointMotorControlArray, body, joints,
+                  pybullet.TORQUE_CONTROL, forces=list(map(float, torques)))
+
+    def step(self, n: int = 1) -> None:
+        for _ in range(n):
+            self.call(pybullet.stepSimulation)
+
+    # -- camera ---------------------------------------------------------------------------------
+    def render(self, width: int, height: int, view: list[float], projection: list[float],
+               light_direction=(0.5, -0.1, 0.9)) -> object:
+        """The raw RGBA pixels of getCameraImage; the camera package turns them into uint8 RGB.
+
+        Reads the scene only: rendering never steps the physics.
+        """
+        _, _, rgba, _, _ = self.call(
+            pybullet.getCameraImage, width, height, view, projection,
+            lightDirection=list(light_direction), shadow=0,
+            renderer=self._renderer_flag, flags=pybullet.ER_NO_SEGMENTATION_MASK,
+        )
+        return rgba

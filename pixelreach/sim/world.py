@@ -1,0 +1,73 @@
+"""Ground, arm and tube in one client; kinematic moves that stop at the first contact."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pixelreach.sim.arm import Arm
+from pixelreach.sim.client import BulletSim
+
+
+@dataclass(frozen=True)
+class TubeSpec:
+    """The target of the original world: a fixed cylinder standing on the ground."""
+
+    radius: float = 0.05  # metres
+    length: float = 0.15  # metres
+    x: float = 1.15  # centre along x, metres (y = 0)
+    rgba: tuple[float, float, float, float] = (0.01, 0.5, 0.5, 1.0)  # the original's teal
+
+
+@dataclass(frozen=True)
+class Touch:
+    """What a move ran into, if anything."""
+
+    links: frozenset[str]  # arm links touching the tube
+    grounded: bool  # gripper_middle's lowest point at or below the ground threshold
+
+    @property
+    def any(self) -> bool:
+        return bool(self.links) or self.grounded
+
+
+class World:
+    def __init__(self, sim: BulletSim, dof: int = 2, tube: TubeSpec = TubeSpec(),
+                 ground_z: float = 0.05, contact_margin: float = 0.0):
+        self.sim = sim
+        self.spec = tube
+        self.ground_z = ground_z  # metres: the original's groundContact
+        self.contact_margin = contact_margin  # metres: how close counts as touching
+        self.ground = sim.create_plane(20.0, (0.75, 0.75, 0.72, 1.0))
+        self.arm = Arm(sim, dof)
+        self.tube = sim.create_cylinder(tube.radius, tube.length, (tube.x, 0.0, tube.length / 2),
+                                        tube.rgba)
+        self.tube_x = tube.x
+
+    def place_tube(self, x: float) -> None:
+        self.tube_x = float(x)
+        self.sim.move_body(self.tube, (self.tube_x, 0.0, self.spec.length / 2))
+
+    def tube_aabb(self) -> np.ndarray:
+        r, length = self.spec.radius, self.spec.length
+        return np.array([[self.tube_x - r, -r, 0.0], [self.tube_x + r, r, length]])
+
+    def touch(self, frame=None) -> Touch:
+        links = self.sim.touching_links(self.tube, self.arm.body, self.contact_margin)
+        grounded = bool(self.arm.middle_aabb(frame)[0, 2] <= self.ground_z)
+        return Touch(frozenset(self.arm.link_names[i] for i in links), grounded)
+
+    def move(self, targets, substeps: int, stop_links: frozenset[str]) -> Touch:
+        """Sweep the joints to ``targets`` in ``substeps`` straight joint-space pieces, checking
+        contacts after each, and stop where the first contact happens, so a 0.15 rad step (0.2 m
+        at the tip) cannot jump through the 0.1 m tube."""
+        start = self.arm.angles.copy()
+        targets = np.asarray(targets, dtype=np.float64)
+        touch = Touch(frozenset(), False)
+        for i in range(1, substeps + 1):
+            self.arm.set_angles(start + (targets - start) * (i / substeps))
+            touch = self.touch()
+            if touch.grounded or touch.links & stop_links:
+                break
+        return touch
