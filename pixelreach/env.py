@@ -165,6 +165,27 @@ class PixelReachEnv(gym.Env):
     def close(self):
         self.sim.close()
 
+    # -- exact resume ---------------------------------------------------------------------------
+    def get_state(self) -> dict[str, Any]:
+        """Everything that evolves within an episode (the motion is kinematic, so this is all)."""
+        return {
+            "angles": self.arm.angles.copy(), "targets": self._targets.copy(),
+            "velocity": self._velocity.copy(), "step": self._step, "tip": self._tip.copy(),
+            "tube_x": self.world.tube_x, "reward": dict(vars(self.reward_fn)),
+            "np_random": self.np_random.bit_generator.state,
+        }
+
+    def set_state(self, state: dict[str, Any]) -> np.ndarray:
+        """Restore ``get_state``'s snapshot; returns the frame seen in that state."""
+        self.world.place_tube(state["tube_x"])
+        self.arm.set_angles(state["angles"])
+        self._targets = np.array(state["targets"])
+        self._velocity = np.array(state["velocity"])
+        self._step, self._tip = int(state["step"]), np.array(state["tip"])
+        vars(self.reward_fn).update(state["reward"])
+        self.np_random.bit_generator.state = state["np_random"]
+        return self._observe()
+
     # -- helpers --------------------------------------------------------------------------------
     def _stop_links(self) -> frozenset[str]:
         if self.wrong_contact == "ignore":

@@ -6,9 +6,28 @@ process never share state (the panda-gym pattern). Everything above this layer w
 
 from __future__ import annotations
 
+import os
+import sys
+
 import numpy as np
-import pybullet
-import pybullet_data  # noqa: F401  (kept importable for users who want its assets)
+
+
+
+def _import_quietly():
+    """pybullet's C code prints its build date on stderr at import; keep CLI output clean."""
+    sys.stderr.flush()
+    saved, null = os.dup(2), os.open(os.devnull, os.O_WRONLY)
+    os.dup2(null, 2)
+    try:
+        import pybullet
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(null)
+    return pybullet
+
+
+pybullet = _import_quietly()
 
 RENDERERS = ("tiny", "egl")
 
@@ -19,6 +38,11 @@ class BulletSim:
     def __init__(self, gui: bool = False, renderer: str = "tiny", timestep: float = 1.0 / 240.0):
         if renderer not in RENDERERS:
             raise ValueError(f"renderer must be one of {RENDERERS}, got {renderer!r}")
+        self._id = -1
+        if gui and sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+            # pybullet's GUI calls exit(1) when it finds no X server: fail here, catchably.
+            raise RuntimeError("the pybullet GUI (render_mode='human') needs a display and "
+                               "DISPLAY is not set; use render_mode='rgb_array' or None")
         self.gui = gui
         self.timestep = timestep
         self._id = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)

@@ -1,0 +1,30 @@
+# pixelreach: `python train.py` with these defaults; any key is an override (see README).
+# Groups later in the list override earlier ones; +experiment=... comes last of all.
+defaults:
+  - schema
+  - _self_
+  - objective: arm
+  - reward: report
+  - override hydra/launcher: joblib
+
+seed: 0
+lr: 0.01
+device: auto
+
+agent:
+  lr: ${lr}
+
+hydra:
+  run:
+    # a resumed run (train.resume=...) continues in its own directory
+    dir: ${run_dir:${train.resume},outputs/runs/${now:%Y-%m-%d_%H-%M-%S}}
+  sweep:
+    dir: outputs/multirun/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}_${hydra.job.override_dirname}
+  job:
+    chdir: false
+    config:
+      override_dirname:
+        exclude_keys: [train.resume, train.progress, hydra/launcher, device]
+  launcher:
+    n_jobs: -1  # one job per core

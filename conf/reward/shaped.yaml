@@ -1,0 +1,4 @@
+# @package _global_
+# The lesson's shaped reward: -distance every step.
+env:
+  reward: shaped

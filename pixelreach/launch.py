@@ -1,0 +1,61 @@
+"""What train.py runs inside Hydra: validate, train, and turn failures into one clear line."""
+
+from __future__ import annotations
+
+import json
+import logging
+import shutil
+import sys
+import traceback
+from pathlib import Path
+
+from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
+from omegaconf import DictConfig
+
+from pixelreach.config import validate
+from pixelreach.runner import Interrupted, NonFiniteError, train, write_json
+
+log = logging.getLogger("pixelreach")
+
+
+def run_job(cfg: DictConfig) -> float:
+    """Accuracy over the last 100 episodes (what a sweeper maximises); NaN for a failed job."""
+    hydra_cfg = HydraConfig.get()
+    in_sweep = hydra_cfg.mode == RunMode.MULTIRUN
+    run_dir = Path(hydra_cfg.runtime.output_dir)
+    try:
+        typed = validate(cfg)
+    except ValueError as err:
+        return _fail(run_dir, f"bad config: {err}", in_sweep, code=2, keep=False)
+    try:
+        results = train(typed, run_dir, in_sweep=in_sweep)
+    except Interrupted as err:
+        return _fail(run_dir, str(err), in_sweep, code=130)
+    except NonFiniteError as err:
+        return _fail(run_dir, str(err), in_sweep, code=1)
+    except Exception as err:  # a sweep job logs its own failure and lets the others run
+        if not in_sweep:
+            raise
+        return _fail(run_dir, f"{type(err).__name__}: {err}", in_sweep, code=1,
+                     detail=traceback.format_exc())
+    log.info("accuracy last100 %.3f after %d episodes (%s)", results["accuracy_last100"],
+             results["episodes"], run_dir)
+    return float(results["accuracy_last100"])
+
+
+def _fail(run_dir: Path, message: str, in_sweep: bool, code: int, keep: bool = True,
+          detail: str = "") -> float:
+    if in_sweep:  # recorded for the study; the sweep goes on
+        log.error(message)
+        write_json({"error": message, "exit_code": code, "traceback": detail},
+                   run_dir / "failed.json")
+        return float("nan")
+    if not keep and _only_hydra_files(run_dir):
+        shutil.rmtree(run_dir, ignore_errors=True)  # nothing half-written is left behind
+    print(f"error: {message}", file=sys.stderr)
+    sys.exit(code)
+
+
+def _only_hydra_files(run_dir: Path) -> bool:
+    return run_dir.is_dir() and all(p.name in (".hydra", "train.log") for p in run_dir.iterdir())

@@ -1,0 +1,51 @@
+"""Accuracy the way the report measured it, plus the original's cumulative printout."""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+def window_accuracy(wins: list[bool], window: int) -> float:
+    """Wins over the last ``window`` episodes (fewer while fewer have run)."""
+    recent = wins[-window:]
+    return sum(recent) / len(recent) if recent else 0.0
+
+
+def episodes_to(wins: list[bool], threshold: float, window: int = 100) -> int | None:
+    """First episode n >= window whose episodes n-window+1..n reach ``threshold`` accuracy."""
+    if len(wins) < window:
+        return None
+    rolling = np.convolve(np.asarray(wins, float), np.ones(window), "valid") / window
+    hits = np.flatnonzero(rolling >= threshold - 1e-12)
+    return int(hits[0]) + window if hits.size else None
+
+
+@dataclass
+class Tally:
+    """Per-episode outcomes of a training run and the figures derived from them."""
+
+    outcomes: list[str] = field(default_factory=list)
+
+    @property
+    def wins(self) -> list[bool]:
+        return [o == "win" for o in self.outcomes]
+
+    def add(self, outcome: str) -> None:
+        self.outcomes.append(outcome)
+
+    def counts(self) -> Counter:
+        return Counter(self.outcomes)
+
+    def summary(self) -> dict[str, float | int | None]:
+        wins = self.wins
+        return {
+            "accuracy_last100": window_accuracy(wins, 100),
+            "accuracy_cumulative": window_accuracy(wins, len(wins)) if wins else 0.0,
+            "accuracy_ma50": window_accuracy(wins, 50),
+            "episodes_to_80": episodes_to(wins, 0.8),
+            "episodes_to_90": episodes_to(wins, 0.9),
+            "episodes_to_95": episodes_to(wins, 0.95),
+        }

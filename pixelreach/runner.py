@@ -1,0 +1,253 @@
+"""The training loop: one env, one agent, one optimisation step per agent step."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import random
+import signal
+import time
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+import torch
+from tqdm import tqdm
+
+from pixelreach import checkpoint
+from pixelreach.camera import frame_strip, write_mp4
+from pixelreach.config import Config, env_kwargs
+from pixelreach.dqn import DQNAgent
+from pixelreach.env import PixelReachEnv
+from pixelreach.metrics import Tally
+from pixelreach.tb import RunLog
+
+
+HISTORY_KEYS = ("return", "length", "final_distance", "max_tip_speed")
+
+
+class NonFiniteError(RuntimeError):
+    """The loss or a Q value became NaN or infinite."""
+
+
+class Interrupted(Exception):
+    """Ctrl-C or SIGTERM: the run stopped after writing a checkpoint."""
+
+
+@dataclass
+class Episode:
+    """Running figures of the episode in progress."""
+
+    ret: float = 0.0
+    length: int = 0
+    losses: list[float] = field(default_factory=list)
+    qs: list[float] = field(default_factory=list)
+    max_tip_speed: float = 0.0
+
+    def add(self, reward: float, info: dict, update: dict | None) -> None:
+        self.ret += reward
+        self.length += 1
+        self.max_tip_speed = max(self.max_tip_speed, info["tip_speed"])
+        if update is not None:
+            self.losses.append(update["loss"])
+            self.qs.append(update["q_mean"])
+
+    def stats(self, info: dict, epsilon: float) -> dict:
+        return {"return": self.ret, "length": self.length, "epsilon": epsilon,
+                "final_distance": info["distance"], "max_tip_speed": self.max_tip_speed,
+                "loss": float(np.mean(self.losses)) if self.losses else None,
+                "q_mean": float(np.mean(self.qs)) if self.qs else None}
+
+
+@dataclass
+class Progress:
+    """Counters that a checkpoint carries besides the agent and the env."""
+
+    episode: int = 0  # finished episodes
+    steps: int = 0  # agent steps
+    wall_seconds: float = 0.0  # training time before this process
+    in_episode: bool = False
+    current: Episode = field(default_factory=Episode)
+    tally: Tally = field(default_factory=Tally)
+    history: list[dict] = field(default_factory=list)  # one row per finished episode
+
+
+class StopFlag:
+    """Turns SIGINT/SIGTERM into a flag the loop checks between steps, so a checkpoint is never
+    taken halfway through an update."""
+
+    def __init__(self):
+        self.raised = False
+        self._old = {}
+
+    def __enter__(self):
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            try:
+                self._old[sig] = signal.signal(sig, self._set)
+            except ValueError:  # not the main thread (a threaded launcher): no handler
+                pass
+        return self
+
+    def _set(self, signum, frame):
+        self.raised = True
+
+    def __exit__(self, *exc):
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
+
+
+def pick_device(name: str) -> str:
+    if name == "auto":
+        return "cuda" if torch.cuda.is_available() else "cpu"
+    if name == "cuda" and not torch.cuda.is_available():
+        raise ValueError("device=cuda but torch sees no CUDA device")
+    return name
+
+
+class Clock:
+    """Training wall time, carried across resumes."""
+
+    def __init__(self, before: float = 0.0):
+        self.before, self.t0 = before, time.perf_counter()
+
+    def total(self) -> float:
+        return self.before + time.perf_counter() - self.t0
+
+
+def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
+    bundle = checkpoint.load(cfg.train.resume) if cfg.train.resume else None
+    if bundle is not None:  # the run's own env/agent/seed; train.* and device from the caller
+        cfg = replace(Config.from_dict(bundle["config"]), train=cfg.train, device=cfg.device)
+    torch.set_num_threads(cfg.train.torch_threads or 1)
+    device = pick_device(cfg.device)
+    random.seed(cfg.seed)
+    np.random.seed(cfg.seed)
+    torch.manual_seed(cfg.seed)
+    env = PixelReachEnv(**env_kwargs(cfg.env))
+    agent = DQNAgent(env.observation_space, env.action_space, cfg.agent, device=device, seed=cfg.seed)
+    prog = Progress()
+    if bundle is not None:
+        agent.load_state_dict(bundle["agent"])
+        prog = bundle["progress"]
+        obs = env.set_state(bundle["env"])
+        checkpoint.restore_rng(bundle["rng"])
+    clock = Clock(prog.wall_seconds)
+    log = RunLog(run_dir, purge_step=prog.episode + 1 if bundle else None)
+    log.hyperparameters(flat_config(cfg))
+    bar = tqdm(total=cfg.train.episodes, initial=prog.episode, unit="ep", dynamic_ncols=True,
+               disable=not cfg.train.progress or in_sweep)
+
+    def save() -> Path:
+        prog.wall_seconds = clock.total()
+        bundle = {"agent": agent.state_dict(), "env": env.get_state(), "progress": prog,
+                  "rng": checkpoint.rng_states(), "config": asdict(cfg)}
+        return checkpoint.save(bundle, run_dir / checkpoint.FILENAME)
+
+    try:
+        with StopFlag() as stop:
+            while prog.episode < cfg.train.episodes:
+                if not prog.in_episode:
+                    obs, info = env.reset(seed=cfg.seed if prog.episode == 0 else None)
+                    agent.begin_episode(obs)
+                    prog.in_episode, prog.current = True, Episode()
+                action = agent.act(obs)
+                obs, reward, terminated, truncated, info = env.step(action)
+                agent.observe(action, reward, obs, terminated, truncated)
+                update = agent.learn()
+                prog.steps += 1
+                prog.current.add(reward, info, update)
+                if update and not all(map(math.isfinite, update.values())):
+                    raise NonFiniteError(f"non-finite loss or Q value at agent step {prog.steps} "
+                                         f"({update}); checkpoint saved to {save()}; try a lower lr")
+                if terminated or truncated:
+                    end_episode(prog, info, agent.epsilon, log, bar)
+                    if prog.episode % cfg.train.checkpoint_every == 0:
+                        save()
+                if stop.raised:
+                    raise Interrupted(f"interrupted at episode {prog.episode}, step {prog.steps}; "
+                                      f"resume with train.resume={save().parent}")
+        save()
+        return finish(cfg, run_dir, prog, agent, log)
+    finally:
+        bar.close()
+        log.close()
+        env.close()
+
+
+def end_episode(prog: Progress, info: dict, epsilon: float, log: RunLog, bar: tqdm) -> None:
+    prog.in_episode = False
+    prog.episode += 1
+    prog.tally.add(info["outcome"])
+    stats = prog.current.stats(info, epsilon)
+    prog.history.append({"episode": prog.episode, "outcome": info["outcome"],
+                         **{k: stats[k] for k in HISTORY_KEYS}})
+    summary = prog.tally.summary()
+    log.episode(prog.episode, summary, prog.tally.counts(), stats)
+    bar.update(1)
+    bar.set_postfix(acc100=f"{summary['accuracy_last100']:.2f}", eps=f"{epsilon:.3f}",
+                    refresh=False)
+
+
+def finish(cfg: Config, run_dir: Path, prog: Progress, agent: DQNAgent, log: RunLog) -> dict:
+    """results.json, episodes.csv and a few greedy episodes as video and frame strips."""
+    results = {
+        "episodes": prog.episode, "steps": prog.steps,
+        "wall_seconds": round(prog.wall_seconds, 3),
+        "steps_per_second": round(prog.steps / max(prog.wall_seconds, 1e-9), 1),
+        **prog.tally.summary(), "outcomes": dict(prog.tally.counts()),
+        "config": asdict(cfg),
+    }
+    write_json(results, run_dir / "results.json")
+    write_history(prog.history, run_dir / "episodes.csv")
+    if cfg.train.video_episodes:
+        record_greedy(cfg, agent, log, run_dir, prog.episode)
+    return results
+
+
+def record_greedy(cfg: Config, agent: DQNAgent, log: RunLog, run_dir: Path, step: int) -> None:
+    env = PixelReachEnv(**env_kwargs(cfg.env), render_mode="rgb_array")
+    try:
+        for k in range(cfg.train.video_episodes):
+            obs, _ = env.reset(seed=cfg.seed + 1000 + k)
+            agent.reset_hidden()
+            seen, views, done = [obs], [env.render()], False
+            while not done:
+                obs, _, terminated, truncated, info = env.step(agent.act(obs, greedy=True))
+                seen.append(obs)
+                views.append(env.render())
+                done = terminated or truncated
+            write_mp4(views, run_dir / f"greedy_{k}_{info['outcome']}.mp4", scale=1)
+            log.frames(f"greedy/episode_{k}_{info['outcome']}", frame_strip(seen), step)
+    finally:
+        env.close()
+
+
+def flat_config(cfg: Config) -> dict:
+    out = {}
+
+    def walk(prefix: str, node):
+        for key, value in node.items():
+            if isinstance(value, dict):
+                walk(f"{prefix}{key}.", value)
+            else:
+                out[f"{prefix}{key}"] = value
+
+    walk("", asdict(cfg))
+    return out
+
+
+def write_json(obj: dict, path: Path) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(obj, indent=2, default=str))
+    os.replace(tmp, path)
+
+
+def write_history(rows: list[dict], path: Path) -> None:
+    if not rows:
+        return
+    tmp = path.with_name(path.name + ".tmp")
+    keys = list(rows[0])
+    lines = [",".join(keys)] + [",".join(str(r[k]) for k in keys) for r in rows]
+    tmp.write_text("\n".join(lines) + "\n")
+    os.replace(tmp, path)
