@@ -18,6 +18,9 @@ TIP_OFFSET = np.array([0.0, 0.0, 0.795])  # far end of gripper_middle, metres
 
 ARM_LINKS = ("base", "joint1", "link1", "joint2", "link2", "gripperbase",
              "gripper_middle", "gripper_left", "gripper_right")
+# Farthest any arm point lies from each joint's axis, metres (fingertips: 0.71 + 0.87 m from
+# joint1). Turning a joint by dq moves no point further than radius * dq.
+SWEEP_RADIUS = {"base": 1.9, "joint1": 1.65, "joint2": 0.95}
 REST_POSE = {"base": 0.0, "joint1": 0.0, "joint2": 0.25}  # radians (reference §1.4 resetPos)
 
 
@@ -37,6 +40,7 @@ class Arm:
         self.joints = [joints[n][0] for n in self.joint_names]
         self.lower = np.array([joints[n][2] for n in self.joint_names])
         self.upper = np.array([joints[n][3] for n in self.joint_names])
+        self.sweep_radius = np.array([SWEEP_RADIUS[n] for n in self.joint_names])
         self._all_joints = [joints[n][0] for n in ("base", "joint1", "joint2")]
         self._middle = self.link_index["gripper_middle"]
         self.angles = np.zeros(len(self.joints))

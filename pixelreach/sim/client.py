@@ -36,9 +36,9 @@ class BulletSim:
     """One pybullet physics server (DIRECT by default, GUI on request)."""
 
     def __init__(self, gui: bool = False, renderer: str = "tiny", timestep: float = 1.0 / 240.0):
+        self._id = -1  # before any raise: __del__ -> close() reads it
         if renderer not in RENDERERS:
             raise ValueError(f"renderer must be one of {RENDERERS}, got {renderer!r}")
-        self._id = -1
         if gui and sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
             # pybullet's GUI calls exit(1) when it finds no X server: fail here, catchably.
             raise RuntimeError("the pybullet GUI (render_mode='human') needs a display and "

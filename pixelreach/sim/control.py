@@ -18,7 +18,8 @@ def position_targets(targets, action, lower, upper, delta: float) -> np.ndarray:
     """Absolute joint targets, the chosen one nudged by ±delta rad and clamped to its limits."""
     joint, sign = decode_action(action, len(targets))
     new = np.array(targets, dtype=np.float64)
-    new[joint] = np.clip(new[joint] + sign * delta, lower[joint], upper[joint])
+    # min/max rather than np.clip, which costs microseconds on a scalar
+    new[joint] = min(max(new[joint] + sign * delta, lower[joint]), upper[joint])
     return new
 
 

@@ -4,14 +4,18 @@ from __future__ import annotations
 
 import numpy as np
 
-_SIGNS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
-
 
 def oriented_box_aabb(position, rotation, centre_offset, half_extents) -> np.ndarray:
-    """(2, 3) [min, max] of a box given in a link frame (offset and half sizes in that frame)."""
-    corners = (_SIGNS * np.asarray(half_extents)) + np.asarray(centre_offset)
-    world = corners @ np.asarray(rotation).T + np.asarray(position)
-    return np.stack([world.min(axis=0), world.max(axis=0)])
+    """(2, 3) [min, max] of a box given in a link frame (offset and half sizes in that frame).
+
+    The world half sizes of a rotated box's AABB are |R| @ half (the extreme corner per axis),
+    the same as the min/max over its eight corners at a third of the cost: this runs on every
+    contact substep.
+    """
+    rotation = np.asarray(rotation)
+    centre = rotation @ np.asarray(centre_offset) + position
+    half = np.abs(rotation) @ np.asarray(half_extents)
+    return np.array([centre - half, centre + half])
 
 
 def box_distance(a: np.ndarray, b: np.ndarray) -> float:

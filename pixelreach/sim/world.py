@@ -58,12 +58,22 @@ class World:
         grounded = bool(self.arm.middle_aabb(frame)[0, 2] <= self.ground_z)
         return Touch(frozenset(self.arm.link_names[i] for i in links), grounded)
 
+    def _clear_of_everything(self, reach: float) -> bool:
+        """True when every arm point is more than ``reach`` metres from the tube and the probe's
+        lowest point is more than ``reach`` above the ground threshold."""
+        if self.arm.middle_aabb()[0, 2] - reach <= self.ground_z:
+            return False
+        return not self.sim.touching_links(self.tube, self.arm.body, reach + self.contact_margin)
+
     def move(self, targets, substeps: int, stop_links: frozenset[str]) -> Touch:
         """Sweep the joints to ``targets`` in ``substeps`` straight joint-space pieces, checking
         contacts after each, and stop where the first contact happens, so a 0.15 rad step (0.2 m
-        at the tip) cannot jump through the 0.1 m tube."""
+        at the tip) cannot jump through the 0.1 m tube. When no arm point can travel far enough
+        to reach the tube or the ground, the in-between checks are skipped."""
         start = self.arm.angles.copy()
         targets = np.asarray(targets, dtype=np.float64)
+        if self._clear_of_everything(float(np.abs(targets - start) @ self.arm.sweep_radius)):
+            substeps = 1
         touch = Touch(frozenset(), False)
         for i in range(1, substeps + 1):
             self.arm.set_angles(start + (targets - start) * (i / substeps))

@@ -1,0 +1,72 @@
+"""Camera maths against pybullet's own matrices and a pinhole worked out by hand."""
+
+import math
+
+import numpy as np
+import pybullet
+import pytest
+
+from pixelreach.camera import CameraSpec, gl_list, project, projection_matrix, view_matrix
+
+SPECS = [
+    CameraSpec(),
+    CameraSpec(width=96, height=48, eye=(1.0, -2.0, 1.5), target=(0.2, 0.3, 0.4), fov=45.0),
+    CameraSpec(
+        width=32,
+        height=80,
+        eye=(-1.0, -3.0, 0.5),
+        target=(0.5, 0.0, 0.85),
+        fov=90.0,
+        near=0.01,
+        far=10.0,
+    ),
+]
+
+
+@pytest.mark.parametrize("spec", SPECS)
+def test_view_matrix_matches_pybullet(spec):
+    expected = pybullet.computeViewMatrix(list(spec.eye), list(spec.target), list(spec.up))
+    np.testing.assert_allclose(gl_list(view_matrix(spec)), expected, atol=1e-6)
+
+
+@pytest.mark.parametrize("spec", SPECS)
+def test_projection_matrix_matches_pybullet(spec):
+    expected = pybullet.computeProjectionMatrixFOV(spec.fov, spec.aspect, spec.near, spec.far)
+    np.testing.assert_allclose(gl_list(projection_matrix(spec)), expected, rtol=1e-6, atol=1e-6)
+
+
+def test_default_camera_is_the_originals():
+    spec = CameraSpec()
+    assert (spec.width, spec.height, spec.fov) == (64, 64, 60.0)
+    assert spec.eye == (0.5, -3.0, 0.85)
+    # looking along +y
+    forward = np.subtract(spec.target, spec.eye)
+    np.testing.assert_allclose(forward / np.linalg.norm(forward), [0, 1, 0])
+
+
+def test_project_by_hand():
+    # The default camera sits 3 m in front of the y = 0 plane; f = 1 / tan(30 deg) = 1.732051,
+    # 32 px per unit of normalised image. The tube centre (1.15, 0, 0.075) is 0.65 m right of
+    # and 0.775 m below the image centre:
+    #   column = 32 (1 + 1.732051 * 0.65 / 3)  = 44.0089
+    #   row    = 32 (1 + 1.732051 * 0.775 / 3) = 46.3183   (row 0 at the top)
+    np.testing.assert_allclose(
+        project(CameraSpec(), [1.15, 0.0, 0.075]), [[44.0089, 46.3183]], atol=1e-4
+    )
+    # the look-at point is the image centre; a point above it has a smaller row
+    np.testing.assert_allclose(
+        project(CameraSpec(), [[0.5, 0.0, 0.85], [0.5, 0.0, 1.85]]),
+        [[32.0, 32.0], [32.0, 32 * (1 - math.sqrt(3) / 3)]],
+        atol=1e-9,
+    )
+
+
+@pytest.mark.parametrize("fov", [0.5, 0.0, 171.0, 200.0])
+def test_fov_out_of_range(fov):
+    with pytest.raises(ValueError, match="fov"):
+        CameraSpec(fov=fov)
+
+
+def test_tiny_image_rejected():
+    with pytest.raises(ValueError, match="width/height"):
+        CameraSpec(width=4, height=64)
