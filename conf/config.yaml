@@ -5,7 +5,7 @@ defaults:
   - _self_
   - objective: arm
   - reward: report
-  - override hydra/launcher: joblib
+  - override hydra/launcher: cores  # joblib, one job per core; or submitit_slurm, ray, ...
 
 seed: 0
 lr: 0.01
@@ -26,5 +26,3 @@ hydra:
     config:
       override_dirname:
         exclude_keys: [train.resume, train.progress, hydra/launcher, device]
-  launcher:
-    n_jobs: -1  # one job per core

@@ -1,6 +1,7 @@
 """Speed benchmarks (DESIGN.md §6): figures printed and written to a JSON file, never asserted.
 
     python -m pixelreach.bench env [--steps N] [--repeats R] [--out PATH]
+    python -m pixelreach.bench learn [--seeds ...] [--jobs 2] [-- train.py overrides]
 
 ``env`` times ``env.step`` of the default PixelReach-v0 (64x64 TinyRenderer camera, random
 actions, resets included) against the bare ``getCameraImage`` call the env makes for each frame,
@@ -31,22 +32,22 @@ ENV_TARGETS = {
 
 # -- helpers shared by the subcommands ------------------------------------------------------------
 def machine_info() -> dict[str, Any]:
-    import pybullet
+    from importlib.metadata import PackageNotFoundError, version
 
-    try:
-        from importlib.metadata import version
+    def of(package: str) -> str:
+        try:
+            return version(package)
+        except PackageNotFoundError:
+            return "unknown"
 
-        pybullet_version = version("pybullet")
-    except Exception:  # pragma: no cover - metadata missing in odd installs
-        pybullet_version = "unknown"
     return {
         "platform": platform.platform(),
         "processor": platform.processor() or platform.machine(),
         "cpu_count": os.cpu_count(),
         "affinity_cpus": len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None,
         "python": sys.version.split()[0],
-        "pybullet": pybullet_version,
-        "pybullet_api": pybullet.getAPIVersion(),
+        "pybullet": of("pybullet"),
+        "torch": of("torch"),
     }
 
 
@@ -205,6 +206,18 @@ def cmd_env(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_learn(args: argparse.Namespace) -> int:
+    from pixelreach.bench_learn import bench_learn, print_learn
+
+    episodes = {"arm": args.episodes_arm, "gripper": args.episodes_gripper}
+    report = bench_learn(args.seeds, args.jobs, {o: episodes[o] for o in args.objectives},
+                         Path(args.out).with_suffix(""), args.overrides)
+    report = {"benchmark": "learn", "when": _now(), "machine": machine_info(), **report}
+    print_learn(report)
+    print(f"  wrote {write_json_atomic(report, args.out)}")
+    return 0 if all("error" not in r for r in report["runs"]) else 1
+
+
 # -- command line ---------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
@@ -221,7 +234,15 @@ def build_parser() -> argparse.ArgumentParser:
     env.add_argument("--out", default="outputs/bench/env.json", help="JSON file to write")
     env.set_defaults(func=cmd_env)
 
-    # Each further benchmark is one more sub.add_parser(...) with set_defaults(func=cmd_...).
+    learn = sub.add_parser("learn", help="both objectives x seeds through train.py")
+    learn.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
+    learn.add_argument("--jobs", type=int, default=2, help="runs at a time (default 2)")
+    learn.add_argument("--episodes-arm", type=int, default=200)
+    learn.add_argument("--episodes-gripper", type=int, default=300)
+    learn.add_argument("--objectives", nargs="+", default=["arm", "gripper"])
+    learn.add_argument("--out", default="outputs/bench/learn.json", help="JSON file to write")
+    learn.add_argument("overrides", nargs="*", help="extra train.py overrides, after --")
+    learn.set_defaults(func=cmd_learn)
     return parser
 
 

@@ -18,6 +18,7 @@ from pixelreach.dqn import AgentConfig
 from pixelreach.objective import OBJECTIVES
 from pixelreach.rewards import REWARDS
 from pixelreach.sim import CONTROLS
+from pixelreach.simgap import PRESETS, resolve
 
 
 @dataclass
@@ -77,6 +78,19 @@ class EnvConfig:
     """Exponential slope (per metre, < 0); None = Table 1."""
     reward_beta: float | None = None
     """Continuous reward scale; None = Table 1."""
+    obs: str = "pixels"
+    """"pixels" (RGB frames, the DQN's input) or "state" (joint angles rad, velocities rad/s,
+    tube centre m; float32)."""
+    max_torque: float = 20.0
+    """Torque-control bound per joint (N·m); control=torque actions in [-1, 1] are fractions."""
+    torque_substeps: int = 12
+    """Physics steps per 0.1 s agent step under torque control (count; 12 = 120 Hz)."""
+    gravity_compensation: bool = True
+    """Torque control adds the nominal arm's gravity torques (N·m), as a real arm's controller."""
+    sim_gap: str | None = None
+    """Perturbed "real" arm: none | mild | default | harsh (pixelreach.simgap); null = clean."""
+    domain_randomization: bool = False
+    """Draw a new perturbed arm each episode, within +-sim_gap's deviations (default's if null)."""
 
     def __post_init__(self):
         for key, value, choices in (("objective", self.objective, OBJECTIVES),
@@ -93,6 +107,14 @@ class EnvConfig:
         _check("env.camera.width", self.camera.width >= 8, self.camera.width, "must be >= 8")
         _check("env.camera.height", self.camera.height >= 8, self.camera.height, "must be >= 8")
         _check("env.camera.fov", 1 <= self.camera.fov <= 170, self.camera.fov, "must be in [1, 170]")
+        _choice("env.obs", self.obs, ("pixels", "state"))
+        _check("env.max_torque", self.max_torque > 0, self.max_torque, "must be > 0")
+        _check("env.torque_substeps", self.torque_substeps >= 1, self.torque_substeps,
+               "must be >= 1")
+        try:
+            self.sim_gap = resolve(self.sim_gap)  # "true" -> the default preset
+        except ValueError:
+            _choice("env.sim_gap", self.sim_gap, (*PRESETS, "null"))
 
 
 @dataclass
@@ -109,6 +131,9 @@ class TrainConfig:
     """torch intra-op threads; 0 = 1 (fastest for this small net, and safe in parallel sweeps)."""
     progress: bool = True
     """Show a progress bar."""
+    repeats: int = 1
+    """Seeds trained in this job, seed..seed+repeats-1, each in seed_<n>/; the job returns
+    their mean accuracy (for sweepers that should score a setting over several seeds)."""
 
     def __post_init__(self):
         _check("train.episodes", self.episodes >= 1, self.episodes, "must be >= 1")
@@ -116,6 +141,7 @@ class TrainConfig:
                "must be >= 1")
         _check("train.video_episodes", self.video_episodes >= 0, self.video_episodes, "must be >= 0")
         _check("train.torch_threads", self.torch_threads >= 0, self.torch_threads, "must be >= 0")
+        _check("train.repeats", self.repeats >= 1, self.repeats, "must be >= 1")
 
 
 @dataclass

@@ -7,13 +7,16 @@ import logging
 import shutil
 import sys
 import traceback
+from dataclasses import replace
 from pathlib import Path
 
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig
 
-from pixelreach.config import validate
+import numpy as np
+
+from pixelreach.config import Config, validate
 from pixelreach.runner import Interrupted, NonFiniteError, train, write_json
 
 log = logging.getLogger("pixelreach")
@@ -29,7 +32,7 @@ def run_job(cfg: DictConfig) -> float:
     except ValueError as err:
         return _fail(run_dir, f"bad config: {err}", in_sweep, code=2, keep=False)
     try:
-        results = train(typed, run_dir, in_sweep=in_sweep)
+        results = train_repeats(typed, run_dir, in_sweep)
     except Interrupted as err:
         return _fail(run_dir, str(err), in_sweep, code=130)
     except NonFiniteError as err:
@@ -42,6 +45,22 @@ def run_job(cfg: DictConfig) -> float:
     log.info("accuracy last100 %.3f after %d episodes (%s)", results["accuracy_last100"],
              results["episodes"], run_dir)
     return float(results["accuracy_last100"])
+
+
+def train_repeats(cfg: Config, run_dir: Path, in_sweep: bool) -> dict:
+    """One run, or ``train.repeats`` seeds in seed_<n>/ subdirectories, scored by their mean."""
+    if cfg.train.repeats == 1:
+        return train(cfg, run_dir, in_sweep=in_sweep)
+    runs = []
+    for seed in range(cfg.seed, cfg.seed + cfg.train.repeats):
+        sub = run_dir / f"seed_{seed}"
+        sub.mkdir(exist_ok=True)
+        runs.append(train(replace(cfg, seed=seed), sub, in_sweep=in_sweep))
+    results = {"episodes": runs[0]["episodes"], "seeds": [r["config"]["seed"] for r in runs],
+               "accuracy_last100": float(np.mean([r["accuracy_last100"] for r in runs])),
+               "accuracy_last100_per_seed": [r["accuracy_last100"] for r in runs]}
+    write_json(results, run_dir / "results.json")
+    return results
 
 
 def _fail(run_dir: Path, message: str, in_sweep: bool, code: int, keep: bool = True,

@@ -14,6 +14,15 @@ def window_accuracy(wins: list[bool], window: int) -> float:
     return sum(recent) / len(recent) if recent else 0.0
 
 
+def rolling_accuracy(wins: list[bool], window: int) -> np.ndarray:
+    """Accuracy over the last ``window`` episodes after each episode (fewer at the start)."""
+    w = np.asarray(wins, float)
+    csum = np.concatenate([[0.0], np.cumsum(w)])
+    n = np.arange(1, len(w) + 1)
+    lo = np.maximum(0, n - window)
+    return (csum[n] - csum[lo]) / (n - lo)
+
+
 def episodes_to(wins: list[bool], threshold: float, window: int = 100) -> int | None:
     """First episode n >= window whose episodes n-window+1..n reach ``threshold`` accuracy."""
     if len(wins) < window:

@@ -196,6 +196,8 @@ def finish(cfg: Config, run_dir: Path, prog: Progress, agent: DQNAgent, log: Run
         "wall_seconds": round(prog.wall_seconds, 3),
         "steps_per_second": round(prog.steps / max(prog.wall_seconds, 1e-9), 1),
         **prog.tally.summary(), "outcomes": dict(prog.tally.counts()),
+        **{f"{k}_last100": float(np.mean([h[k] for h in prog.history[-100:]]))
+           for k in ("final_distance", "max_tip_speed")},
         "config": asdict(cfg),
     }
     write_json(results, run_dir / "results.json")

@@ -1,0 +1,230 @@
+"""Summarise a Hydra sweep: a table in the report's form (Table 3) and its figures.
+
+    python -m pixelreach.study outputs/multirun/2026-12-13_20-00-00
+    python -m pixelreach.study latest            # the newest sweep under outputs/multirun
+
+Reads every job directory (results.json, the TensorBoard events, .hydra/overrides.yaml), groups
+the jobs by the swept keys other than the seed, and writes study.md, study.csv,
+accuracy_last100.png and success_ma50.png into the sweep directory. Failed, unfinished and
+missing jobs are named, never fatal.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import itertools
+import json
+import math
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from pixelreach.metrics import rolling_accuracy
+
+REPLICATE_KEYS = ("seed",)  # swept to repeat a setting, not to compare settings
+
+
+@dataclass
+class Job:
+    path: Path
+    overrides: dict[str, str]
+    status: str  # finished | failed | unfinished | not started
+    results: dict | None = None
+    error: str | None = None
+    wins: list[bool] = field(default_factory=list)
+
+
+def read_job(path: Path) -> Job:
+    overrides_file = path / ".hydra" / "overrides.yaml"
+    overrides = {}
+    if overrides_file.is_file():
+        for item in yaml.safe_load(overrides_file.read_text()) or []:
+            key, _, value = item.partition("=")
+            overrides[key.lstrip("+~")] = value
+    if (path / "failed.json").is_file():
+        err = json.loads((path / "failed.json").read_text()).get("error", "unknown error")
+        return Job(path, overrides, "failed", error=err)
+    if (path / "results.json").is_file():
+        results = json.loads((path / "results.json").read_text())
+        return Job(path, overrides, "finished", results=results, wins=episode_wins(path))
+    started = any(path.glob("events.out.tfevents.*"))
+    return Job(path, overrides, "unfinished" if started else "not started")
+
+
+def episode_wins(run_dir: Path) -> list[bool]:
+    """Per-episode success, from the cumulative win counter in the TensorBoard events."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    events = EventAccumulator(str(run_dir), size_guidance={"scalars": 0}).Reload()
+    if "episode/outcome_win" not in events.Tags()["scalars"]:
+        return []
+    counts = {e.step: e.value for e in events.Scalars("episode/outcome_win")}
+    series = np.array([counts[s] for s in sorted(counts)])
+    return list(np.diff(np.concatenate([[0.0], series])) > 0.5)
+
+
+def expected_jobs(sweep_dir: Path) -> int | None:
+    """Grid size from multirun.yaml (command-line lists and hydra.sweeper.params), if a grid."""
+    spec = sweep_dir / "multirun.yaml"
+    if not spec.is_file():
+        return None
+    hydra = (yaml.safe_load(spec.read_text()) or {}).get("hydra", {})
+    if "optuna" in str(hydra.get("sweeper", {}).get("_target_", "")):
+        return None
+    axes = {}
+    for item in hydra.get("overrides", {}).get("task", []):
+        key, _, value = item.partition("=")
+        axes[key] = len(value.split(","))
+    for key, value in (hydra.get("sweeper", {}).get("params") or {}).items():
+        axes.setdefault(key, len(str(value).split(",")))
+    return math.prod(axes.values()) if axes else None
+
+
+def _job_number(path: Path) -> tuple[float, str]:
+    """Hydra names job directories <job number>_<overrides>: sort them in launch order."""
+    head = path.name.split("_", 1)[0]
+    return (int(head) if head.isdigit() else float("inf"), path.name)
+
+
+def swept_keys(jobs: list[Job]) -> list[str]:
+    keys = sorted({k for j in jobs for k in j.overrides})
+    return [k for k in keys if len({j.overrides.get(k) for j in jobs}) > 1]
+
+
+def summarise(sweep_dir: Path) -> dict:
+    dirs = sorted((p for p in sweep_dir.iterdir() if (p / ".hydra").is_dir()), key=_job_number)
+    jobs = [read_job(p) for p in dirs]
+    keys = [k for k in swept_keys(jobs) if k not in REPLICATE_KEYS]
+    groups: dict[tuple, list[Job]] = {}
+    for job in jobs:
+        groups.setdefault(tuple(job.overrides.get(k, "") for k in keys), []).append(job)
+    rows = []
+    for value, members in groups.items():
+        done = [j for j in members if j.status == "finished"]
+        acc = [j.results["accuracy_last100"] for j in done]
+        e80 = [j.results["episodes_to_80"] for j in done if j.results["episodes_to_80"] is not None]
+        rows.append({
+            **dict(zip(keys, value)),
+            "mean_accuracy": _mean(acc), "std": float(np.std(acc)) if acc else None,
+            "runs": len(done), "mean_episodes_to_80": _mean(e80),
+            "reached_80": f"{len(e80)}/{len(done)}",
+            "mean_final_distance": _mean([j.results.get("final_distance_last100") for j in done]),
+            "mean_max_tip_speed": _mean([j.results.get("max_tip_speed_last100") for j in done]),
+            "failed": sum(j.status == "failed" for j in members),
+            "unfinished": sum(j.status in ("unfinished", "not started") for j in members),
+        })
+    expected = expected_jobs(sweep_dir)
+    return {"keys": keys, "rows": rows, "jobs": jobs,
+            "missing": max(0, expected - len(jobs)) if expected else 0}
+
+
+def _mean(values) -> float | None:
+    values = [v for v in values if v is not None]
+    return float(np.mean(values)) if values else None
+
+
+def _fmt(v) -> str:
+    if v is None:
+        return "–"
+    return f"{v:.3f}" if isinstance(v, float) else str(v)
+
+
+def write_tables(summary: dict, sweep_dir: Path) -> tuple[Path, Path]:
+    rows = summary["rows"]
+    cols = list(rows[0]) if rows else []
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=cols)
+    writer.writeheader()
+    writer.writerows(rows)
+    (sweep_dir / "study.csv").write_text(buf.getvalue())
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    lines += ["| " + " | ".join(_fmt(r[c]) for c in cols) + " |" for r in rows]
+    problems = [j for j in summary["jobs"] if j.status != "finished"]
+    if problems or summary["missing"]:
+        lines += ["", "Jobs not in the table:"]
+        lines += [f"- {j.path.name}: {j.status}" + (f" ({j.error})" if j.error else "")
+                  for j in problems]
+        if summary["missing"]:
+            lines.append(f"- {summary['missing']} job(s) of the grid have no directory (missing)")
+    (sweep_dir / "study.md").write_text("\n".join(lines) + "\n")
+    return sweep_dir / "study.md", sweep_dir / "study.csv"
+
+
+def write_figures(summary: dict, sweep_dir: Path) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    keys, out = summary["keys"], []
+    for name, window, ylabel in (("accuracy_last100", 100, "accuracy over the last 100 episodes"),
+                                 ("success_ma50", 50, "success, 50-episode moving average")):
+        fig, ax = plt.subplots(figsize=(6.4, 3.8))
+        for value, colour in zip(_group_values(summary), itertools.cycle(plt.cm.tab10.colors)):
+            curves = [rolling_accuracy(j.wins, window) for j in _members(summary, value) if j.wins]
+            if not curves:
+                continue
+            n = min(map(len, curves))
+            stack = np.stack([c[:n] for c in curves])
+            mean, std = stack.mean(0), stack.std(0)
+            x = np.arange(1, n + 1)
+            label = ", ".join(f"{k}={v}" for k, v in zip(keys, value)) or "all runs"
+            ax.plot(x, mean, color=colour, label=f"{label} (n={len(curves)})")
+            ax.fill_between(x, mean - std, mean + std, color=colour, alpha=0.2)
+        ax.set(xlabel="episode", ylabel=ylabel, ylim=(0, 1.02))
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        path = sweep_dir / f"{name}.png"
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+        out.append(path)
+    return out
+
+
+def _group_values(summary: dict) -> list[tuple]:
+    return [tuple(r[k] for k in summary["keys"]) for r in summary["rows"]]
+
+
+def _members(summary: dict, value: tuple) -> list[Job]:
+    return [j for j in summary["jobs"] if j.status == "finished"
+            and tuple(j.overrides.get(k, "") for k in summary["keys"]) == value]
+
+
+def latest_sweep(root: Path = Path("outputs/multirun")) -> Path:
+    sweeps = sorted(p for p in root.glob("*") if p.is_dir())
+    if not sweeps:
+        raise FileNotFoundError(f"no sweep under {root}")
+    return sweeps[-1]
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m pixelreach.study", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("sweep_dir", help="a multirun directory, or 'latest'")
+    args = parser.parse_args(argv)
+    try:
+        sweep = latest_sweep() if args.sweep_dir == "latest" else Path(args.sweep_dir)
+        if not sweep.is_dir():
+            raise FileNotFoundError(f"no such sweep directory: {sweep}")
+    except FileNotFoundError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    summary = summarise(sweep)
+    if not summary["jobs"]:
+        print(f"error: no Hydra job directories in {sweep}", file=sys.stderr)
+        return 2
+    md, _ = write_tables(summary, sweep)
+    write_figures(summary, sweep)
+    print(md.read_text(), end="")
+    print(f"wrote {sweep}/study.md, study.csv, accuracy_last100.png, success_ma50.png")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

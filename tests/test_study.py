@@ -1,0 +1,72 @@
+"""Sweeps through the real CLI (joblib and submitit_local launchers), then the study command."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from pixelreach.study import main as study_main
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = ["+experiment=debug", "train.episodes=3", "env.max_steps=10", "train.video_episodes=0"]
+
+
+def multirun(sweep_dir: Path, *args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "train.py", "-m", *TINY, *args,
+                           f"hydra.sweep.dir={sweep_dir}"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+
+
+def test_sweep_with_a_failing_point_is_summarised(tmp_path, capsys):
+    sweep = tmp_path / "sweep"
+    proc = multirun(sweep, "lr=0.01,0.001,-1", "seed=0")
+    assert proc.returncode == 0, proc.stderr  # the bad point did not stop the sweep
+    jobs = sorted(p for p in sweep.iterdir() if p.is_dir())
+    assert len(jobs) == 3
+    assert sum((j / "results.json").is_file() for j in jobs) == 2
+    failed = [j for j in jobs if (j / "failed.json").is_file()]
+    assert len(failed) == 1 and "agent.lr" in json.loads((failed[0] / "failed.json").read_text())["error"]
+
+    assert study_main([str(sweep)]) == 0
+    rows = list(csv.DictReader(open(sweep / "study.csv")))
+    assert [r["lr"] for r in rows] == ["0.01", "0.001", "-1"]  # one row per swept value
+    assert [r["runs"] for r in rows] == ["1", "1", "0"]
+    assert rows[2]["failed"] == "1"
+    for row in rows[:2]:
+        assert 0.0 <= float(row["mean_accuracy"]) <= 1.0
+    md = (sweep / "study.md").read_text()
+    assert "failed" in md and "agent.lr must be > 0" in md
+    for png in ("accuracy_last100.png", "success_ma50.png"):
+        assert (sweep / png).stat().st_size > 1000
+    assert "| lr |" in capsys.readouterr().out
+
+
+def test_study_names_unfinished_and_missing_jobs(tmp_path):
+    sweep = tmp_path / "sweep"
+    assert multirun(sweep, "seed=0,1").returncode == 0
+    jobs = sorted(p for p in sweep.iterdir() if p.is_dir())
+    (jobs[1] / "results.json").unlink()  # as if that job were still running or was killed
+    spec = (sweep / "multirun.yaml").read_text().replace("seed=0,1", "seed=0,1,2")
+    (sweep / "multirun.yaml").write_text(spec)  # the grid promised a third job
+    assert study_main([str(sweep)]) == 0
+    md = (sweep / "study.md").read_text()
+    assert "unfinished" in md and "1 job(s) of the grid have no directory" in md
+
+
+def test_study_rejects_a_missing_directory(tmp_path, capsys):
+    assert study_main([str(tmp_path / "nope")]) == 2
+    assert "no such sweep directory" in capsys.readouterr().err
+
+
+def test_submitit_local_launcher_runs_a_grid(tmp_path):
+    pytest.importorskip("hydra_plugins.hydra_submitit_launcher")
+    sweep = tmp_path / "sweep"
+    proc = multirun(sweep, "hydra/launcher=submitit_local", "lr=0.01,0.001")
+    assert proc.returncode == 0, proc.stderr
+    results = [json.loads(p.read_text()) for p in sweep.glob("*/results.json")]
+    assert sorted(r["config"]["lr"] for r in results) == [0.001, 0.01]
