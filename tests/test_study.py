@@ -16,8 +16,8 @@ ROOT = Path(__file__).resolve().parents[1]
 TINY = ["+experiment=debug", "train.episodes=3", "env.max_steps=10", "train.video_episodes=0"]
 
 
-def multirun(sweep_dir: Path, *args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "train.py", "-m", *TINY, *args,
+def multirun(sweep_dir: Path, *args: str, base=TINY) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "train.py", "-m", *base, *args,
                            f"hydra.sweep.dir={sweep_dir}"],
                           cwd=ROOT, capture_output=True, text=True, timeout=300)
 
@@ -70,3 +70,16 @@ def test_submitit_local_launcher_runs_a_grid(tmp_path):
     assert proc.returncode == 0, proc.stderr
     results = [json.loads(p.read_text()) for p in sweep.glob("*/results.json")]
     assert sorted(r["config"]["lr"] for r in results) == [0.001, 0.01]
+
+
+def test_optuna_tune_writes_its_best_trial(tmp_path):
+    pytest.importorskip("hydra_plugins.hydra_optuna_sweeper")
+    sweep = tmp_path / "tune"
+    # tune's search with debug's sizes (a second experiment is added under another name)
+    proc = multirun(sweep, "train.repeats=2", "train.episodes=2", "hydra.sweeper.n_trials=2",
+                    base=["+experiment=tune", "+experiment@_global_=debug", *TINY[1:]])
+    assert proc.returncode == 0, proc.stderr
+    best = (sweep / "optimization_results.yaml").read_text()
+    assert "best_params" in best and "lr" in best
+    trial = json.loads(next(sweep.glob("0/results.json")).read_text())
+    assert len(trial["accuracy_last100_per_seed"]) == 2  # several seeds per trial

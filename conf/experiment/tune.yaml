@@ -14,6 +14,8 @@ train:
   video_episodes: 0
 
 hydra:
+  sweep:
+    subdir: ${hydra.job.num}  # trial values are long floats: keep the names short
   sweeper:
     direction: maximize
     study_name: pixelreach_tune
