@@ -1,0 +1,295 @@
+"""The DQN agent: ε-greedy acting, replay, one Huber/TD update per call, exact save/load.
+
+The original's bugs fixed here (reference §2.6): the head/LSTM are trained (1), transitions are
+(s_t, a_t, r_t, s_{t+1}) (2), terminated transitions don't bootstrap (3), the acting LSTM state
+advances on every step (5), BatchNorm is in eval mode when acting (6). A target network (4) and
+Double DQN are options; the defaults reproduce the original's choices otherwise.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+from pixelreach.dqn.config import AgentConfig
+from pixelreach.dqn.network import Hidden, QNetwork
+from pixelreach.dqn.replay import ReplayMemory
+from pixelreach.dqn.schedule import epsilon_at
+
+
+def td_target(
+    reward: torch.Tensor, terminated: torch.Tensor, next_value: torch.Tensor, gamma: float
+) -> torch.Tensor:
+    """r + γ·(1 − terminated)·V(s'): terminated transitions don't bootstrap, truncated do."""
+    return reward + gamma * (~terminated).to(reward.dtype) * next_value
+
+
+class DQNAgent:
+    """DQN (optionally DRQN) on any Box(0, 255, (H, W, C), uint8) / Discrete environment.
+
+    Loop: ``begin_episode(obs)``; then per step ``a = act(obs)``, env.step(a),
+    ``observe(a, r, obs', terminated, truncated)``, ``learn()``.
+    """
+
+    def __init__(
+        self,
+        obs_space: gym.spaces.Box,
+        action_space: gym.spaces.Discrete,
+        cfg: AgentConfig | None = None,
+        device: str | torch.device = "cpu",
+        seed: int = 0,
+    ) -> None:
+        if not isinstance(action_space, gym.spaces.Discrete):
+            raise ValueError(f"DQNAgent needs a Discrete action space, got {action_space}")
+        shape = tuple(obs_space.shape or ())
+        if len(shape) != 3 or obs_space.dtype != np.uint8:
+            raise ValueError(f"DQNAgent needs a uint8 (H, W, C) image space, got {obs_space}")
+        self.cfg = (cfg or AgentConfig()).validate()
+        self.device = torch.device(device)
+        self.seed = int(seed)
+        self.n_actions = int(action_space.n)
+        self.obs_shape = shape
+        h, w, c = shape
+        # Seed the weight init without touching the caller's global torch RNG; nothing after
+        # init draws from torch, so all later randomness is self.rng's.
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(self.seed)
+            self.online = QNetwork((c, h, w), self.n_actions, self.cfg.use_lstm, self.cfg.lstm_size)
+        self.online.to(self.device)
+        self.target: QNetwork | None = None
+        if self.cfg.target_update > 0:
+            self.target = copy.deepcopy(self.online)
+            self.target.requires_grad_(False)
+        # After the whole network exists (the original's lazily-built head missed this, §2.6.1).
+        opt_cls = {"RMSprop": torch.optim.RMSprop, "Adam": torch.optim.Adam}[self.cfg.optimizer]
+        # foreach: one fused call over all tensors instead of a Python loop (CPU default is off).
+        self.optimizer = opt_cls(self.online.parameters(), lr=self.cfg.lr, foreach=True)
+        self.rng = np.random.Generator(np.random.PCG64(self.seed))
+        self.replay = ReplayMemory(self.cfg.replay_memory, shape, self.rng)
+        self.steps = 0  # non-greedy act() calls over all episodes (drives ε), never reset
+        self.updates = 0  # optimizer steps taken
+        self._hidden: Hidden | None = None  # the acting LSTM state, carried through an episode
+
+    # ---------------------------------------------------------------- acting
+
+    @property
+    def epsilon(self) -> float:
+        """The ε the next exploring act() uses (0 when random actions are disabled)."""
+        if not self.cfg.allow_random:
+            return 0.0
+        c = self.cfg
+        return epsilon_at(self.steps, c.eps_start, c.eps_end, c.eps_decay)
+
+    def _input(self, frames: np.ndarray) -> torch.Tensor:
+        """uint8 (..., H, W, C) → float (..., C, H, W) on the device, converted once."""
+        x = torch.from_numpy(frames).to(self.device).movedim(-1, -3).float()
+        return x.div_(255.0) if self.cfg.scale_input else x
+
+    def reset_hidden(self) -> None:
+        """Zero the acting LSTM state (greedy evaluation episodes, which store no replay)."""
+        self._hidden = None
+
+    def begin_episode(self, obs: np.ndarray) -> None:
+        """Call at every training env reset: zero the acting LSTM state, start a replay episode.
+
+        Greedy evaluation episodes, which store nothing, call reset_hidden() instead.
+        """
+        self._hidden = None
+        self.replay.add_first(obs)
+
+    def act(self, obs: np.ndarray, greedy: bool = False) -> int:
+        """ε-greedy action for ``obs`` (greedy=True: argmax, no exploration, steps unchanged)."""
+        explore = False
+        if not greedy:
+            explore = self.cfg.allow_random and self.rng.random() < self.epsilon
+            self.steps += 1
+        if explore and not self.cfg.use_lstm:
+            return int(self.rng.integers(self.n_actions))
+        if self.online.training:
+            self.online.eval()  # BatchNorm running statistics; batch 1 works
+        obs = np.ascontiguousarray(obs)  # torch.from_numpy rejects negative strides
+        if not obs.flags.writeable:  # ...and warns on read-only arrays
+            obs = obs.copy()
+        with torch.no_grad():
+            q, self._hidden = self.online(self._input(obs[None]), self._hidden)
+        if explore:  # LSTM: the state advanced on this random step too (fix of §2.6.5)
+            return int(self.rng.integers(self.n_actions))
+        return int(q[0].argmax())
+
+    def observe(
+        self,
+        action: int,
+        reward: float,
+        next_obs: np.ndarray,
+        terminated: bool,
+        truncated: bool,
+    ) -> None:
+        """Store the step's transition (terminated stops bootstrapping; truncated does not)."""
+        self.replay.add(action, reward, next_obs, terminated, truncated)
+
+    # -------------------------------------------------------------- learning
+
+    def _next_values(
+        self, online_next_q: torch.Tensor | None, target_next_q: torch.Tensor
+    ) -> torch.Tensor:
+        """max_a Q_target(s', a), or Q_target(s', argmax_a Q_online(s', a)) for Double DQN."""
+        if self.cfg.double_dqn and online_next_q is not None:
+            best = online_next_q.argmax(dim=-1, keepdim=True)
+            return target_next_q.gather(-1, best).squeeze(-1)
+        return target_next_q.max(dim=-1).values
+
+    def td_loss(
+        self, batch: dict[str, np.ndarray]
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """(loss, Q(s, a), target) for a batch from ReplayMemory.sample, or from
+        sample_sequences with use_lstm (then Q and target are flattened over the valid steps).
+
+        Runs the networks in their current mode; learn() sets train mode, where the no-grad
+        s' pass also moves the BatchNorm running statistics (s' frames are the same
+        distribution as s, so the acting statistics stay representative)."""
+        if self.cfg.use_lstm:
+            return self._sequence_loss(batch)
+        dev = self.device
+        action = torch.from_numpy(batch["action"]).to(dev)
+        reward = torch.from_numpy(batch["reward"]).to(dev)
+        terminated = torch.from_numpy(batch["terminated"]).to(dev)
+        q, _ = self.online(self._input(batch["obs"]))
+        q_sa = q.gather(1, action[:, None]).squeeze(1)  # (B,), like the target: no B×B broadcast
+        # s' in separate no-grad passes: cheaper than one grad pass over [s; s'], whose backward
+        # would cover 2B frames.
+        with torch.no_grad():
+            next_x = self._input(batch["next_obs"])
+            if self.target is None:
+                online_next = None  # Double DQN without a target net is plain DQN
+                target_next = self.online(next_x)[0]
+            else:
+                online_next = self.online(next_x)[0] if self.cfg.double_dqn else None
+                target_next = self.target(next_x)[0]
+            target = td_target(
+                reward, terminated, self._next_values(online_next, target_next), self.cfg.gamma
+            )
+        return F.smooth_l1_loss(q_sa, target), q_sa, target
+
+    def _sequence_loss(
+        self, batch: dict[str, np.ndarray]
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        # One online pass over the L+1 frames: positions 0..L-1 give Q(s_t, a_t), positions
+        # 1..L (detached) are the same net's values of s_{t+1} with the same hidden history.
+        dev = self.device
+        frames = self._input(batch["frames"])  # (B, L+1, C, H, W)
+        mask = torch.from_numpy(batch["mask"]).to(dev)
+        action = torch.from_numpy(batch["action"]).to(dev)
+        reward = torch.from_numpy(batch["reward"]).to(dev)
+        terminated = torch.from_numpy(batch["terminated"]).to(dev)
+        keep = torch.cat([mask, mask.new_ones(mask.shape[0], 1)], dim=1).float()
+        q_all = self.online.sequence_q(frames, keep)
+        q_sa = q_all[:, :-1].gather(2, action[..., None]).squeeze(2)  # (B, L)
+        with torch.no_grad():
+            online_next = q_all[:, 1:].detach()
+            if self.target is None:
+                next_v = self._next_values(None, online_next)
+            else:
+                target_next = self.target.sequence_q(frames, keep)[:, 1:]
+                next_v = self._next_values(online_next, target_next)
+            target = td_target(reward, terminated, next_v, self.cfg.gamma)
+        weight = mask.float()
+        per_step = F.smooth_l1_loss(q_sa, target, reduction="none")
+        loss = (per_step * weight).sum() / weight.sum()
+        return loss, q_sa[mask], target[mask]
+
+    def _clip_gradients(self) -> None:
+        c = self.cfg
+        if c.grad_clip == "value":  # the original: clamp every element to ±1
+            torch.nn.utils.clip_grad_value_(
+                self.online.parameters(), c.grad_clip_value, foreach=True
+            )
+        elif c.grad_clip == "norm":
+            torch.nn.utils.clip_grad_norm_(
+                self.online.parameters(), c.grad_clip_value, foreach=True
+            )
+
+    def learn(self) -> dict[str, float] | None:
+        """One optimisation step on a replay batch; None until learning may start."""
+        c = self.cfg
+        if self.steps < c.learning_starts or len(self.replay) < c.batch_size:
+            return None
+        if c.use_lstm:
+            batch = self.replay.sample_sequences(c.batch_size, c.seq_len)
+        else:
+            batch = self.replay.sample(c.batch_size)
+        # BatchNorm batch statistics for the update; the target net is evaluated the same way
+        # (its running statistics are never used and are overwritten at every sync).
+        for net in (self.online, self.target):
+            if net is not None and not net.training:
+                net.train()
+        loss, q_sa, _ = self.td_loss(batch)
+        self.optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        self._clip_gradients()
+        self.optimizer.step()
+        self.updates += 1
+        if self.target is not None and self.updates % c.target_update == 0:
+            self.sync_target()
+        return {"loss": loss.item(), "q_mean": q_sa.detach().mean().item()}
+
+    def sync_target(self) -> None:
+        """Hard copy of the online network (weights and BatchNorm buffers) into the target."""
+        if self.target is not None:
+            self.target.load_state_dict(self.online.state_dict())
+
+    # ------------------------------------------------------------ checkpoints
+
+    def state_dict(self) -> dict[str, Any]:
+        """A deep copy of everything that shapes future behaviour, for an exact resume."""
+        state = {
+            "cfg": dataclasses.asdict(self.cfg),
+            "seed": self.seed,
+            "online": self.online.state_dict(),
+            "target": None if self.target is None else self.target.state_dict(),
+            "optimizer": self.optimizer.state_dict(),
+            "hidden": self._hidden,
+            "steps": self.steps,
+            "updates": self.updates,
+            "rng": self.rng.bit_generator.state,
+        }
+        state = copy.deepcopy(state)  # tensors are live references otherwise
+        state["replay"] = self.replay.state_dict()  # already a copy
+        return state
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.online.load_state_dict(state["online"])
+        if self.target is not None:
+            self.target.load_state_dict(state["target"] or state["online"])
+        self.optimizer.load_state_dict(state["optimizer"])
+        hidden = state["hidden"]
+        self._hidden = None if hidden is None else tuple(t.to(self.device).clone() for t in hidden)
+        self.steps = int(state["steps"])
+        self.updates = int(state["updates"])
+        self.rng.bit_generator.state = state["rng"]  # the replay shares this generator
+        self.replay.load_state_dict(state["replay"])
+
+    def save(self, path: str | Path) -> None:
+        torch.save(self.state_dict(), Path(path))
+
+    @classmethod
+    def load(
+        cls,
+        path: str | Path,
+        obs_space: gym.spaces.Box,
+        action_space: gym.spaces.Discrete,
+        cfg: AgentConfig | None = None,
+        device: str | torch.device = "cpu",
+    ) -> DQNAgent:
+        """Rebuild an agent from save(); ``cfg`` None uses the saved config."""
+        state = torch.load(Path(path), map_location=device, weights_only=False)
+        cfg = cfg or AgentConfig(**state["cfg"])
+        agent = cls(obs_space, action_space, cfg, device=device, seed=state["seed"])
+        agent.load_state_dict(state)
+        return agent

@@ -1,0 +1,105 @@
+"""The original's Q-network (DQN.py l.208-300), with its head built eagerly so it trains."""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+
+import torch
+from torch import nn
+
+Hidden = tuple[torch.Tensor, torch.Tensor]
+
+
+def _conv_block(c_in: int, c_out: int, i: int) -> list[tuple[str, nn.Module]]:
+    return [
+        (f"conv{i}", nn.Conv2d(c_in, c_out, kernel_size=5, stride=2)),
+        (f"bn{i}", nn.BatchNorm2d(c_out)),
+        (f"relu{i}", nn.ReLU()),
+    ]
+
+
+class QNetwork(nn.Module):
+    """Three 5x5/stride-2 conv+BN+ReLU blocks (3→16→32→32, no padding), then a linear head.
+
+    With ``use_lstm`` an LSTMCell sits between the trunk and the head (the original's DRQN).
+    Input is float (N, C, H, W); 64x64 flattens to 800 features. Use ``eval()`` to act (BatchNorm
+    running statistics, works at batch 1) and ``train()`` to learn.
+    """
+
+    def __init__(
+        self,
+        in_shape: tuple[int, int, int],
+        n_actions: int,
+        use_lstm: bool = False,
+        lstm_size: int = 32,
+    ) -> None:
+        super().__init__()
+        c, h, w = in_shape
+        self.in_shape = (int(c), int(h), int(w))
+        self.n_actions = int(n_actions)
+        self.trunk = nn.Sequential(
+            OrderedDict(
+                _conv_block(c, 16, 1)
+                + _conv_block(16, 32, 2)
+                + _conv_block(32, 32, 3)
+                + [("flatten", nn.Flatten())]
+            )
+        )
+        self.feature_size = self._trunk_output_size()
+        # Built here, before any optimizer sees parameters(): the original created these lazily in
+        # the first forward(), after the optimizer, so they never trained (reference §2.6.1).
+        self.lstm = nn.LSTMCell(self.feature_size, lstm_size) if use_lstm else None
+        self.head = nn.Linear(lstm_size if use_lstm else self.feature_size, n_actions)
+
+    def _trunk_output_size(self) -> int:
+        # A dummy forward in eval mode under no_grad: running statistics stay untouched.
+        c, h, w = self.in_shape
+        try:
+            with torch.no_grad():
+                self.trunk.eval()
+                n = self.trunk(torch.zeros(1, c, h, w)).shape[1]
+        except RuntimeError as err:  # a conv kernel larger than its input
+            raise ValueError(
+                f"QNetwork input {h}x{w} is too small for three 5x5/stride-2 convs (min 29x29)"
+            ) from err
+        finally:
+            self.trunk.train()
+        return int(n)
+
+    @property
+    def use_lstm(self) -> bool:
+        return self.lstm is not None
+
+    def forward(
+        self, x: torch.Tensor, hidden: Hidden | None = None
+    ) -> tuple[torch.Tensor, Hidden | None]:
+        """Q-values (N, n_actions) and the new LSTM state (None without LSTM).
+
+        ``hidden`` None means a zero LSTM state.
+        """
+        features = self.trunk(x)
+        if self.lstm is None:
+            return self.head(features), None
+        h, c = self.lstm(features, hidden)
+        return self.head(h), (h, c)
+
+    def sequence_q(self, x: torch.Tensor, keep: torch.Tensor) -> torch.Tensor:
+        """Q-values (B, T, n_actions) over sequences x (B, T, C, H, W), zero state at t = 0.
+
+        ``keep`` (B, T) is 1 where a frame belongs to the sequence and 0 on left padding: the
+        LSTM state is zeroed after every padded step, so the first real frame starts from a zero
+        state. The trunk runs once over all B·T frames (one BatchNorm batch).
+        """
+        b, t = x.shape[:2]
+        features = self.trunk(x.flatten(0, 1)).view(b, t, -1)
+        if self.lstm is None:
+            return self.head(features)
+        h = features.new_zeros(b, self.lstm.hidden_size)
+        c = torch.zeros_like(h)
+        outputs = []
+        for step in range(t):
+            h, c = self.lstm(features[:, step], (h, c))
+            k = keep[:, step, None]
+            h, c = h * k, c * k
+            outputs.append(h)
+        return self.head(torch.stack(outputs, dim=1))

@@ -1,0 +1,66 @@
+import pytest
+
+from pixelreach.dqn import AgentConfig, epsilon_at
+
+
+def test_defaults_are_the_reports_and_valid():
+    cfg = AgentConfig()
+    assert cfg.validate() is cfg
+    assert (cfg.optimizer, cfg.lr, cfg.replay_memory, cfg.batch_size, cfg.gamma) == (
+        "RMSprop",
+        0.01,
+        10000,
+        8,
+        0.9,
+    )
+    assert (cfg.eps_start, cfg.eps_end, cfg.eps_decay) == (0.9, 0.05, 200)
+    assert cfg.target_update == 0 and not cfg.double_dqn and cfg.grad_clip == "value"
+
+
+@pytest.mark.parametrize(
+    "field, value",
+    [
+        ("lr", 0.0),
+        ("lr", -1e-3),
+        ("lr", float("nan")),
+        ("batch_size", 0),
+        ("replay_memory", 0),
+        ("lstm_size", 0),
+        ("seq_len", -1),
+        ("eps_decay", 0),
+        ("gamma", 1.5),
+        ("gamma", -0.1),
+        ("eps_start", 1.1),
+        ("eps_end", -0.01),
+        ("optimizer", "SGD"),
+        ("grad_clip", "clamp"),
+        ("grad_clip_value", 0.0),
+        ("target_update", -1),
+        ("learning_starts", -5),
+    ],
+)
+def test_validate_rejects_bad_value_naming_the_field(field, value):
+    with pytest.raises(ValueError, match=field):
+        AgentConfig(**{field: value}).validate()
+
+
+def test_validate_rejects_batch_larger_than_replay():
+    with pytest.raises(ValueError, match="batch_size"):
+        AgentConfig(batch_size=64, replay_memory=32).validate()
+
+
+def test_grad_clip_value_is_free_when_clipping_is_off():
+    AgentConfig(grad_clip="none", grad_clip_value=0.0).validate()
+
+
+@pytest.mark.parametrize(
+    "steps, expected", [(0, 0.9), (200, 0.3627), (500, 0.1198), (1000, 0.0557)]
+)
+def test_epsilon_formula_matches_the_original(steps, expected):
+    assert epsilon_at(steps, 0.9, 0.05, 200) == pytest.approx(expected, abs=5e-4)
+
+
+def test_epsilon_decays_monotonically_to_end():
+    values = [epsilon_at(s, 0.9, 0.05, 200) for s in range(0, 5000, 50)]
+    assert all(a > b for a, b in zip(values[:-1], values[1:], strict=True))
+    assert values[-1] == pytest.approx(0.05, abs=1e-9)
