@@ -21,7 +21,9 @@ def frame_strip(frames: list[np.ndarray], max_frames: int = 12) -> np.ndarray:
     return np.concatenate([frames[i] for i in idx], axis=1)
 
 
-def write_mp4(frames: list[np.ndarray], path: str | Path, fps: float = 10.0, scale: int = 4) -> Path:
+def write_mp4(
+    frames: list[np.ndarray], path: str | Path, fps: float = 10.0, scale: int = 4
+) -> Path:
     """Write RGB frames to an mp4 (written to a temp name, then renamed)."""
     if not frames:
         raise ValueError("write_mp4 needs at least one frame")

@@ -22,7 +22,9 @@ class CameraSpec:
 
     def __post_init__(self):
         if self.width < 8 or self.height < 8:
-            raise ValueError(f"camera width/height must be >= 8 pixels, got {self.width}x{self.height}")
+            raise ValueError(
+                f"camera width/height must be >= 8 pixels, got {self.width}x{self.height}"
+            )
         if not 1.0 <= self.fov <= 170.0:
             raise ValueError(f"camera fov must be in [1, 170] degrees, got {self.fov}")
 

@@ -2,11 +2,28 @@
 
 from pixelreach.sim.arm import ARM_LINKS, Arm
 from pixelreach.sim.client import BulletSim
-from pixelreach.sim.control import CONTROLS, decode_action, position_targets, velocity_targets
+from pixelreach.sim.control import (
+    CONTROLS,
+    decode_action,
+    joint_torques,
+    position_targets,
+    velocity_targets,
+)
 from pixelreach.sim.geometry import box_distance, oriented_box_aabb
 from pixelreach.sim.world import Touch, TubeSpec, World
 
 __all__ = [
-    "ARM_LINKS", "Arm", "BulletSim", "CONTROLS", "decode_action", "position_targets",
-    "velocity_targets", "box_distance", "oriented_box_aabb", "Touch", "TubeSpec", "World",
+    "ARM_LINKS",
+    "Arm",
+    "BulletSim",
+    "CONTROLS",
+    "decode_action",
+    "joint_torques",
+    "position_targets",
+    "velocity_targets",
+    "box_distance",
+    "oriented_box_aabb",
+    "Touch",
+    "TubeSpec",
+    "World",
 ]

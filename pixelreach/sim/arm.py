@@ -6,7 +6,7 @@ from importlib import resources
 
 import numpy as np
 
-from pixelreach.sim.client import BulletSim
+from pixelreach.sim.client import GRAVITY, BulletSim
 from pixelreach.sim.geometry import oriented_box_aabb
 
 URDF = str(resources.files("pixelreach.sim") / "assets" / "arm.urdf")
@@ -16,8 +16,17 @@ MIDDLE_OFFSET = np.array([0.0, 0.0, 0.76])  # from the joint2 pivot, metres
 MIDDLE_HALF = np.array([0.005, 0.005, 0.035])  # half sizes, metres
 TIP_OFFSET = np.array([0.0, 0.0, 0.795])  # far end of gripper_middle, metres
 
-ARM_LINKS = ("base", "joint1", "link1", "joint2", "link2", "gripperbase",
-             "gripper_middle", "gripper_left", "gripper_right")
+ARM_LINKS = (
+    "base",
+    "joint1",
+    "link1",
+    "joint2",
+    "link2",
+    "gripperbase",
+    "gripper_middle",
+    "gripper_left",
+    "gripper_right",
+)
 # Farthest any arm point lies from each joint's axis, metres (fingertips: 0.71 + 0.87 m from
 # joint1). Turning a joint by dq moves no point further than radius * dq.
 SWEEP_RADIUS = {"base": 1.9, "joint1": 1.65, "joint2": 0.95}
@@ -25,7 +34,8 @@ REST_POSE = {"base": 0.0, "joint1": 0.0, "joint2": 0.25}  # radians (reference �
 
 
 class Arm:
-    """Joint bookkeeping and link geometry; motion is kinematic (teleport and hold)."""
+    """Joint bookkeeping and link geometry. Motion is kinematic (teleport and hold) in position
+    and velocity control; in torque control pybullet's dynamics move the joints."""
 
     def __init__(self, sim: BulletSim, dof: int = 2):
         if dof not in (2, 3):
@@ -44,7 +54,29 @@ class Arm:
         self._all_joints = [joints[n][0] for n in ("base", "joint1", "joint2")]
         self._middle = self.link_index["gripper_middle"]
         self.angles = np.zeros(len(self.joints))
+        self.velocities = np.zeros(len(self.joints))  # rad/s, as the physics has them
+        self._init_dynamics()
         self.reset()
+
+    def _init_dynamics(self) -> None:
+        """The nominal masses, kept as the controller's model of the arm: gravity compensation
+        uses them even when a sim gap makes the simulated links heavier."""
+        parents = self.sim.parents(self.body)
+        self._links = list(range(len(parents)))
+        self._nominal = [self.sim.mass(self.body, link) for link in self._links]
+        masses = np.array([m for m, _ in self._nominal])
+        below = np.zeros((len(self.joints), len(self._links)))  # links each joint carries
+        for row, joint in enumerate(self.joints):
+            for link in self._links:
+                up = link
+                while up not in (-1, joint):
+                    up = parents[up]
+                below[row, link] = up == joint
+        self._carried = below * masses  # (joints, links) kg
+        self._carried_mass = self._carried.sum(axis=1)  # kg
+        self._local_axes = self.sim.joint_axes(self.body, self.joints)
+        self._gravity = np.array(GRAVITY)
+        self.mass_scale = 1.0
 
     @property
     def rest_angles(self) -> np.ndarray:
@@ -54,16 +86,71 @@ class Arm:
         for j in self._all_joints:
             self.sim.teleport_joint(self.body, j, 0.0)
         self.set_angles(self.rest_angles if angles is None else angles)
+        self.velocities = np.zeros(len(self.joints))
 
     def set_angles(self, angles) -> None:
         self.angles = np.array(angles, dtype=np.float64)
-        for j, a in zip(self.joints, self.angles):
+        for j, a in zip(self.joints, self.angles, strict=True):
             self.sim.teleport_joint(self.body, j, a)
 
     def read_angles(self) -> tuple[np.ndarray, np.ndarray]:
         """Angles and velocities as the physics has them (torque mode)."""
         return self.sim.joint_states(self.body, self.joints)
 
+    # -- dynamics (torque control) --------------------------------------------------------------
+    def set_state(self, angles, velocities) -> None:
+        self.angles = np.array(angles, dtype=np.float64)
+        self.velocities = np.array(velocities, dtype=np.float64)
+        for j, a, v in zip(self.joints, self.angles, self.velocities, strict=True):
+            self.sim.teleport_joint(self.body, j, a, v)
+
+    def sync(self) -> None:
+        """Read back where the physics moved the joints."""
+        self.angles, self.velocities = self.read_angles()
+
+    def torque_mode(self, friction: float = 0.0) -> None:
+        """Motors off on the controlled joints (the base stays locked with dof=2), with Coulomb
+        friction of ``friction`` N·m."""
+        self.sim.disable_motors(self.body, self.joints, friction)
+
+    def scale_mass(self, scale: float) -> None:
+        """Every link's mass and inertia times ``scale`` of the URDF's (uniformly denser links)."""
+        if scale == self.mass_scale:
+            return
+        for link, (mass, inertia) in zip(self._links, self._nominal, strict=True):
+            self.sim.set_mass(self.body, link, mass * scale, [i * scale for i in inertia])
+        self.mass_scale = scale
+
+    def dynamics_state(self) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray]]:
+        """From one getLinkStates call: the joint torques (N·m) that hold the *nominal* arm still
+        against gravity, and gripper_middle's frame (for the contact check).
+
+        Gravity is along z, so joint j needs -g_z (a_x m_y - a_y m_x), with a its world axis and
+        m = sum_i m_i (c_i - p_j) over the links i it carries (c_i their centres of mass).
+        """
+        states = self.sim.link_states(self.body, self._links)
+        com = np.array([s[0] for s in states])
+        moment = self._carried @ com
+        gz = self._gravity[2]
+        torques = np.empty(len(self.joints))
+        for row, (j, (ax, ay, az)) in enumerate(zip(self.joints, self._local_axes, strict=True)):
+            px, py, _ = states[j][4]
+            x, y, z, w = states[j][5]
+            # the local axis v rotated by the frame's quaternion q: v + 2w (q x v) + 2 q x (q x v)
+            cx, cy, cz = y * az - z * ay, z * ax - x * az, x * ay - y * ax
+            wx = ax + 2 * (w * cx + y * cz - z * cy)
+            wy = ay + 2 * (w * cy + z * cx - x * cz)
+            mx = moment[row, 0] - self._carried_mass[row] * px
+            my = moment[row, 1] - self._carried_mass[row] * py
+            torques[row] = -gz * (wx * my - wy * mx)
+        middle = states[self._middle]
+        return torques, (np.asarray(middle[4]), self.sim.rotation(middle[5]))
+
+    def gravity_compensation(self) -> np.ndarray:
+        """Joint torques (N·m) that hold the nominal arm still against gravity where it is."""
+        return self.dynamics_state()[0]
+
+    # -- geometry -------------------------------------------------------------------------------
     def middle_frame(self) -> tuple[np.ndarray, np.ndarray]:
         return self.sim.link_pose(self.body, self._middle)
 

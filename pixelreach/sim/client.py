@@ -6,11 +6,11 @@ process never share state (the panda-gym pattern). Everything above this layer w
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 
 import numpy as np
-
 
 
 def _import_quietly():
@@ -30,6 +30,7 @@ def _import_quietly():
 pybullet = _import_quietly()
 
 RENDERERS = ("tiny", "egl")
+GRAVITY = (0.0, 0.0, -9.8)  # m/s^2
 
 
 class BulletSim:
@@ -41,8 +42,10 @@ class BulletSim:
             raise ValueError(f"renderer must be one of {RENDERERS}, got {renderer!r}")
         if gui and sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
             # pybullet's GUI calls exit(1) when it finds no X server: fail here, catchably.
-            raise RuntimeError("the pybullet GUI (render_mode='human') needs a display and "
-                               "DISPLAY is not set; use render_mode='rgb_array' or None")
+            raise RuntimeError(
+                "the pybullet GUI (render_mode='human') needs a display and "
+                "DISPLAY is not set; use render_mode='rgb_array' or None"
+            )
         self.gui = gui
         self.timestep = timestep
         self._id = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
@@ -53,7 +56,7 @@ class BulletSim:
         if renderer == "egl":
             self._egl_plugin = self._load_egl()
             self._renderer_flag = pybullet.ER_BULLET_HARDWARE_OPENGL
-        self.call(pybullet.setGravity, 0.0, 0.0, -9.8)
+        self.call(pybullet.setGravity, *GRAVITY)
         self.call(pybullet.setTimeStep, timestep)
         if gui:
             self.call(pybullet.configureDebugVisualizer, pybullet.COV_ENABLE_GUI, 0)
@@ -82,10 +85,8 @@ class BulletSim:
     def close(self) -> None:
         """Disconnect; safe to call more than once."""
         if self._id >= 0:
-            try:
+            with contextlib.suppress(pybullet.error):
                 pybullet.disconnect(physicsClientId=self._id)
-            except pybullet.error:
-                pass
             self._id = -1
 
     def __del__(self):
@@ -94,25 +95,37 @@ class BulletSim:
     # -- bodies ---------------------------------------------------------------------------------
     def load_urdf(self, path: str, base_position=(0.0, 0.0, 0.0)) -> int:
         return self.call(
-            pybullet.loadURDF, path, basePosition=base_position, useFixedBase=True,
+            pybullet.loadURDF,
+            path,
+            basePosition=base_position,
+            useFixedBase=True,
             flags=pybullet.URDF_USE_INERTIA_FROM_FILE,
         )
 
     def create_plane(self, size: float, rgba) -> int:
-        """An infinite collision plane at z = 0 drawn as a large thin slab (TinyRenderer shows it)."""
+        """An infinite collision plane at z = 0, drawn as a large thin slab (TinyRenderer shows
+        it)."""
         col = self.call(pybullet.createCollisionShape, pybullet.GEOM_PLANE)
         vis = self.call(
-            pybullet.createVisualShape, pybullet.GEOM_BOX,
-            halfExtents=[size / 2, size / 2, 0.005], visualFramePosition=[0, 0, -0.005],
+            pybullet.createVisualShape,
+            pybullet.GEOM_BOX,
+            halfExtents=[size / 2, size / 2, 0.005],
+            visualFramePosition=[0, 0, -0.005],
             rgbaColor=list(rgba),
         )
         return self.call(pybullet.createMultiBody, 0.0, col, vis, [0.0, 0.0, 0.0])
 
     def create_cylinder(self, radius: float, length: float, position, rgba) -> int:
-        col = self.call(pybullet.createCollisionShape, pybullet.GEOM_CYLINDER,
-                        radius=radius, height=length)
-        vis = self.call(pybullet.createVisualShape, pybullet.GEOM_CYLINDER,
-                        radius=radius, length=length, rgbaColor=list(rgba))
+        col = self.call(
+            pybullet.createCollisionShape, pybullet.GEOM_CYLINDER, radius=radius, height=length
+        )
+        vis = self.call(
+            pybullet.createVisualShape,
+            pybullet.GEOM_CYLINDER,
+            radius=radius,
+            length=length,
+            rgbaColor=list(rgba),
+        )
         return self.call(pybullet.createMultiBody, 0.0, col, vis, list(position))
 
     def move_body(self, body: int, position) -> None:
@@ -136,12 +149,30 @@ class BulletSim:
             out.append((j, info[1].decode(), info[12].decode(), info[8], info[9]))
         return out
 
-    def teleport_joint(self, body: int, joint: int, angle: float) -> None:
-        self.call(pybullet.resetJointState, body, joint, float(angle), 0.0)
+    def teleport_joint(self, body: int, joint: int, angle: float, velocity: float = 0.0) -> None:
+        self.call(pybullet.resetJointState, body, joint, float(angle), float(velocity))
+
+    def parents(self, body: int) -> list[int]:
+        """Parent link index of every link (-1 = the base)."""
+        n = self.call(pybullet.getNumJoints, body)
+        return [self.call(pybullet.getJointInfo, body, j)[16] for j in range(n)]
+
+    def joint_axes(self, body: int, joints: list[int]) -> np.ndarray:
+        """(n, 3) joint axes in their child link frames."""
+        return np.array([self.call(pybullet.getJointInfo, body, j)[13] for j in joints])
 
     def joint_states(self, body: int, joints: list[int]) -> tuple[np.ndarray, np.ndarray]:
         states = self.call(pybullet.getJointStates, body, joints)
         return np.array([s[0] for s in states]), np.array([s[1] for s in states])
+
+    def link_states(self, body: int, links: list[int]) -> list[tuple]:
+        """pybullet's raw getLinkStates tuples (centre of mass at [0], link frame at [4], [5]);
+        raw because torque control reads them on every physics step."""
+        return self.call(pybullet.getLinkStates, body, links, computeForwardKinematics=True)
+
+    @staticmethod
+    def rotation(quaternion) -> np.ndarray:
+        return np.asarray(pybullet.getMatrixFromQuaternion(quaternion)).reshape(3, 3)
 
     def link_pose(self, body: int, link: int) -> tuple[np.ndarray, np.ndarray]:
         """World position and 3x3 rotation of a link frame (its URDF link frame)."""
@@ -154,29 +185,69 @@ class BulletSim:
         points = self.call(pybullet.getClosestPoints, body_a, body_b, margin)
         return {p[4] for p in points if p[8] <= margin}
 
-    # -- motors (torque mode) -------------------------------------------------------------------
-    def disable_motors(self, body: int, joints: list[int]) -> None:
-        self.call(pybullet.setJointMotorControlArray, body, joints,
-                  pybullet.VELOCITY_CONTROL, forces=[0.0] * len(joints))
+    # -- motors and dynamics (torque mode) ------------------------------------------------------
+    def disable_motors(self, body: int, joints: list[int], friction: float = 0.0) -> None:
+        """Turn the default velocity motors off so torques move the joints. A motor that holds
+        velocity 0 with at most ``friction`` N·m is Coulomb friction (pybullet's usual trick)."""
+        self.call(
+            pybullet.setJointMotorControlArray,
+            body,
+            joints,
+            pybullet.VELOCITY_CONTROL,
+            targetVelocities=[0.0] * len(joints),
+            forces=[float(friction)] * len(joints),
+        )
+
+    def mass(self, body: int, link: int) -> tuple[float, tuple[float, float, float]]:
+        """A link's mass (kg) and principal inertia (kg m^2)."""
+        info = self.call(pybullet.getDynamicsInfo, body, link)
+        return info[0], tuple(info[2])
+
+    def set_mass(self, body: int, link: int, mass: float, inertia) -> None:
+        self.call(
+            pybullet.changeDynamics,
+            body,
+            link,
+            mass=float(mass),
+            localInertiaDiagonal=[float(v) for v in inertia],
+        )
 
     def apply_torques(self, body: int, joints: list[int], torques) -> None:
-        self.call(pybullet.setJointMotorControlArray, body, joints,
-                  pybullet.TORQUE_CONTROL, forces=list(map(float, torques)))
+        """Joint torques (N·m) for the next stepSimulation only: pybullet clears them after it."""
+        self.call(
+            pybullet.setJointMotorControlArray,
+            body,
+            joints,
+            pybullet.TORQUE_CONTROL,
+            forces=list(map(float, torques)),
+        )
 
     def step(self, n: int = 1) -> None:
         for _ in range(n):
             self.call(pybullet.stepSimulation)
 
     # -- camera ---------------------------------------------------------------------------------
-    def render(self, width: int, height: int, view: list[float], projection: list[float],
-               light_direction=(0.5, -0.1, 0.9)) -> object:
+    def render(
+        self,
+        width: int,
+        height: int,
+        view: list[float],
+        projection: list[float],
+        light_direction=(0.5, -0.1, 0.9),
+    ) -> object:
         """The raw RGBA pixels of getCameraImage; the camera package turns them into uint8 RGB.
 
         Reads the scene only: rendering never steps the physics.
         """
         _, _, rgba, _, _ = self.call(
-            pybullet.getCameraImage, width, height, view, projection,
-            lightDirection=list(light_direction), shadow=0,
-            renderer=self._renderer_flag, flags=pybullet.ER_NO_SEGMENTATION_MASK,
+            pybullet.getCameraImage,
+            width,
+            height,
+            view,
+            projection,
+            lightDirection=list(light_direction),
+            shadow=0,
+            renderer=self._renderer_flag,
+            flags=pybullet.ER_NO_SEGMENTATION_MASK,
         )
         return rgba

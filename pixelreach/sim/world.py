@@ -33,16 +33,23 @@ class Touch:
 
 
 class World:
-    def __init__(self, sim: BulletSim, dof: int = 2, tube: TubeSpec = TubeSpec(),
-                 ground_z: float = 0.05, contact_margin: float = 0.0):
+    def __init__(
+        self,
+        sim: BulletSim,
+        dof: int = 2,
+        tube: TubeSpec = TubeSpec(),
+        ground_z: float = 0.05,
+        contact_margin: float = 0.0,
+    ):
         self.sim = sim
         self.spec = tube
         self.ground_z = ground_z  # metres: the original's groundContact
         self.contact_margin = contact_margin  # metres: how close counts as touching
         self.ground = sim.create_plane(20.0, (0.75, 0.75, 0.72, 1.0))
         self.arm = Arm(sim, dof)
-        self.tube = sim.create_cylinder(tube.radius, tube.length, (tube.x, 0.0, tube.length / 2),
-                                        tube.rgba)
+        self.tube = sim.create_cylinder(
+            tube.radius, tube.length, (tube.x, 0.0, tube.length / 2), tube.rgba
+        )
         self.tube_x = tube.x
 
     def place_tube(self, x: float) -> None:
@@ -64,6 +71,32 @@ class World:
         if self.arm.middle_aabb()[0, 2] - reach <= self.ground_z:
             return False
         return not self.sim.touching_links(self.tube, self.arm.body, reach + self.contact_margin)
+
+    def torque_mode(self, friction: float = 0.0) -> None:
+        """Ready the arm for dynamics: motors off, and the base box, which sits on the ground
+        plane, no longer collides with it (a fixed contact that only costs solver time)."""
+        self.arm.torque_mode(friction)
+        self.sim.no_collision(self.ground, self.arm.body, -1, self.arm.link_index["base"])
+
+    def drive(
+        self, torques, steps: int, stop_links: frozenset[str], compensate: bool = True
+    ) -> Touch:
+        """``steps`` physics steps with ``torques`` (N·m) on the joints, plus the nominal arm's
+        gravity compensation when ``compensate``; pybullet clears torques after each step, so
+        they are applied every time. Stops at the first contact, checked after each step."""
+        arm, sim = self.arm, self.sim
+        torques = np.asarray(torques, dtype=np.float64)
+        touch = Touch(frozenset(), False)
+        hold, _ = arm.dynamics_state()
+        for _ in range(steps):
+            sim.apply_torques(arm.body, arm.joints, torques + hold if compensate else torques)
+            sim.step()
+            hold, frame = arm.dynamics_state()
+            touch = self.touch(frame)
+            if touch.grounded or touch.links & stop_links:
+                break
+        arm.sync()
+        return touch
 
     def move(self, targets, substeps: int, stop_links: frozenset[str]) -> Touch:
         """Sweep the joints to ``targets`` in ``substeps`` straight joint-space pieces, checking

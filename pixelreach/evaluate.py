@@ -1,0 +1,227 @@
+"""Greedy evaluation of a trained run, on the clean arm or a perturbed "real" one (the sim gap).
+
+``python evaluate.py checkpoint=<run dir or checkpoint.pt> episodes=100 sim_gap=true`` composes
+conf/evaluate.yaml onto ``EvalConfig`` and calls ``cli``; results go to the run directory as
+eval_clean.json or eval_<preset>.json.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections import Counter
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from hydra.core.config_store import ConfigStore
+from omegaconf import MISSING, DictConfig, OmegaConf
+
+from pixelreach import checkpoint as ckpt
+from pixelreach import simgap
+from pixelreach.camera import write_mp4
+from pixelreach.config import Config, env_kwargs
+from pixelreach.dqn import DQNAgent
+from pixelreach.env import STEP_SECONDS, PixelReachEnv
+from pixelreach.rewards import OUTCOMES
+from pixelreach.runner import pick_device, write_json
+
+VIDEO_EPISODES = 3  # episodes recorded with video=true
+RENDERS = ("none", "human")
+
+
+@dataclass
+class EvalConfig:
+    checkpoint: str = MISSING
+    """A run directory or its checkpoint.pt."""
+    episodes: int = 100
+    """Greedy episodes to run."""
+    seed: int = 0
+    """Env seed of the first episode; episode k is reset with seed + k."""
+    sim_gap: Any = False
+    """false (clean arm) | true (the default preset) | a preset: none, mild, default, harsh."""
+    video: bool = False
+    """Write an mp4 of the first episodes' frames, and the same frames to TensorBoard (eval/)."""
+    render: str = "none"
+    """"none" or "human" (watch in the pybullet GUI; needs a display)."""
+    device: str = "cpu"
+    """"cpu", "cuda" or "auto"."""
+
+
+class EvalError(Exception):
+    """A bad argument or checkpoint: printed as one line, exit status 2."""
+
+
+def register() -> None:
+    ConfigStore.instance().store(name="evaluate_schema", node=EvalConfig)
+
+
+def cli(cfg: DictConfig) -> dict:
+    """What evaluate.py runs inside Hydra: any failure of the arguments is one line and exit 2."""
+    try:
+        if OmegaConf.is_missing(cfg, "checkpoint"):
+            raise EvalError("checkpoint=<run dir or checkpoint.pt> is required")
+        args: EvalConfig = OmegaConf.to_object(cfg)
+        results = evaluate(args)
+    except EvalError as err:
+        print(f"error: {err}", file=sys.stderr)
+        sys.exit(2)
+    print_results(results)
+    return results
+
+
+def check(args: EvalConfig) -> str | None:
+    """The sim-gap preset (None = clean), after checking every argument."""
+    if args.episodes < 1:
+        raise EvalError(f"episodes={args.episodes} must be >= 1")
+    if args.render not in RENDERS:
+        raise EvalError(f"render={args.render!r} is not one of {', '.join(RENDERS)}")
+    if args.device not in ("auto", "cpu", "cuda"):
+        raise EvalError(f"device={args.device!r} is not one of auto, cpu, cuda")
+    try:
+        gap = simgap.resolve(args.sim_gap)
+    except ValueError as err:
+        raise EvalError(f"sim_gap={args.sim_gap}: {err}") from None
+    return None if gap == "none" else gap
+
+
+def load(location: str, device: str) -> tuple[Path, dict, Config]:
+    """(run dir, bundle, config) of a checkpoint; EvalError naming the path otherwise."""
+    try:
+        path = ckpt.resolve(location)
+        bundle = ckpt.load(path, device=device)
+        cfg = Config.from_dict(bundle["config"])
+    except (FileNotFoundError, ValueError) as err:
+        raise EvalError(f"checkpoint={location}: {err}") from None
+    except Exception as err:  # not a torch file, or not one of ours
+        raise EvalError(f"checkpoint={location}: cannot read it ({type(err).__name__})") from None
+    return path.parent, bundle, cfg
+
+
+def evaluate(args: EvalConfig) -> dict:
+    gap = check(args)
+    try:
+        device = pick_device(args.device)
+    except ValueError as err:
+        raise EvalError(str(err)) from None
+    run_dir, bundle, cfg = load(args.checkpoint, device)
+    kwargs = env_kwargs(cfg.env) | {"sim_gap": gap, "domain_randomization": False}
+    try:
+        env = PixelReachEnv(**kwargs, render_mode="human" if args.render == "human" else None)
+    except RuntimeError as err:  # the GUI without a display
+        raise EvalError(f"render={args.render}: {err}") from None
+    t0 = time.perf_counter()
+    try:
+        agent = DQNAgent(
+            env.observation_space, env.action_space, cfg.agent, device=device, seed=cfg.seed
+        )
+        agent.load_state_dict(bundle["agent"])
+        torch.set_num_threads(1)  # one 64x64 frame at a time: more threads only cost
+        episodes, frames = run_episodes(env, agent, args, VIDEO_EPISODES if args.video else 0)
+    finally:
+        env.close()
+    tag = gap or "clean"
+    results = summarize(episodes) | {
+        "sim_gap": gap or "none",
+        "sim_gap_values": simgap.PRESETS[gap or "none"].to_dict(),
+        "checkpoint": str(run_dir / ckpt.FILENAME),
+        "episodes": args.episodes,
+        "seed": args.seed,
+        "trained_episodes": bundle["progress"].episode,
+        "trained_with": {
+            k: getattr(cfg.env, k)
+            for k in ("objective", "reward", "control", "sim_gap", "domain_randomization")
+        },
+        "wall_seconds": round(time.perf_counter() - t0, 3),
+    }
+    if frames:
+        results["videos"] = write_videos(frames, run_dir, tag, results, agent.updates)
+    results["json"] = str(run_dir / f"eval_{tag}.json")
+    write_json(results, Path(results["json"]))
+    return results
+
+
+def run_episodes(
+    env: PixelReachEnv, agent: DQNAgent, args: EvalConfig, record: int
+) -> tuple[list[dict], list[tuple[list[np.ndarray], str]]]:
+    """Per-episode figures, and the frames of the first ``record`` episodes."""
+    episodes, frames = [], []
+    for k in range(args.episodes):
+        obs, info = env.reset(seed=args.seed + k)
+        agent.reset_hidden()
+        seen, ret, top_speed, done = [obs], 0.0, 0.0, False
+        while not done:
+            obs, reward, terminated, truncated, info = env.step(agent.act(obs, greedy=True))
+            ret += reward
+            top_speed = max(top_speed, info["tip_speed"])
+            done = terminated or truncated
+            if k < record:
+                seen.append(obs)
+            if args.render == "human":
+                time.sleep(STEP_SECONDS)  # real time
+        episodes.append(
+            {
+                "outcome": info["outcome"],
+                "final_distance": info["distance"],
+                "max_tip_speed": top_speed,
+                "length": info["step"],
+                "return": ret,
+            }
+        )
+        if k < record:
+            frames.append((seen, info["outcome"]))
+    return episodes, frames
+
+
+def summarize(episodes: list[dict]) -> dict:
+    counts = Counter(e["outcome"] for e in episodes)
+    return {
+        "reach_rate": counts["win"] / len(episodes),
+        "mean_final_distance": float(np.mean([e["final_distance"] for e in episodes])),
+        "max_tip_speed": float(max(e["max_tip_speed"] for e in episodes)),
+        "mean_max_tip_speed": float(np.mean([e["max_tip_speed"] for e in episodes])),
+        "mean_episode_length": float(np.mean([e["length"] for e in episodes])),
+        "mean_return": float(np.mean([e["return"] for e in episodes])),
+        "outcomes": {o: counts.get(o, 0) for o in OUTCOMES},
+    }
+
+
+def write_videos(frames, run_dir: Path, tag: str, results: dict, step: int) -> list[str]:
+    """mp4s of what the agent saw (sim-gap noise included) and the same frames as TensorBoard
+    image grids, with the headline figures as scalars, in <run dir>/eval."""
+    from torch.utils.tensorboard import SummaryWriter
+
+    out = run_dir / "eval"
+    out.mkdir(exist_ok=True)
+    paths = []
+    writer = SummaryWriter(str(out))
+    try:
+        for k, (seen, outcome) in enumerate(frames):
+            paths.append(str(write_mp4(seen, out / f"{tag}_{k}_{outcome}.mp4")))
+            writer.add_images(
+                f"eval_{tag}/episode_{k}_{outcome}", np.stack(seen), step, dataformats="NHWC"
+            )
+        for key in ("reach_rate", "mean_final_distance", "max_tip_speed", "mean_episode_length"):
+            writer.add_scalar(f"eval_{tag}/{key}", results[key], step)
+    finally:
+        writer.close()
+    return paths
+
+
+def print_results(r: dict) -> None:
+    counts = ", ".join(f"{k} {v}" for k, v in r["outcomes"].items())
+    print(
+        f"{r['episodes']} greedy episodes of {r['checkpoint']} on the "
+        f"{'clean arm' if r['sim_gap'] == 'none' else repr(r['sim_gap']) + ' sim gap'}"
+    )
+    print(f"  reach rate {r['reach_rate']:.1%}  ({counts})")
+    print(
+        f"  final distance {r['mean_final_distance']:.3f} m (mean), max tip speed "
+        f"{r['max_tip_speed']:.2f} m/s (mean of episodes {r['mean_max_tip_speed']:.2f}), "
+        f"episode length {r['mean_episode_length']:.1f} steps"
+    )
+    for path in r.get("videos", []):
+        print(f"  video {path}")
+    print(f"  wrote {r['json']}")

@@ -1,0 +1,150 @@
+"""train.py end to end: the real Hydra config, the real CLI in a subprocess, real event files."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+from pixelreach.config import register, validate
+from pixelreach.runner import NonFiniteError, train
+
+ROOT = Path(__file__).resolve().parents[1]
+# Shrunk far enough that a run takes a few seconds, still through every code path.
+SMALL = ["+experiment=debug", "train.video_episodes=0"]
+TAGS = ["accuracy/last100", "accuracy/cumulative", "accuracy/ma50", "episode/return",
+        "episode/length", "episode/outcome_win", "episode/outcome_timeout",
+        "episode/outcome_ground", "episode/outcome_wrong_contact", "train/epsilon",
+        "train/loss", "train/q_mean", "episode/final_distance", "episode/max_tip_speed"]
+
+
+def compose_cfg(*overrides: str):
+    register()
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        return compose("config", overrides=list(overrides))
+
+
+def cli(*args: str, **kw) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "train.py", *args], cwd=ROOT, capture_output=True,
+                          text=True, timeout=300, **kw)
+
+
+def strip_volatile(results: dict) -> dict:
+    out = {k: v for k, v in results.items() if k not in ("wall_seconds", "steps_per_second")}
+    out["config"] = {**out["config"], "train": None}
+    return out
+
+
+def test_defaults_are_the_report_values():
+    cfg = validate(compose_cfg())
+    a = cfg.agent
+    assert (a.optimizer, a.lr, a.replay_memory, a.batch_size, a.gamma) == ("RMSprop", 0.01, 10000, 8, 0.9)
+    assert (a.eps_start, a.eps_end, a.eps_decay) == (0.9, 0.05, 200)
+    assert (cfg.env.camera.width, cfg.env.camera.height, cfg.env.reward_k) == (64, 64, 10.0)
+    assert cfg.env.objective == "arm" and cfg.env.reward == "report"
+
+
+def test_top_level_overrides_reach_the_env_and_agent():
+    cfg = validate(compose_cfg("lr=0.05", "objective=gripper", "seed=3", "reward=potential"))
+    assert cfg.agent.lr == 0.05 and cfg.env.objective == "gripper" and cfg.seed == 3
+    assert cfg.env.reward == "potential"
+    report = validate(compose_cfg("+experiment=report", "lr=0.1"))
+    assert report.agent.lr == 0.1  # the command line beats the preset
+
+
+@pytest.mark.parametrize("override, key", [
+    ("lr=abc", "lr"), ("objective=bogus", "objective"), ("agent.batch_size=-4", "agent.batch_size"),
+    ("agent.bogus=1", "agent.bogus"), ("env.dof=5", "env.dof"), ("reward=nope", "reward"),
+    ("agent.optimizer=SGD", "agent.optimizer"), ("train.episodes=0", "train.episodes"),
+])
+def test_bad_override_fails_fast_naming_the_key(tmp_path, override, key):
+    run_dir = tmp_path / "run"
+    proc = cli(override, f"hydra.run.dir={run_dir}")
+    assert proc.returncode != 0
+    assert key in proc.stderr + proc.stdout
+    assert "Traceback" not in proc.stderr
+    assert not run_dir.exists()  # nothing half-written
+
+
+def test_debug_run_writes_results_events_and_video(tmp_path):
+    run_dir = tmp_path / "run"
+    proc = cli("+experiment=debug", f"hydra.run.dir={run_dir}")
+    assert proc.returncode == 0, proc.stderr
+    results = json.loads((run_dir / "results.json").read_text())
+    for key in ("episodes", "steps", "wall_seconds", "accuracy_last100", "accuracy_cumulative",
+                "episodes_to_80", "episodes_to_90", "config"):
+        assert key in results
+    assert results["episodes"] == 6 and results["steps"] > 6
+    assert results["config"]["env"]["max_steps"] == 20
+    assert (run_dir / "checkpoint.pt").is_file()
+    assert len((run_dir / "episodes.csv").read_text().splitlines()) == 1 + 6
+    assert list(run_dir.glob("greedy_0_*.mp4"))
+    events = EventAccumulator(str(run_dir), size_guidance={"scalars": 0, "images": 0}).Reload()
+    tags = events.Tags()
+    for tag in TAGS:
+        assert tag in tags["scalars"], tag
+    assert len(events.Scalars("accuracy/last100")) == 6
+    assert any(t.startswith("greedy/") for t in tags["images"])
+    hparams = EventAccumulator(str(run_dir)).Reload().PluginTagToContent("hparams")
+    assert "_hparams_/session_start_info" in hparams
+
+
+def small_cfg(**train):
+    cfg = validate(compose_cfg(*SMALL, "env.max_steps=15", "train.episodes=4"))
+    return replace(cfg, train=replace(cfg.train, **train))
+
+
+def test_same_seed_same_results(tmp_path):
+    a = train(small_cfg(), tmp_path / "a")
+    b = train(small_cfg(), tmp_path / "b")
+    assert strip_volatile(a) == strip_volatile(b)
+    assert (tmp_path / "a" / "episodes.csv").read_text() == (tmp_path / "b" / "episodes.csv").read_text()
+
+
+def test_non_finite_loss_stops_with_a_checkpoint(tmp_path, monkeypatch):
+    from pixelreach.dqn import DQNAgent
+
+    real = DQNAgent.learn
+
+    def poisoned(self):
+        out = real(self)
+        return None if out is None else {**out, "loss": float("nan")}
+
+    monkeypatch.setattr(DQNAgent, "learn", poisoned)
+    with pytest.raises(NonFiniteError, match="checkpoint saved"):
+        train(small_cfg(), tmp_path)
+    assert (tmp_path / "checkpoint.pt").is_file()
+
+
+def test_interrupt_then_resume_equals_an_unbroken_run(tmp_path):
+    args = [*SMALL, "train.episodes=12", "train.checkpoint_every=2", "seed=5"]
+    whole = tmp_path / "whole"
+    assert cli(*args, f"hydra.run.dir={whole}").returncode == 0
+
+    broken = tmp_path / "broken"
+    proc = subprocess.Popen([sys.executable, "train.py", *args, f"hydra.run.dir={broken}"],
+                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while not (broken / "checkpoint.pt").exists() and time.time() < deadline:
+        time.sleep(0.02)
+    os.kill(proc.pid, signal.SIGINT)  # Ctrl-C, somewhere in the middle of an episode
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err  # it really was interrupted, not finished
+    assert "train.resume=" in err
+    assert not (broken / "results.json").exists()
+
+    resumed = cli(f"train.resume={broken}", "train.episodes=12")
+    assert resumed.returncode == 0, resumed.stderr
+    a = json.loads((whole / "results.json").read_text())
+    b = json.loads((broken / "results.json").read_text())
+    assert strip_volatile(a) == strip_volatile(b)
+    assert (whole / "episodes.csv").read_text() == (broken / "episodes.csv").read_text()
