@@ -162,7 +162,11 @@ class Config:
             self.agent.validate()
         except ValueError as err:
             raise ValueError(str(err).replace("AgentConfig.", "agent.")) from None
-
+        # The DQN needs discrete actions and image observations; torque/state are the lesson's.
+        for key, value, ok in (("env.control", self.env.control, ("position", "velocity")),
+                               ("env.obs", self.env.obs, ("pixels",))):
+            _check(key, value in ok, value,
+                   f"is for python -m pixelreach.lesson; the DQN takes {' or '.join(ok)}")
 
     @staticmethod
     def from_dict(saved: dict) -> Config:

@@ -148,3 +148,9 @@ def test_interrupt_then_resume_equals_an_unbroken_run(tmp_path):
     b = json.loads((broken / "results.json").read_text())
     assert strip_volatile(a) == strip_volatile(b)
     assert (whole / "episodes.csv").read_text() == (broken / "episodes.csv").read_text()
+
+
+@pytest.mark.parametrize("override", ["env.control=torque", "env.obs=state"])
+def test_lesson_only_settings_are_refused_by_train(override):
+    with pytest.raises(ValueError, match=override.split("=")[0]):
+        validate(compose_cfg(override))
