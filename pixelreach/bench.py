@@ -210,8 +210,13 @@ def cmd_learn(args: argparse.Namespace) -> int:
     from pixelreach.bench_learn import bench_learn, print_learn
 
     episodes = {"arm": args.episodes_arm, "gripper": args.episodes_gripper}
-    report = bench_learn(args.seeds, args.jobs, {o: episodes[o] for o in args.objectives},
-                         Path(args.out).with_suffix(""), args.overrides)
+    report = bench_learn(
+        args.seeds,
+        args.jobs,
+        {o: episodes[o] for o in args.objectives},
+        Path(args.out).with_suffix(""),
+        args.overrides,
+    )
     report = {"benchmark": "learn", "when": _now(), "machine": machine_info(), **report}
     print_learn(report)
     print(f"  wrote {write_json_atomic(report, args.out)}")

@@ -29,9 +29,18 @@ TARGETS = {
 
 def run_one(objective: str, seed: int, episodes: int, out: Path, extra: list[str]) -> dict:
     run_dir = out / f"{objective}_seed{seed}"
-    cmd = [sys.executable, str(ROOT / "train.py"), f"objective={objective}", f"seed={seed}",
-           f"train.episodes={episodes}", "train.progress=false", "train.video_episodes=0",
-           f"train.checkpoint_every={episodes}", f"hydra.run.dir={run_dir}", *extra]
+    cmd = [
+        sys.executable,
+        str(ROOT / "train.py"),
+        f"objective={objective}",
+        f"seed={seed}",
+        f"train.episodes={episodes}",
+        "train.progress=false",
+        "train.video_episodes=0",
+        f"train.checkpoint_every={episodes}",
+        f"hydra.run.dir={run_dir}",
+        *extra,
+    ]
     started = time.perf_counter()
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     if proc.returncode != 0:
@@ -42,16 +51,21 @@ def run_one(objective: str, seed: int, episodes: int, out: Path, extra: list[str
     wins = [o == "win" for o in outcomes]
     acc = rolling_accuracy(wins, 100)
     return {
-        "objective": objective, "seed": seed, "episodes": results["episodes"],
-        "steps": results["steps"], "wall_seconds": results["wall_seconds"],
+        "objective": objective,
+        "seed": seed,
+        "episodes": results["episodes"],
+        "steps": results["steps"],
+        "wall_seconds": results["wall_seconds"],
         "process_seconds": round(time.perf_counter() - started, 1),
         "steps_per_second": results["steps_per_second"],
         "accuracy_last100": results["accuracy_last100"],
         "accuracy_at_100": float(acc[99]) if len(acc) >= 100 else None,
         "accuracy_at_200": float(acc[199]) if len(acc) >= 200 else None,
-        "episodes_to_80": episodes_to(wins, 0.8), "episodes_to_90": episodes_to(wins, 0.9),
+        "episodes_to_80": episodes_to(wins, 0.8),
+        "episodes_to_90": episodes_to(wins, 0.9),
         "episodes_to_95": episodes_to(wins, 0.95),
-        "outcomes_per_episode": outcomes, "run_dir": str(run_dir),
+        "outcomes_per_episode": outcomes,
+        "run_dir": str(run_dir),
     }
 
 
@@ -67,39 +81,66 @@ def aggregate(runs: list[dict]) -> dict:
     for objective in sorted({r["objective"] for r in runs}):
         ok = [r for r in runs if r["objective"] == objective and "error" not in r]
         row = {"runs": len(ok)}
-        for key in ("accuracy_at_100", "accuracy_at_200", "accuracy_last100", "episodes_to_80",
-                    "episodes_to_90", "episodes_to_95", "wall_seconds", "steps_per_second"):
+        for key in (
+            "accuracy_at_100",
+            "accuracy_at_200",
+            "accuracy_last100",
+            "episodes_to_80",
+            "episodes_to_90",
+            "episodes_to_95",
+            "wall_seconds",
+            "steps_per_second",
+        ):
             values = [r[key] for r in ok if r.get(key) is not None]
-            row[key] = ({"median": statistics.median(values), "min": min(values),
-                         "max": max(values), "n": len(values)} if values else None)
+            row[key] = (
+                {
+                    "median": statistics.median(values),
+                    "min": min(values),
+                    "max": max(values),
+                    "n": len(values),
+                }
+                if values
+                else None
+            )
         for level, (key, bound) in TARGETS[objective].items():
             row[f"{level}: {key} {'<=' if key.startswith('episodes') else '>='} {bound}"] = (
-                f"{sum(_meets(r, key, bound) for r in ok)}/{len(ok)} seeds")
+                f"{sum(_meets(r, key, bound) for r in ok)}/{len(ok)} seeds"
+            )
         out[objective] = row
     return out
 
 
-def bench_learn(seeds: list[int], jobs: int, episodes: dict[str, int], out: Path,
-                extra: list[str]) -> dict:
+def bench_learn(
+    seeds: list[int], jobs: int, episodes: dict[str, int], out: Path, extra: list[str]
+) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     grid = [(o, s) for o in episodes for s in seeds]
     started = time.perf_counter()
     with ThreadPoolExecutor(max_workers=jobs) as pool:  # each run is its own process
         runs = list(pool.map(lambda g: run_one(g[0], g[1], episodes[g[0]], out, extra), grid))
-    return {"jobs_in_parallel": jobs, "overrides": extra, "episodes": episodes,
-            "total_wall_seconds": round(time.perf_counter() - started, 1),
-            "summary": aggregate(runs), "runs": runs}
+    return {
+        "jobs_in_parallel": jobs,
+        "overrides": extra,
+        "episodes": episodes,
+        "total_wall_seconds": round(time.perf_counter() - started, 1),
+        "summary": aggregate(runs),
+        "runs": runs,
+    }
 
 
 def print_learn(report: dict) -> None:
-    print(f"pixelreach learning benchmark: {report['jobs_in_parallel']} runs at a time, "
-          f"total {report['total_wall_seconds']} s, overrides {report['overrides'] or 'none'}")
+    print(
+        f"pixelreach learning benchmark: {report['jobs_in_parallel']} runs at a time, "
+        f"total {report['total_wall_seconds']} s, overrides {report['overrides'] or 'none'}"
+    )
     for objective, row in report["summary"].items():
         print(f"  objective={objective} ({row['runs']} seeds)")
         for key, value in row.items():
             if isinstance(value, dict):
-                print(f"    {key:<20} median {value['median']:.3g}  "
-                      f"range {value['min']:.3g}-{value['max']:.3g}  (n={value['n']})")
+                print(
+                    f"    {key:<20} median {value['median']:.3g}  "
+                    f"range {value['min']:.3g}-{value['max']:.3g}  (n={value['n']})"
+                )
             elif key != "runs":
                 print(f"    {key:<40} {value}")
     for run in report["runs"]:

@@ -93,11 +93,13 @@ class EnvConfig:
     """Draw a new perturbed arm each episode, within +-sim_gap's deviations (default's if null)."""
 
     def __post_init__(self):
-        for key, value, choices in (("objective", self.objective, OBJECTIVES),
-                                    ("reward", self.reward, REWARDS),
-                                    ("env.control", self.control, CONTROLS),
-                                    ("env.renderer", self.renderer, ("tiny", "egl")),
-                                    ("env.wrong_contact", self.wrong_contact, ("loss", "ignore"))):
+        for key, value, choices in (
+            ("objective", self.objective, OBJECTIVES),
+            ("reward", self.reward, REWARDS),
+            ("env.control", self.control, CONTROLS),
+            ("env.renderer", self.renderer, ("tiny", "egl")),
+            ("env.wrong_contact", self.wrong_contact, ("loss", "ignore")),
+        ):
             _choice(key, value, choices)
         _check("env.dof", self.dof in (2, 3), self.dof, "must be 2 or 3")
         for key in ("max_steps", "substeps"):
@@ -106,11 +108,14 @@ class EnvConfig:
             _check(f"env.{key}", getattr(self, key) > 0, getattr(self, key), "must be > 0")
         _check("env.camera.width", self.camera.width >= 8, self.camera.width, "must be >= 8")
         _check("env.camera.height", self.camera.height >= 8, self.camera.height, "must be >= 8")
-        _check("env.camera.fov", 1 <= self.camera.fov <= 170, self.camera.fov, "must be in [1, 170]")
+        _check(
+            "env.camera.fov", 1 <= self.camera.fov <= 170, self.camera.fov, "must be in [1, 170]"
+        )
         _choice("env.obs", self.obs, ("pixels", "state"))
         _check("env.max_torque", self.max_torque > 0, self.max_torque, "must be > 0")
-        _check("env.torque_substeps", self.torque_substeps >= 1, self.torque_substeps,
-               "must be >= 1")
+        _check(
+            "env.torque_substeps", self.torque_substeps >= 1, self.torque_substeps, "must be >= 1"
+        )
         try:
             self.sim_gap = resolve(self.sim_gap)  # "true" -> the default preset
         except ValueError:
@@ -137,9 +142,15 @@ class TrainConfig:
 
     def __post_init__(self):
         _check("train.episodes", self.episodes >= 1, self.episodes, "must be >= 1")
-        _check("train.checkpoint_every", self.checkpoint_every >= 1, self.checkpoint_every,
-               "must be >= 1")
-        _check("train.video_episodes", self.video_episodes >= 0, self.video_episodes, "must be >= 0")
+        _check(
+            "train.checkpoint_every",
+            self.checkpoint_every >= 1,
+            self.checkpoint_every,
+            "must be >= 1",
+        )
+        _check(
+            "train.video_episodes", self.video_episodes >= 0, self.video_episodes, "must be >= 0"
+        )
         _check("train.torch_threads", self.torch_threads >= 0, self.torch_threads, "must be >= 0")
         _check("train.repeats", self.repeats >= 1, self.repeats, "must be >= 1")
 
@@ -163,10 +174,16 @@ class Config:
         except ValueError as err:
             raise ValueError(str(err).replace("AgentConfig.", "agent.")) from None
         # The DQN needs discrete actions and image observations; torque/state are the lesson's.
-        for key, value, ok in (("env.control", self.env.control, ("position", "velocity")),
-                               ("env.obs", self.env.obs, ("pixels",))):
-            _check(key, value in ok, value,
-                   f"is for python -m pixelreach.lesson; the DQN takes {' or '.join(ok)}")
+        for key, value, ok in (
+            ("env.control", self.env.control, ("position", "velocity")),
+            ("env.obs", self.env.obs, ("pixels",)),
+        ):
+            _check(
+                key,
+                value in ok,
+                value,
+                f"is for python -m pixelreach.lesson; the DQN takes {' or '.join(ok)}",
+            )
 
     @staticmethod
     def from_dict(saved: dict) -> Config:

@@ -1,7 +1,7 @@
 """The README's pictures, made by the code they describe.
 
-    python -m pixelreach.figures frame docs/frame.png      # what the agent sees, and a big view
-    python -m pixelreach.figures curves outputs/bench/learn.json docs/learning.png
+python -m pixelreach.figures frame docs/frame.png      # what the agent sees, and a big view
+python -m pixelreach.figures curves outputs/bench/learn.json docs/learning.png
 """
 
 from __future__ import annotations
@@ -40,15 +40,22 @@ def curves_figure(bench_json: Path, path: Path) -> Path:
     data = json.loads(Path(bench_json).read_text())
     objectives = sorted({r["objective"] for r in data["runs"]})
     fig, axes = plt.subplots(1, len(objectives), figsize=(5 * len(objectives), 3.4), squeeze=False)
-    for ax, objective in zip(axes[0], objectives):
+    for ax, objective in zip(axes[0], objectives, strict=True):
         for run in (r for r in data["runs"] if r["objective"] == objective):
             wins = [o == "win" for o in run["outcomes_per_episode"]]
-            ax.plot(np.arange(1, len(wins) + 1), rolling_accuracy(wins, 100),
-                    label=f"seed {run['seed']}", lw=1.2)
-        ax.axhline({"arm": 0.9, "gripper": 0.8}[objective], color="k", ls=":", lw=1,
-                   label="rubric")
-        ax.set(title=f"objective={objective}", xlabel="episode", ylabel="accuracy (last 100)",
-               ylim=(0, 1.02))
+            ax.plot(
+                np.arange(1, len(wins) + 1),
+                rolling_accuracy(wins, 100),
+                label=f"seed {run['seed']}",
+                lw=1.2,
+            )
+        ax.axhline({"arm": 0.9, "gripper": 0.8}[objective], color="k", ls=":", lw=1, label="rubric")
+        ax.set(
+            title=f"objective={objective}",
+            xlabel="episode",
+            ylabel="accuracy (last 100)",
+            ylim=(0, 1.02),
+        )
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
@@ -67,7 +74,9 @@ def main(argv=None) -> None:
     c.add_argument("bench_json", type=Path)
     c.add_argument("out", type=Path)
     args = parser.parse_args(argv)
-    out = frame_figure(args.out) if args.what == "frame" else curves_figure(args.bench_json, args.out)
+    out = (
+        frame_figure(args.out) if args.what == "frame" else curves_figure(args.bench_json, args.out)
+    )
     print(out)
 
 

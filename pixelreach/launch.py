@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import logging
 import shutil
 import sys
@@ -10,11 +9,10 @@ import traceback
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig
-
-import numpy as np
 
 from pixelreach.config import Config, validate
 from pixelreach.runner import Interrupted, NonFiniteError, train, write_json
@@ -40,10 +38,15 @@ def run_job(cfg: DictConfig) -> float:
     except Exception as err:  # a sweep job logs its own failure and lets the others run
         if not in_sweep:
             raise
-        return _fail(run_dir, f"{type(err).__name__}: {err}", in_sweep, code=1,
-                     detail=traceback.format_exc())
-    log.info("accuracy last100 %.3f after %d episodes (%s)", results["accuracy_last100"],
-             results["episodes"], run_dir)
+        return _fail(
+            run_dir, f"{type(err).__name__}: {err}", in_sweep, code=1, detail=traceback.format_exc()
+        )
+    log.info(
+        "accuracy last100 %.3f after %d episodes (%s)",
+        results["accuracy_last100"],
+        results["episodes"],
+        run_dir,
+    )
     return float(results["accuracy_last100"])
 
 
@@ -56,19 +59,24 @@ def train_repeats(cfg: Config, run_dir: Path, in_sweep: bool) -> dict:
         sub = run_dir / f"seed_{seed}"
         sub.mkdir(exist_ok=True)
         runs.append(train(replace(cfg, seed=seed), sub, in_sweep=in_sweep))
-    results = {"episodes": runs[0]["episodes"], "seeds": [r["config"]["seed"] for r in runs],
-               "accuracy_last100": float(np.mean([r["accuracy_last100"] for r in runs])),
-               "accuracy_last100_per_seed": [r["accuracy_last100"] for r in runs]}
+    results = {
+        "episodes": runs[0]["episodes"],
+        "seeds": [r["config"]["seed"] for r in runs],
+        "accuracy_last100": float(np.mean([r["accuracy_last100"] for r in runs])),
+        "accuracy_last100_per_seed": [r["accuracy_last100"] for r in runs],
+    }
     write_json(results, run_dir / "results.json")
     return results
 
 
-def _fail(run_dir: Path, message: str, in_sweep: bool, code: int, keep: bool = True,
-          detail: str = "") -> float:
+def _fail(
+    run_dir: Path, message: str, in_sweep: bool, code: int, keep: bool = True, detail: str = ""
+) -> float:
     if in_sweep:  # recorded for the study; the sweep goes on
         log.error(message)
-        write_json({"error": message, "exit_code": code, "traceback": detail},
-                   run_dir / "failed.json")
+        write_json(
+            {"error": message, "exit_code": code, "traceback": detail}, run_dir / "failed.json"
+        )
         return float("nan")
     if not keep and _only_hydra_files(run_dir):
         shutil.rmtree(run_dir, ignore_errors=True)  # nothing half-written is left behind

@@ -25,7 +25,7 @@ def win_reward(k: float, t: int, t_max: int) -> float:
 
 
 def low_pass(avg: float, delta: float, alpha: float) -> float:
-    """<d>_t = alpha <d>_{t-1} + (1 - alpha) d_t (the report's code; its eq. 1 misprints alpha-1)."""
+    """<d>_t = alpha <d>_{t-1} + (1 - alpha) d_t: the report's code (its eq. 1 prints alpha - 1)."""
     return alpha * avg + (1.0 - alpha) * delta
 
 
@@ -53,9 +53,12 @@ class Reward:
         if self.mode not in REWARDS:
             raise ValueError(f"reward must be one of {REWARDS}, got {self.mode!r}")
         checks = {
-            "k": self.k > 0, "alpha": 0.0 <= self.alpha <= 1.0,
-            "epsilon": 0.0 <= self.epsilon <= 1.0, "alpha1": self.alpha1 < 0,
-            "beta": self.beta > 0, "max_steps": self.max_steps >= 1,
+            "k": self.k > 0,
+            "alpha": 0.0 <= self.alpha <= 1.0,
+            "epsilon": 0.0 <= self.epsilon <= 1.0,
+            "alpha1": self.alpha1 < 0,
+            "beta": self.beta > 0,
+            "max_steps": self.max_steps >= 1,
             "gamma": 0.0 <= self.gamma <= 1.0,
         }
         for name, ok in checks.items():
@@ -94,4 +97,6 @@ class Reward:
             return {"loss": -self.k}
         if outcome == "timeout":
             return {"timeout": -2.0 * self.k}
-        return {"progress": exponential_reward(self.avg_delta, self.alpha1, self.beta, self.epsilon)}
+        return {
+            "progress": exponential_reward(self.avg_delta, self.alpha1, self.beta, self.epsilon)
+        }

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -22,7 +23,6 @@ from pixelreach.dqn import DQNAgent
 from pixelreach.env import PixelReachEnv
 from pixelreach.metrics import Tally
 from pixelreach.tb import RunLog
-
 
 HISTORY_KEYS = ("return", "length", "final_distance", "max_tip_speed")
 
@@ -54,10 +54,15 @@ class Episode:
             self.qs.append(update["q_mean"])
 
     def stats(self, info: dict, epsilon: float) -> dict:
-        return {"return": self.ret, "length": self.length, "epsilon": epsilon,
-                "final_distance": info["distance"], "max_tip_speed": self.max_tip_speed,
-                "loss": float(np.mean(self.losses)) if self.losses else None,
-                "q_mean": float(np.mean(self.qs)) if self.qs else None}
+        return {
+            "return": self.ret,
+            "length": self.length,
+            "epsilon": epsilon,
+            "final_distance": info["distance"],
+            "max_tip_speed": self.max_tip_speed,
+            "loss": float(np.mean(self.losses)) if self.losses else None,
+            "q_mean": float(np.mean(self.qs)) if self.qs else None,
+        }
 
 
 @dataclass
@@ -83,10 +88,9 @@ class StopFlag:
 
     def __enter__(self):
         for sig in (signal.SIGINT, signal.SIGTERM):
-            try:
+            # Outside the main thread (a threaded launcher) no handler can be installed.
+            with contextlib.suppress(ValueError):
                 self._old[sig] = signal.signal(sig, self._set)
-            except ValueError:  # not the main thread (a threaded launcher): no handler
-                pass
         return self
 
     def _set(self, signum, frame):
@@ -125,7 +129,9 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
     np.random.seed(cfg.seed)
     torch.manual_seed(cfg.seed)
     env = PixelReachEnv(**env_kwargs(cfg.env))
-    agent = DQNAgent(env.observation_space, env.action_space, cfg.agent, device=device, seed=cfg.seed)
+    agent = DQNAgent(
+        env.observation_space, env.action_space, cfg.agent, device=device, seed=cfg.seed
+    )
     prog = Progress()
     if bundle is not None:
         agent.load_state_dict(bundle["agent"])
@@ -135,13 +141,23 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
     clock = Clock(prog.wall_seconds)
     log = RunLog(run_dir, purge_step=prog.episode + 1 if bundle else None)
     log.hyperparameters(flat_config(cfg))
-    bar = tqdm(total=cfg.train.episodes, initial=prog.episode, unit="ep", dynamic_ncols=True,
-               disable=not cfg.train.progress or in_sweep)
+    bar = tqdm(
+        total=cfg.train.episodes,
+        initial=prog.episode,
+        unit="ep",
+        dynamic_ncols=True,
+        disable=not cfg.train.progress or in_sweep,
+    )
 
     def save() -> Path:
         prog.wall_seconds = clock.total()
-        bundle = {"agent": agent.state_dict(), "env": env.get_state(), "progress": prog,
-                  "rng": checkpoint.rng_states(), "config": asdict(cfg)}
+        bundle = {
+            "agent": agent.state_dict(),
+            "env": env.get_state(),
+            "progress": prog,
+            "rng": checkpoint.rng_states(),
+            "config": asdict(cfg),
+        }
         return checkpoint.save(bundle, run_dir / checkpoint.FILENAME)
 
     try:
@@ -158,15 +174,19 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
                 prog.steps += 1
                 prog.current.add(reward, info, update)
                 if update and not all(map(math.isfinite, update.values())):
-                    raise NonFiniteError(f"non-finite loss or Q value at agent step {prog.steps} "
-                                         f"({update}); checkpoint saved to {save()}; try a lower lr")
+                    raise NonFiniteError(
+                        f"non-finite loss or Q value at agent step {prog.steps} "
+                        f"({update}); checkpoint saved to {save()}; try a lower lr"
+                    )
                 if terminated or truncated:
                     end_episode(prog, info, agent.epsilon, log, bar)
                     if prog.episode % cfg.train.checkpoint_every == 0:
                         save()
                 if stop.raised:
-                    raise Interrupted(f"interrupted at episode {prog.episode}, step {prog.steps}; "
-                                      f"resume with train.resume={save().parent}")
+                    raise Interrupted(
+                        f"interrupted at episode {prog.episode}, step {prog.steps}; "
+                        f"resume with train.resume={save().parent}"
+                    )
         save()
         return finish(cfg, run_dir, prog, agent, log)
     finally:
@@ -180,24 +200,30 @@ def end_episode(prog: Progress, info: dict, epsilon: float, log: RunLog, bar: tq
     prog.episode += 1
     prog.tally.add(info["outcome"])
     stats = prog.current.stats(info, epsilon)
-    prog.history.append({"episode": prog.episode, "outcome": info["outcome"],
-                         **{k: stats[k] for k in HISTORY_KEYS}})
+    prog.history.append(
+        {"episode": prog.episode, "outcome": info["outcome"], **{k: stats[k] for k in HISTORY_KEYS}}
+    )
     summary = prog.tally.summary()
     log.episode(prog.episode, summary, prog.tally.counts(), stats)
     bar.update(1)
-    bar.set_postfix(acc100=f"{summary['accuracy_last100']:.2f}", eps=f"{epsilon:.3f}",
-                    refresh=False)
+    bar.set_postfix(
+        acc100=f"{summary['accuracy_last100']:.2f}", eps=f"{epsilon:.3f}", refresh=False
+    )
 
 
 def finish(cfg: Config, run_dir: Path, prog: Progress, agent: DQNAgent, log: RunLog) -> dict:
     """results.json, episodes.csv and a few greedy episodes as video and frame strips."""
     results = {
-        "episodes": prog.episode, "steps": prog.steps,
+        "episodes": prog.episode,
+        "steps": prog.steps,
         "wall_seconds": round(prog.wall_seconds, 3),
         "steps_per_second": round(prog.steps / max(prog.wall_seconds, 1e-9), 1),
-        **prog.tally.summary(), "outcomes": dict(prog.tally.counts()),
-        **{f"{k}_last100": float(np.mean([h[k] for h in prog.history[-100:]]))
-           for k in ("final_distance", "max_tip_speed")},
+        **prog.tally.summary(),
+        "outcomes": dict(prog.tally.counts()),
+        **{
+            f"{k}_last100": float(np.mean([h[k] for h in prog.history[-100:]]))
+            for k in ("final_distance", "max_tip_speed")
+        },
         "config": asdict(cfg),
     }
     write_json(results, run_dir / "results.json")

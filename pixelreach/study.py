@@ -108,19 +108,29 @@ def summarise(sweep_dir: Path) -> dict:
         done = [j for j in members if j.status == "finished"]
         acc = [j.results["accuracy_last100"] for j in done]
         e80 = [j.results["episodes_to_80"] for j in done if j.results["episodes_to_80"] is not None]
-        rows.append({
-            **dict(zip(keys, value)),
-            "mean_accuracy": _mean(acc), "std": float(np.std(acc)) if acc else None,
-            "runs": len(done), "mean_episodes_to_80": _mean(e80),
-            "reached_80": f"{len(e80)}/{len(done)}",
-            "mean_final_distance": _mean([j.results.get("final_distance_last100") for j in done]),
-            "mean_max_tip_speed": _mean([j.results.get("max_tip_speed_last100") for j in done]),
-            "failed": sum(j.status == "failed" for j in members),
-            "unfinished": sum(j.status in ("unfinished", "not started") for j in members),
-        })
+        rows.append(
+            {
+                **dict(zip(keys, value, strict=True)),
+                "mean_accuracy": _mean(acc),
+                "std": float(np.std(acc)) if acc else None,
+                "runs": len(done),
+                "mean_episodes_to_80": _mean(e80),
+                "reached_80": f"{len(e80)}/{len(done)}",
+                "mean_final_distance": _mean(
+                    [j.results.get("final_distance_last100") for j in done]
+                ),
+                "mean_max_tip_speed": _mean([j.results.get("max_tip_speed_last100") for j in done]),
+                "failed": sum(j.status == "failed" for j in members),
+                "unfinished": sum(j.status in ("unfinished", "not started") for j in members),
+            }
+        )
     expected = expected_jobs(sweep_dir)
-    return {"keys": keys, "rows": rows, "jobs": jobs,
-            "missing": max(0, expected - len(jobs)) if expected else 0}
+    return {
+        "keys": keys,
+        "rows": rows,
+        "jobs": jobs,
+        "missing": max(0, expected - len(jobs)) if expected else 0,
+    }
 
 
 def _mean(values) -> float | None:
@@ -147,8 +157,9 @@ def write_tables(summary: dict, sweep_dir: Path) -> tuple[Path, Path]:
     problems = [j for j in summary["jobs"] if j.status != "finished"]
     if problems or summary["missing"]:
         lines += ["", "Jobs not in the table:"]
-        lines += [f"- {j.path.name}: {j.status}" + (f" ({j.error})" if j.error else "")
-                  for j in problems]
+        lines += [
+            f"- {j.path.name}: {j.status}" + (f" ({j.error})" if j.error else "") for j in problems
+        ]
         if summary["missing"]:
             lines.append(f"- {summary['missing']} job(s) of the grid have no directory (missing)")
     (sweep_dir / "study.md").write_text("\n".join(lines) + "\n")
@@ -162,8 +173,10 @@ def write_figures(summary: dict, sweep_dir: Path) -> list[Path]:
     import matplotlib.pyplot as plt
 
     keys, out = summary["keys"], []
-    for name, window, ylabel in (("accuracy_last100", 100, "accuracy over the last 100 episodes"),
-                                 ("success_ma50", 50, "success, 50-episode moving average")):
+    for name, window, ylabel in (
+        ("accuracy_last100", 100, "accuracy over the last 100 episodes"),
+        ("success_ma50", 50, "success, 50-episode moving average"),
+    ):
         fig, ax = plt.subplots(figsize=(6.4, 3.8))
         for value, colour in zip(_group_values(summary), itertools.cycle(plt.cm.tab10.colors)):
             curves = [rolling_accuracy(j.wins, window) for j in _members(summary, value) if j.wins]
@@ -173,7 +186,7 @@ def write_figures(summary: dict, sweep_dir: Path) -> list[Path]:
             stack = np.stack([c[:n] for c in curves])
             mean, std = stack.mean(0), stack.std(0)
             x = np.arange(1, n + 1)
-            label = ", ".join(f"{k}={v}" for k, v in zip(keys, value)) or "all runs"
+            label = ", ".join(f"{k}={v}" for k, v in zip(keys, value, strict=True)) or "all runs"
             ax.plot(x, mean, color=colour, label=f"{label} (n={len(curves)})")
             ax.fill_between(x, mean - std, mean + std, color=colour, alpha=0.2)
         ax.set(xlabel="episode", ylabel=ylabel, ylim=(0, 1.02))
@@ -192,8 +205,12 @@ def _group_values(summary: dict) -> list[tuple]:
 
 
 def _members(summary: dict, value: tuple) -> list[Job]:
-    return [j for j in summary["jobs"] if j.status == "finished"
-            and tuple(j.overrides.get(k, "") for k in summary["keys"]) == value]
+    return [
+        j
+        for j in summary["jobs"]
+        if j.status == "finished"
+        and tuple(j.overrides.get(k, "") for k in summary["keys"]) == value
+    ]
 
 
 def latest_sweep(root: Path = Path("outputs/multirun")) -> Path:
@@ -204,8 +221,11 @@ def latest_sweep(root: Path = Path("outputs/multirun")) -> Path:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m pixelreach.study", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        prog="python -m pixelreach.study",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     parser.add_argument("sweep_dir", help="a multirun directory, or 'latest'")
     args = parser.parse_args(argv)
     try:

@@ -20,7 +20,9 @@ class RunLog:
 
     def hyperparameters(self, flat: dict) -> None:
         """Through the hparams plugin, attached to this run's own scalars (no extra sub-run)."""
-        clean = {k: v if isinstance(v, (int, float, str, bool)) else str(v) for k, v in flat.items()}
+        clean = {
+            k: v if isinstance(v, (int, float, str, bool)) else str(v) for k, v in flat.items()
+        }
         for summary in hparams(clean, {m: 0.0 for m in METRICS}):
             self.writer.file_writer.add_summary(summary)
 
@@ -31,10 +33,15 @@ class RunLog:
         w.add_scalar("accuracy/ma50", summary["accuracy_ma50"], n)
         for name in OUTCOMES:
             w.add_scalar(f"episode/outcome_{name}", counts.get(name, 0), n)
-        for tag, key in (("episode/return", "return"), ("episode/length", "length"),
-                         ("episode/final_distance", "final_distance"),
-                         ("episode/max_tip_speed", "max_tip_speed"), ("train/epsilon", "epsilon"),
-                         ("train/loss", "loss"), ("train/q_mean", "q_mean")):
+        for tag, key in (
+            ("episode/return", "return"),
+            ("episode/length", "length"),
+            ("episode/final_distance", "final_distance"),
+            ("episode/max_tip_speed", "max_tip_speed"),
+            ("train/epsilon", "epsilon"),
+            ("train/loss", "loss"),
+            ("train/q_mean", "q_mean"),
+        ):
             if stats.get(key) is not None:
                 w.add_scalar(tag, stats[key], n)
 

@@ -17,9 +17,13 @@ TINY = ["+experiment=debug", "train.episodes=3", "env.max_steps=10", "train.vide
 
 
 def multirun(sweep_dir: Path, *args: str, base=TINY) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "train.py", "-m", *base, *args,
-                           f"hydra.sweep.dir={sweep_dir}"],
-                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "train.py", "-m", *base, *args, f"hydra.sweep.dir={sweep_dir}"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
 
 
 def test_sweep_with_a_failing_point_is_summarised(tmp_path, capsys):
@@ -30,10 +34,14 @@ def test_sweep_with_a_failing_point_is_summarised(tmp_path, capsys):
     assert len(jobs) == 3
     assert sum((j / "results.json").is_file() for j in jobs) == 2
     failed = [j for j in jobs if (j / "failed.json").is_file()]
-    assert len(failed) == 1 and "agent.lr" in json.loads((failed[0] / "failed.json").read_text())["error"]
+    assert (
+        len(failed) == 1
+        and "agent.lr" in json.loads((failed[0] / "failed.json").read_text())["error"]
+    )
 
     assert study_main([str(sweep)]) == 0
-    rows = list(csv.DictReader(open(sweep / "study.csv")))
+    with open(sweep / "study.csv") as f:
+        rows = list(csv.DictReader(f))
     assert [r["lr"] for r in rows] == ["0.01", "0.001", "-1"]  # one row per swept value
     assert [r["runs"] for r in rows] == ["1", "1", "0"]
     assert rows[2]["failed"] == "1"
@@ -76,8 +84,13 @@ def test_optuna_tune_writes_its_best_trial(tmp_path):
     pytest.importorskip("hydra_plugins.hydra_optuna_sweeper")
     sweep = tmp_path / "tune"
     # tune's search with debug's sizes (a second experiment is added under another name)
-    proc = multirun(sweep, "train.repeats=2", "train.episodes=2", "hydra.sweeper.n_trials=2",
-                    base=["+experiment=tune", "+experiment@_global_=debug", *TINY[1:]])
+    proc = multirun(
+        sweep,
+        "train.repeats=2",
+        "train.episodes=2",
+        "hydra.sweeper.n_trials=2",
+        base=["+experiment=tune", "+experiment@_global_=debug", *TINY[1:]],
+    )
     assert proc.returncode == 0, proc.stderr
     best = (sweep / "optimization_results.yaml").read_text()
     assert "best_params" in best and "lr" in best

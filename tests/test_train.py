@@ -21,10 +21,22 @@ from pixelreach.runner import NonFiniteError, train
 ROOT = Path(__file__).resolve().parents[1]
 # Shrunk far enough that a run takes a few seconds, still through every code path.
 SMALL = ["+experiment=debug", "train.video_episodes=0"]
-TAGS = ["accuracy/last100", "accuracy/cumulative", "accuracy/ma50", "episode/return",
-        "episode/length", "episode/outcome_win", "episode/outcome_timeout",
-        "episode/outcome_ground", "episode/outcome_wrong_contact", "train/epsilon",
-        "train/loss", "train/q_mean", "episode/final_distance", "episode/max_tip_speed"]
+TAGS = [
+    "accuracy/last100",
+    "accuracy/cumulative",
+    "accuracy/ma50",
+    "episode/return",
+    "episode/length",
+    "episode/outcome_win",
+    "episode/outcome_timeout",
+    "episode/outcome_ground",
+    "episode/outcome_wrong_contact",
+    "train/epsilon",
+    "train/loss",
+    "train/q_mean",
+    "episode/final_distance",
+    "episode/max_tip_speed",
+]
 
 
 def compose_cfg(*overrides: str):
@@ -34,8 +46,14 @@ def compose_cfg(*overrides: str):
 
 
 def cli(*args: str, **kw) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "train.py", *args], cwd=ROOT, capture_output=True,
-                          text=True, timeout=300, **kw)
+    return subprocess.run(
+        [sys.executable, "train.py", *args],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        **kw,
+    )
 
 
 def strip_volatile(results: dict) -> dict:
@@ -47,7 +65,13 @@ def strip_volatile(results: dict) -> dict:
 def test_defaults_are_the_report_values():
     cfg = validate(compose_cfg())
     a = cfg.agent
-    assert (a.optimizer, a.lr, a.replay_memory, a.batch_size, a.gamma) == ("RMSprop", 0.01, 10000, 8, 0.9)
+    assert (a.optimizer, a.lr, a.replay_memory, a.batch_size, a.gamma) == (
+        "RMSprop",
+        0.01,
+        10000,
+        8,
+        0.9,
+    )
     assert (a.eps_start, a.eps_end, a.eps_decay) == (0.9, 0.05, 200)
     assert (cfg.env.camera.width, cfg.env.camera.height, cfg.env.reward_k) == (64, 64, 10.0)
     assert cfg.env.objective == "arm" and cfg.env.reward == "report"
@@ -61,11 +85,19 @@ def test_top_level_overrides_reach_the_env_and_agent():
     assert report.agent.lr == 0.1  # the command line beats the preset
 
 
-@pytest.mark.parametrize("override, key", [
-    ("lr=abc", "lr"), ("objective=bogus", "objective"), ("agent.batch_size=-4", "agent.batch_size"),
-    ("agent.bogus=1", "agent.bogus"), ("env.dof=5", "env.dof"), ("reward=nope", "reward"),
-    ("agent.optimizer=SGD", "agent.optimizer"), ("train.episodes=0", "train.episodes"),
-])
+@pytest.mark.parametrize(
+    "override, key",
+    [
+        ("lr=abc", "lr"),
+        ("objective=bogus", "objective"),
+        ("agent.batch_size=-4", "agent.batch_size"),
+        ("agent.bogus=1", "agent.bogus"),
+        ("env.dof=5", "env.dof"),
+        ("reward=nope", "reward"),
+        ("agent.optimizer=SGD", "agent.optimizer"),
+        ("train.episodes=0", "train.episodes"),
+    ],
+)
 def test_bad_override_fails_fast_naming_the_key(tmp_path, override, key):
     run_dir = tmp_path / "run"
     proc = cli(override, f"hydra.run.dir={run_dir}")
@@ -80,8 +112,16 @@ def test_debug_run_writes_results_events_and_video(tmp_path):
     proc = cli("+experiment=debug", f"hydra.run.dir={run_dir}")
     assert proc.returncode == 0, proc.stderr
     results = json.loads((run_dir / "results.json").read_text())
-    for key in ("episodes", "steps", "wall_seconds", "accuracy_last100", "accuracy_cumulative",
-                "episodes_to_80", "episodes_to_90", "config"):
+    for key in (
+        "episodes",
+        "steps",
+        "wall_seconds",
+        "accuracy_last100",
+        "accuracy_cumulative",
+        "episodes_to_80",
+        "episodes_to_90",
+        "config",
+    ):
         assert key in results
     assert results["episodes"] == 6 and results["steps"] > 6
     assert results["config"]["env"]["max_steps"] == 20
@@ -107,7 +147,9 @@ def test_same_seed_same_results(tmp_path):
     a = train(small_cfg(), tmp_path / "a")
     b = train(small_cfg(), tmp_path / "b")
     assert strip_volatile(a) == strip_volatile(b)
-    assert (tmp_path / "a" / "episodes.csv").read_text() == (tmp_path / "b" / "episodes.csv").read_text()
+    assert (tmp_path / "a" / "episodes.csv").read_text() == (
+        tmp_path / "b" / "episodes.csv"
+    ).read_text()
 
 
 def test_non_finite_loss_stops_with_a_checkpoint(tmp_path, monkeypatch):
@@ -131,8 +173,13 @@ def test_interrupt_then_resume_equals_an_unbroken_run(tmp_path):
     assert cli(*args, f"hydra.run.dir={whole}").returncode == 0
 
     broken = tmp_path / "broken"
-    proc = subprocess.Popen([sys.executable, "train.py", *args, f"hydra.run.dir={broken}"],
-                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "train.py", *args, f"hydra.run.dir={broken}"],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     deadline = time.time() + 120
     while not (broken / "checkpoint.pt").exists() and time.time() < deadline:
         time.sleep(0.02)
