@@ -220,39 +220,7 @@ class PixelReachEnv(gym.Env):
             if self._pending:  # latency: this action joins the queue, the oldest one acts
                 self._pending.append(action)
                 action = self._pending.popleft()
-        before = self.arm.angles
-        if torque:
-            torques = joint_torques(action, self.max_torque, self.n_joints, gain, bias)
-            touch = self.world.drive(
-                torques, self.torque_substeps, self._stop_links(), self.gravity_compensation
-            )
-        else:
-            if self.control == "position":
-                self._targets = position_targets(
-                    self._targets,
-                    action,
-                    self.arm.lower,
-                    self.arm.upper,
-                    self.joint_delta,
-                    gain,
-                    bias,
-                )
-                targets = self._targets
-            else:
-                targets, self._velocity = velocity_targets(
-                    self.arm.angles,
-                    self._velocity,
-                    action,
-                    self.arm.lower,
-                    self.arm.upper,
-                    self.velocity_delta,
-                    self.velocity_max,
-                    gain,
-                    bias,
-                )
-            touch = self.world.move(targets, self.substeps, self._stop_links())
-            if self.obs_mode == "state":  # kinematic: the step's mean velocity
-                self.arm.velocities = (self.arm.angles - before) / STEP_SECONDS
+        touch = self._actuate(action, gain, bias)
         self._step += 1
 
         frame = self.arm.middle_frame()
@@ -269,13 +237,8 @@ class PixelReachEnv(gym.Env):
             outcome = "timeout"
         reward, terms = self.reward_fn(outcome, distance, self._step)
         truncated = outcome == "timeout"
-        return (
-            self._observe(),
-            reward,
-            terminated,
-            truncated,
-            self._info(outcome, distance, speed, terms),
-        )
+        info = self._info(outcome, distance, speed, terms)
+        return self._observe(), reward, terminated, truncated, info
 
     def render(self):
         if self.render_mode == "rgb_array":
@@ -331,6 +294,29 @@ class PixelReachEnv(gym.Env):
         return self._observe()
 
     # -- helpers --------------------------------------------------------------------------------
+    def _actuate(self, action, gain: float, bias: float):
+        """Move the arm through one agent step (0.1 s); returns what it ran into."""
+        if self.control == "torque":
+            torques = joint_torques(action, self.max_torque, self.n_joints, gain, bias)
+            return self.world.drive(
+                torques, self.torque_substeps, self._stop_links(), self.gravity_compensation
+            )
+        arm, before = self.arm, self.arm.angles
+        if self.control == "position":
+            self._targets = position_targets(
+                self._targets, action, arm.lower, arm.upper, self.joint_delta, gain, bias
+            )
+            targets = self._targets
+        else:
+            targets, self._velocity = velocity_targets(
+                arm.angles, self._velocity, action, arm.lower, arm.upper,
+                self.velocity_delta, self.velocity_max, gain, bias,
+            )  # fmt: skip
+        touch = self.world.move(targets, self.substeps, self._stop_links())
+        if self.obs_mode == "state":  # kinematic: the step's mean velocity
+            arm.velocities = (arm.angles - before) / STEP_SECONDS
+        return touch
+
     def _stop_links(self) -> frozenset[str]:
         if self.wrong_contact == "ignore":
             return self.win_links
