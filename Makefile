@@ -19,7 +19,7 @@ install:  ## create .venv and install pixelreach (editable) with the dev tools
 test:  ## the default test suite (a few minutes on 2 cores)
 	$(BIN)/python -m pytest -q
 
-test-slow:  ## the slow tests too (learning and sweeps)
+test-slow:  ## every test, the slow ones too (learning on the real arm)
 	$(BIN)/python -m pytest -q -m ""
 
 lint:  ## ruff check and format check

@@ -185,19 +185,25 @@ class ReplayMemory:
 
     def state_dict(self) -> dict[str, Any]:
         """A copy of everything (arrays, cursor, counters); the rng belongs to the owner."""
-        state: dict[str, Any] = {name: getattr(self, name).copy() for name in self._ARRAYS}
+        # Only the slots written so far: an early checkpoint stays small and quick to write.
+        used = min(self._written, self.n_slots)
+        state: dict[str, Any] = {name: getattr(self, name)[:used].copy() for name in self._ARRAYS}
         state.update({name.lstrip("_"): getattr(self, name) for name in self._SCALARS})
-        state["capacity"] = self.capacity
+        state["capacity"], state["n_slots"] = self.capacity, self.n_slots
         return state
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        if state["capacity"] != self.capacity or state["frames"].shape != self.frames.shape:
+        fits = state["frames"].shape[1:] == self.frames.shape[1:]
+        if state["capacity"] != self.capacity or state["n_slots"] != self.n_slots or not fits:
             raise ValueError(
                 f"replay state for capacity {state['capacity']}, frames "
-                f"{state['frames'].shape} does not fit capacity {self.capacity}, frames "
-                f"{self.frames.shape}"
+                f"{state['frames'].shape[1:]} does not fit capacity {self.capacity}, frames "
+                f"{self.frames.shape[1:]}"
             )
+        used = len(state["frames"])
         for name in self._ARRAYS:
-            np.copyto(getattr(self, name), state[name])
+            array = getattr(self, name)
+            array[used:] = -1 if name == "episode" else 0
+            np.copyto(array[:used], state[name])
         for name in self._SCALARS:
             setattr(self, name, type(getattr(self, name))(state[name.lstrip("_")]))
