@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+import warnings
+
+import gymnasium as gym
 import numpy as np
 import pytest
+from gymnasium.utils.env_checker import check_env
 
+import pixelreach  # noqa: F401  (registers PixelReach-v0)
 from pixelreach.camera import gl_list, projection_matrix, to_rgb_uint8, view_matrix
 from pixelreach.env import PixelReachEnv
 
@@ -82,6 +87,25 @@ def assert_infos_equal(a: list[dict], b: list[dict]) -> None:
                 assert x[key] == y[key], key
 
 
+def assert_check_env_clean(**kwargs) -> None:
+    """gymnasium's check_env on gym.make("PixelReach-v0", **kwargs) records no warning.
+
+    check_env makes one env per declared render mode. "human" opens pybullet's GUI window, which
+    needs an X server (BulletSim refuses it without DISPLAY, tests/sim/test_world.py) and allows
+    one per process, so only the rgb_array mode is checked."""
+    env = gym.make("PixelReach-v0", **kwargs)
+    base = env.unwrapped
+    assert "rgb_array" in base.metadata["render_modes"]
+    base.metadata = {**base.metadata, "render_modes": ["rgb_array"]}
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            check_env(base)
+        assert [str(w.message) for w in caught] == []
+    finally:
+        env.close()
+
+
 @pytest.fixture
 def helpers():
     """The plain helper functions above, for test modules (conftest is not importable by name
@@ -91,5 +115,6 @@ def helpers():
         rollout = staticmethod(rollout)
         assert_infos_equal = staticmethod(assert_infos_equal)
         assert_snapshots_equal = staticmethod(assert_snapshots_equal)
+        assert_check_env_clean = staticmethod(assert_check_env_clean)
 
     return H

@@ -1,13 +1,10 @@
 """PixelReach-v0 end to end on the real pybullet env: API, determinism, isolation, outcomes,
 control, info and argument checks."""
 
-import warnings
-
 import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils import seeding
-from gymnasium.utils.env_checker import check_env
 
 import pixelreach  # noqa: F401  (registers PixelReach-v0)
 from pixelreach.env import STEP_SECONDS
@@ -36,21 +33,8 @@ def play(env, actions, options=None):
 @pytest.mark.parametrize("dof", [2, 3])
 @pytest.mark.parametrize("control", ["position", "velocity"])
 @pytest.mark.parametrize("objective", ["arm", "gripper"])
-def test_check_env_passes_without_warnings(objective, control, dof):
-    env = gym.make("PixelReach-v0", objective=objective, control=control, dof=dof)
-    base = env.unwrapped
-    # check_env makes one env per declared render mode. "human" opens pybullet's GUI window,
-    # which needs an X server (BulletSim refuses it without DISPLAY, tests/sim/test_world.py)
-    # and allows one per process, so the suite checks the rgb_array mode only.
-    assert "rgb_array" in base.metadata["render_modes"]
-    base.metadata = {**base.metadata, "render_modes": ["rgb_array"]}
-    try:
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            check_env(base)
-        assert [str(w.message) for w in caught] == []
-    finally:
-        env.close()
+def test_check_env_passes_without_warnings(objective, control, dof, helpers):
+    helpers.assert_check_env_clean(objective=objective, control=control, dof=dof)
 
 
 def test_gym_make_passes_kwargs():

@@ -1,11 +1,8 @@
 """The lesson's MDP: torque control (real dynamics) and the state observation."""
 
-import warnings
-
 import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
 
 import pixelreach  # noqa: F401  (registers PixelReach-v0)
 from pixelreach.env import PixelReachEnv
@@ -25,17 +22,8 @@ def pose(*angles):
         ("velocity", "state", 3),
     ],
 )
-def test_check_env_passes_without_warnings(control, obs, dof):
-    env = gym.make("PixelReach-v0", control=control, obs=obs, dof=dof)
-    base = env.unwrapped
-    base.metadata = {**base.metadata, "render_modes": ["rgb_array"]}  # no GUI (see test_env)
-    try:
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            check_env(base)
-        assert [str(w.message) for w in caught] == []
-    finally:
-        env.close()
+def test_check_env_passes_without_warnings(control, obs, dof, helpers):
+    helpers.assert_check_env_clean(control=control, obs=obs, dof=dof)
 
 
 def test_spaces(make_env):
