@@ -35,6 +35,8 @@ def run_job(cfg: DictConfig) -> float:
         return _fail(run_dir, str(err), in_sweep, code=130)
     except NonFiniteError as err:
         return _fail(run_dir, str(err), in_sweep, code=1)
+    except FileNotFoundError as err:  # train.resume pointing at no checkpoint
+        return _fail(run_dir, str(err), in_sweep, code=2, keep=False)
     except Exception as err:  # a sweep job logs its own failure and lets the others run
         if not in_sweep:
             raise

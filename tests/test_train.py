@@ -201,3 +201,11 @@ def test_interrupt_then_resume_equals_an_unbroken_run(tmp_path):
 def test_lesson_only_settings_are_refused_by_train(override):
     with pytest.raises(ValueError, match=override.split("=")[0]):
         validate(compose_cfg(override))
+
+
+def test_resume_from_nothing_is_one_line(tmp_path):
+    missing = tmp_path / "no_such_run"
+    proc = cli(f"train.resume={missing}")
+    assert proc.returncode == 2
+    assert proc.stderr.strip() == f"error: no checkpoint at {missing}"
+    assert not missing.exists()  # Hydra's would-be run dir is not left behind

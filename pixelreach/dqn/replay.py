@@ -194,7 +194,8 @@ class ReplayMemory:
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         fits = state["frames"].shape[1:] == self.frames.shape[1:]
-        if state["capacity"] != self.capacity or state["n_slots"] != self.n_slots or not fits:
+        n_slots = state.get("n_slots", len(state["frames"]))  # older bundles kept every slot
+        if state["capacity"] != self.capacity or n_slots != self.n_slots or not fits:
             raise ValueError(
                 f"replay state for capacity {state['capacity']}, frames "
                 f"{state['frames'].shape[1:]} does not fit capacity {self.capacity}, frames "
