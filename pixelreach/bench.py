@@ -12,16 +12,16 @@ and bookkeeping. Each subcommand is a ``cmd_*`` function registered in :func:`bu
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import statistics
 import sys
-import tempfile
 import time
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
+
+from pixelreach.atomic import write_json
 
 ENV_TARGETS = {
     "steps_per_s_floor": 300.0,  # below this a laptop run of the report takes too long
@@ -49,22 +49,6 @@ def machine_info() -> dict[str, Any]:
         "pybullet": of("pybullet"),
         "torch": of("torch"),
     }
-
-
-def write_json_atomic(data: dict, path: str | Path) -> Path:
-    """Write ``data`` as JSON next to ``path`` under a temporary name, then rename it over."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            json.dump(data, f, indent=2, sort_keys=False)
-            f.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
 
 
 def _now() -> str:
@@ -201,7 +185,7 @@ def print_env(report: dict) -> None:
 def cmd_env(args: argparse.Namespace) -> int:
     report = bench_env(steps=args.steps, repeats=args.repeats, seed=args.seed)
     print_env(report)
-    path = write_json_atomic(report, args.out)
+    path = write_json(report, args.out)
     print(f"  wrote {path}")
     return 0
 
@@ -219,7 +203,7 @@ def cmd_learn(args: argparse.Namespace) -> int:
     )
     report = {"benchmark": "learn", "when": _now(), "machine": machine_info(), **report}
     print_learn(report)
-    print(f"  wrote {write_json_atomic(report, args.out)}")
+    print(f"  wrote {write_json(report, args.out)}")
     return 0 if all("error" not in r for r in report["runs"]) else 1
 
 

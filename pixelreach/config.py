@@ -212,8 +212,7 @@ def validate(cfg: DictConfig) -> Config:
 
 def env_kwargs(env: EnvConfig) -> dict[str, Any]:
     """PixelReachEnv arguments from the env config."""
-    kw = asdict(env)
-    kw["camera"] = {k: tuple(v) if isinstance(v, list) else v for k, v in kw["camera"].items()}
+    kw = asdict(env)  # PixelReachEnv turns the camera dict into a CameraSpec itself
     kw["target_x_range"] = tuple(kw["target_x_range"])
     return kw
 

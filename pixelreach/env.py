@@ -159,6 +159,10 @@ class PixelReachEnv(gym.Env):
         if unknown:
             raise ValueError(f"win_links names unknown arm links: {sorted(unknown)}")
         self.arm = self.world.arm
+        # contacts that end a move and an episode: every arm link, or only the winning ones
+        self._stop = frozenset(self.arm.link_index) - {"world"}
+        if wrong_contact == "ignore":
+            self._stop = self.win_links
         self.n_joints = n = len(self.arm.joints)
         if control == "torque":
             self.world.torque_mode()
@@ -229,7 +233,7 @@ class PixelReachEnv(gym.Env):
         self._tip = tip
         distance = self._distance(frame)
 
-        outcome = classify(touch.links & self._stop_links(), self.win_links)
+        outcome = classify(touch.links & self._stop, self.win_links)
         if outcome is None and touch.grounded:
             outcome = "ground"
         terminated = outcome is not None
@@ -272,11 +276,7 @@ class PixelReachEnv(gym.Env):
         """Restore ``get_state``'s snapshot; returns the observation seen in that state."""
         self.world.place_tube(state["tube_x"])
         if state.get("gap") is not None:
-            self._apply_gap(
-                simgap.SimGap(
-                    **{k: tuple(v) if isinstance(v, list) else v for k, v in state["gap"].items()}
-                )
-            )
+            self._apply_gap(simgap.SimGap.from_dict(state["gap"]))
         elif "gap" in state:
             self._apply_gap(simgap.NOMINAL)
         self._pending = deque(state.get("pending", ()))
@@ -299,7 +299,7 @@ class PixelReachEnv(gym.Env):
         if self.control == "torque":
             torques = joint_torques(action, self.max_torque, self.n_joints, gain, bias)
             return self.world.drive(
-                torques, self.torque_substeps, self._stop_links(), self.gravity_compensation
+                torques, self.torque_substeps, self._stop, self.gravity_compensation
             )
         arm, before = self.arm, self.arm.angles
         if self.control == "position":
@@ -312,15 +312,10 @@ class PixelReachEnv(gym.Env):
                 arm.angles, self._velocity, action, arm.lower, arm.upper,
                 self.velocity_delta, self.velocity_max, gain, bias,
             )  # fmt: skip
-        touch = self.world.move(targets, self.substeps, self._stop_links())
+        touch = self.world.move(targets, self.substeps, self._stop)
         if self.obs_mode == "state":  # kinematic: the step's mean velocity
             arm.velocities = (arm.angles - before) / STEP_SECONDS
         return touch
-
-    def _stop_links(self) -> frozenset[str]:
-        if self.wrong_contact == "ignore":
-            return self.win_links
-        return frozenset(self.arm.link_index) - {"world"}
 
     def _distance(self, frame) -> float:
         return box_distance(self.arm.middle_aabb(frame), self.world.tube_aabb())

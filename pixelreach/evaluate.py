@@ -21,12 +21,13 @@ from omegaconf import MISSING, DictConfig, OmegaConf
 
 from pixelreach import checkpoint as ckpt
 from pixelreach import simgap
+from pixelreach.atomic import write_json
 from pixelreach.camera import write_mp4
 from pixelreach.config import Config, env_kwargs
 from pixelreach.dqn import DQNAgent
 from pixelreach.env import STEP_SECONDS, PixelReachEnv
 from pixelreach.rewards import OUTCOMES
-from pixelreach.runner import pick_device, write_json
+from pixelreach.runner import pick_device
 
 VIDEO_EPISODES = 3  # episodes recorded with video=true
 RENDERS = ("none", "human")

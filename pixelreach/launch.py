@@ -14,8 +14,9 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig
 
+from pixelreach.atomic import write_json
 from pixelreach.config import Config, validate
-from pixelreach.runner import Interrupted, NonFiniteError, train, write_json
+from pixelreach.runner import Interrupted, NonFiniteError, train
 
 log = logging.getLogger("pixelreach")
 

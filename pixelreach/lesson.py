@@ -21,8 +21,6 @@ applies to what the climber maximises.
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import sys
 import time
 from dataclasses import dataclass, field
@@ -31,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from pixelreach import simgap
+from pixelreach.atomic import write_json
 from pixelreach.env import PixelReachEnv
 
 MODES = ("sparse", "shaped", "misshaped", "potential")
@@ -223,14 +222,6 @@ def print_table(rows: list[dict], gap: str, seeds: int, seconds: float) -> None:
         f"reach: the hand touches the tube; dist: final distance (m); speed: max tip speed "
         f"(m/s); R: discounted return. {seconds:.1f} s"
     )
-
-
-def write_json(data: dict, path: Path) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data, indent=2) + "\n")
-    os.replace(tmp, path)
-    return path
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import contextlib
-import json
 import math
-import os
 import random
 import signal
 import time
@@ -17,6 +15,7 @@ import torch
 from tqdm import tqdm
 
 from pixelreach import checkpoint
+from pixelreach.atomic import write_json, write_text
 from pixelreach.camera import frame_strip, write_mp4
 from pixelreach.config import Config, env_kwargs
 from pixelreach.dqn import DQNAgent
@@ -265,17 +264,9 @@ def flat_config(cfg: Config) -> dict:
     return out
 
 
-def write_json(obj: dict, path: Path) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(obj, indent=2, default=str))
-    os.replace(tmp, path)
-
-
 def write_history(rows: list[dict], path: Path) -> None:
     if not rows:
         return
-    tmp = path.with_name(path.name + ".tmp")
     keys = list(rows[0])
     lines = [",".join(keys)] + [",".join(str(r[k]) for k in keys) for r in rows]
-    tmp.write_text("\n".join(lines) + "\n")
-    os.replace(tmp, path)
+    write_text("\n".join(lines) + "\n", path)

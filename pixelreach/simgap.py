@@ -52,6 +52,11 @@ class SimGap:
     def to_dict(self) -> dict:
         return asdict(self)
 
+    @classmethod
+    def from_dict(cls, saved: dict) -> SimGap:
+        """Inverse of to_dict, also for JSON/YAML copies whose tuples came back as lists."""
+        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in saved.items()})
+
 
 NOMINAL = SimGap()
 
