@@ -31,13 +31,13 @@ format:  ## apply ruff's fixes and formatting
 	$(BIN)/ruff format .
 
 bench:  ## env and render speed -> outputs/bench/env.json
-	$(BIN)/python -m pixelreach.bench env
+	$(BIN)/pixelreach-bench env
 
 bench-learn:  ## 5 seeds x both objectives -> outputs/bench/learn.json
-	$(BIN)/python -m pixelreach.bench learn
+	$(BIN)/pixelreach-bench learn
 
 study:  ## summarise the newest sweep under outputs/multirun (or SWEEP=dir)
-	$(BIN)/python -m pixelreach.study $(or $(SWEEP),latest)
+	$(BIN)/pixelreach-study $(or $(SWEEP),latest)
 
 clean:  ## remove caches (keeps outputs/)
 	rm -rf .pytest_cache .ruff_cache build *.egg-info

@@ -1,18 +1,7 @@
 """Evaluate a trained run greedily: `python evaluate.py checkpoint=<run dir> episodes=100
-sim_gap=true video=true` (Hydra; conf/evaluate.yaml; see pixelreach/evaluate.py)."""
+sim_gap=true video=true` (the installed `pixelreach-evaluate`; see README)."""
 
-import hydra
-from omegaconf import DictConfig
-
-from pixelreach.evaluate import cli, register
-
-register()
-
-
-@hydra.main(version_base="1.3", config_path="conf", config_name="evaluate")
-def main(cfg: DictConfig) -> None:
-    cli(cfg)
-
+from pixelreach.training.app import evaluate_main
 
 if __name__ == "__main__":
-    main()
+    evaluate_main()

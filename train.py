@@ -1,18 +1,9 @@
-"""Train the pixel DQN: `python train.py lr=0.01 objective=gripper` (Hydra; see README)."""
+"""Train the pixel DQN: `python train.py lr=0.01 objective=gripper` (Hydra; see README).
 
-import hydra
-from omegaconf import DictConfig
+The same app as the installed `pixelreach-train`; its configs ship in pixelreach/conf.
+"""
 
-from pixelreach.config import register
-from pixelreach.launch import run_job
-
-register()
-
-
-@hydra.main(version_base="1.3", config_path="conf", config_name="config")
-def main(cfg: DictConfig) -> float:
-    return run_job(cfg)
-
+from pixelreach.training.app import train
 
 if __name__ == "__main__":
-    main()
+    train()

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from pixelreach.rewards import (
+from pixelreach.env.rewards import (
     TABLE1,
     Reward,
     exponential_reward,

@@ -8,7 +8,7 @@ import numpy as np
 from torch.utils.tensorboard import SummaryWriter
 from torch.utils.tensorboard.summary import hparams
 
-from pixelreach.rewards import OUTCOMES
+from pixelreach.env.rewards import OUTCOMES
 
 METRICS = ("accuracy/last100", "accuracy/cumulative", "accuracy/ma50")
 

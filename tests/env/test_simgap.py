@@ -5,10 +5,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from pixelreach import simgap
-from pixelreach.config import EnvConfig
-from pixelreach.env import PixelReachEnv
-from pixelreach.simgap import NOMINAL, PRESETS, SimGap
+from pixelreach.env import PixelReachEnv, simgap
+from pixelreach.env.simgap import NOMINAL, PRESETS, SimGap
+from pixelreach.training.config import EnvConfig
 
 
 def pose(*angles):

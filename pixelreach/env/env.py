@@ -15,7 +15,6 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from pixelreach import simgap
 from pixelreach.camera import (
     CameraSpec,
     gl_list,
@@ -24,8 +23,9 @@ from pixelreach.camera import (
     to_rgb_uint8,
     view_matrix,
 )
-from pixelreach.objective import OBJECTIVES, WIN_LINKS, classify
-from pixelreach.rewards import REWARDS, TABLE1, Reward
+from pixelreach.env import simgap
+from pixelreach.env.objective import OBJECTIVES, WIN_LINKS, classify
+from pixelreach.env.rewards import REWARDS, TABLE1, Reward
 from pixelreach.sim import (
     CONTROLS,
     BulletSim,

@@ -22,6 +22,7 @@ hydra:
     dir: outputs/multirun/${now:%Y-%m-%d_%H-%M-%S}
     subdir: ${hydra.job.num}_${hydra.job.override_dirname}
   job:
+    name: train  # the log file is train.log whichever entry point started the app
     chdir: false
     config:
       override_dirname:

@@ -15,10 +15,10 @@ import pytest
 from hydra import compose, initialize_config_dir
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
-from pixelreach.config import register, validate
-from pixelreach.runner import NonFiniteError, train
+from pixelreach.training.config import register, validate
+from pixelreach.training.loop import NonFiniteError, train
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 # Shrunk far enough that a run takes a few seconds, still through every code path.
 SMALL = ["+experiment=debug", "train.video_episodes=0"]
 TAGS = [
@@ -41,7 +41,7 @@ TAGS = [
 
 def compose_cfg(*overrides: str):
     register()
-    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+    with initialize_config_dir(config_dir=str(ROOT / "pixelreach" / "conf"), version_base="1.3"):
         return compose("config", overrides=list(overrides))
 
 

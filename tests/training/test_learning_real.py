@@ -8,17 +8,17 @@ from pathlib import Path
 import pytest
 from hydra import compose, initialize_config_dir
 
-from pixelreach.config import register, validate
-from pixelreach.runner import train
+from pixelreach.training.config import register, validate
+from pixelreach.training.loop import train
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.mark.slow
 def test_defaults_reach_the_arm_rubric_from_pixels(tmp_path):
     register()
     overrides = ["objective=arm", "train.episodes=150", "train.video_episodes=0"]
-    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+    with initialize_config_dir(config_dir=str(ROOT / "pixelreach" / "conf"), version_base="1.3"):
         cfg = validate(compose("config", overrides=[*overrides, "train.progress=false"]))
     results = train(cfg, tmp_path)
     assert results["episodes_to_90"] is not None and results["episodes_to_90"] <= 150

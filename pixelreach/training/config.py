@@ -15,10 +15,10 @@ from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig, OmegaConf
 
 from pixelreach.dqn import AgentConfig
-from pixelreach.objective import OBJECTIVES
-from pixelreach.rewards import REWARDS
+from pixelreach.env.objective import OBJECTIVES
+from pixelreach.env.rewards import REWARDS
+from pixelreach.env.simgap import PRESETS, resolve
 from pixelreach.sim import CONTROLS
-from pixelreach.simgap import PRESETS, resolve
 
 
 @dataclass

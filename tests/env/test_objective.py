@@ -1,6 +1,6 @@
 """Which touches win: the two objectives of the original project."""
 
-from pixelreach.objective import OBJECTIVES, WIN_LINKS, classify
+from pixelreach.env.objective import OBJECTIVES, WIN_LINKS, classify
 from pixelreach.sim import ARM_LINKS
 
 

@@ -14,14 +14,14 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-from pixelreach import checkpoint
-from pixelreach.atomic import write_json, write_text
 from pixelreach.camera import frame_strip, write_mp4
-from pixelreach.config import Config, env_kwargs
 from pixelreach.dqn import DQNAgent
 from pixelreach.env import PixelReachEnv
-from pixelreach.metrics import Tally
-from pixelreach.tb import RunLog
+from pixelreach.training import checkpoint
+from pixelreach.training.config import Config, env_kwargs
+from pixelreach.training.files import write_json, write_text
+from pixelreach.training.metrics import Tally
+from pixelreach.training.runlog import RunLog
 
 HISTORY_KEYS = ("return", "length", "final_distance", "max_tip_speed")
 

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from pixelreach import lesson
+from pixelreach.lesson import hill_climb as lesson
 
 
 @pytest.fixture

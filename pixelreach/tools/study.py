@@ -1,7 +1,7 @@
 """Summarise a Hydra sweep: a table in the report's form (Table 3) and its figures.
 
-    python -m pixelreach.study outputs/multirun/2026-12-13_20-00-00
-    python -m pixelreach.study latest            # the newest sweep under outputs/multirun
+    pixelreach-study outputs/multirun/2026-12-13_20-00-00
+    pixelreach-study latest            # the newest sweep under outputs/multirun
 
 Reads every job directory (results.json, the TensorBoard events, .hydra/overrides.yaml), groups
 the jobs by the swept keys other than the seed, and writes study.md, study.csv,
@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from pixelreach.metrics import rolling_accuracy
+from pixelreach.training.metrics import rolling_accuracy
 
 REPLICATE_KEYS = ("seed",)  # swept to repeat a setting, not to compare settings
 
@@ -222,7 +222,7 @@ def latest_sweep(root: Path = Path("outputs/multirun")) -> Path:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(
-        prog="python -m pixelreach.study",
+        prog="pixelreach-study",
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )

@@ -19,15 +19,14 @@ import torch
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, OmegaConf
 
-from pixelreach import checkpoint as ckpt
-from pixelreach import simgap
-from pixelreach.atomic import write_json
 from pixelreach.camera import write_mp4
-from pixelreach.config import Config, env_kwargs
 from pixelreach.dqn import DQNAgent
-from pixelreach.env import STEP_SECONDS, PixelReachEnv
-from pixelreach.rewards import OUTCOMES
-from pixelreach.runner import pick_device
+from pixelreach.env import STEP_SECONDS, PixelReachEnv, simgap
+from pixelreach.env.rewards import OUTCOMES
+from pixelreach.training import checkpoint as ckpt
+from pixelreach.training.config import Config, env_kwargs
+from pixelreach.training.files import write_json
+from pixelreach.training.loop import pick_device
 
 VIDEO_EPISODES = 3  # episodes recorded with video=true
 RENDERS = ("none", "human")

@@ -14,9 +14,9 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig
 
-from pixelreach.atomic import write_json
-from pixelreach.config import Config, validate
-from pixelreach.runner import Interrupted, NonFiniteError, train
+from pixelreach.training.config import Config, validate
+from pixelreach.training.files import write_json
+from pixelreach.training.loop import Interrupted, NonFiniteError, train
 
 log = logging.getLogger("pixelreach")
 

@@ -1,9 +1,9 @@
-"""The learning benchmark: both objectives x 5 seeds through the real ``train.py``.
+"""The learning benchmark: both objectives x 5 seeds through the installed training app.
 
-    python -m pixelreach.bench learn [--seeds 0 1 2 3 4] [--jobs 2] [-- extra overrides]
+    pixelreach-bench learn [--seeds 0 1 2 3 4] [--jobs 2] [-- extra overrides]
 
-Each run is ``python train.py objective=<o> seed=<s> train.episodes=<n>`` in its own directory
-under outputs/bench/learn/; the figures come from its results.json and episodes.csv.
+Each run is ``python -m pixelreach train objective=<o> seed=<s> train.episodes=<n>`` in its own
+directory under outputs/bench/learn/; the figures come from its results.json and episodes.csv.
 """
 
 from __future__ import annotations
@@ -17,9 +17,8 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from pixelreach.metrics import episodes_to, rolling_accuracy
+from pixelreach.training.metrics import rolling_accuracy
 
-ROOT = Path(__file__).resolve().parents[1]
 # The issue's floors (rubric in episodes) and the project's aims.
 TARGETS = {
     "arm": {"floor": ("episodes_to_90", 300), "aim": ("accuracy_at_100", 0.98)},
@@ -31,7 +30,9 @@ def run_one(objective: str, seed: int, episodes: int, out: Path, extra: list[str
     run_dir = out / f"{objective}_seed{seed}"
     cmd = [
         sys.executable,
-        str(ROOT / "train.py"),
+        "-m",
+        "pixelreach",
+        "train",
         f"objective={objective}",
         f"seed={seed}",
         f"train.episodes={episodes}",
@@ -42,7 +43,7 @@ def run_one(objective: str, seed: int, episodes: int, out: Path, extra: list[str
         *extra,
     ]
     started = time.perf_counter()
-    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
         return {"objective": objective, "seed": seed, "error": proc.stderr.strip()[-2000:]}
     results = json.loads((run_dir / "results.json").read_text())
@@ -61,9 +62,7 @@ def run_one(objective: str, seed: int, episodes: int, out: Path, extra: list[str
         "accuracy_last100": results["accuracy_last100"],
         "accuracy_at_100": float(acc[99]) if len(acc) >= 100 else None,
         "accuracy_at_200": float(acc[199]) if len(acc) >= 200 else None,
-        "episodes_to_80": episodes_to(wins, 0.8),
-        "episodes_to_90": episodes_to(wins, 0.9),
-        "episodes_to_95": episodes_to(wins, 0.95),
+        **{f"episodes_to_{p}": results[f"episodes_to_{p}"] for p in (80, 90, 95)},
         "outcomes_per_episode": outcomes,
         "run_dir": str(run_dir),
     }

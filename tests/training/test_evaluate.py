@@ -10,9 +10,9 @@ from pathlib import Path
 import pytest
 from omegaconf import OmegaConf
 
-from pixelreach.evaluate import EvalConfig, EvalError, cli, evaluate
+from pixelreach.training.evaluate import EvalConfig, EvalError, cli, evaluate
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 KEYS = {
     "reach_rate",
     "mean_final_distance",

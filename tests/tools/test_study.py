@@ -10,9 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from pixelreach.study import main as study_main
+from pixelreach.tools.study import main as study_main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TINY = ["+experiment=debug", "train.episodes=3", "env.max_steps=10", "train.video_episodes=0"]
 
 

@@ -28,9 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pixelreach import simgap
-from pixelreach.atomic import write_json
-from pixelreach.env import PixelReachEnv
+from pixelreach.env import PixelReachEnv, simgap
+from pixelreach.training.files import write_json
 
 MODES = ("sparse", "shaped", "misshaped", "potential")
 HAND = ("gripperbase", "gripper_middle", "gripper_left", "gripper_right")

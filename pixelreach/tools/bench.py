@@ -1,7 +1,7 @@
 """Speed benchmarks (DESIGN.md §6): figures printed and written to a JSON file, never asserted.
 
-    python -m pixelreach.bench env [--steps N] [--repeats R] [--out PATH]
-    python -m pixelreach.bench learn [--seeds ...] [--jobs 2] [-- train.py overrides]
+    pixelreach-bench env [--steps N] [--repeats R] [--out PATH]
+    pixelreach-bench learn [--seeds ...] [--jobs 2] [-- train.py overrides]
 
 ``env`` times ``env.step`` of the default PixelReach-v0 (64x64 TinyRenderer camera, random
 actions, resets included) against the bare ``getCameraImage`` call the env makes for each frame,
@@ -21,7 +21,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
-from pixelreach.atomic import write_json
+from pixelreach.training.files import write_json
 
 ENV_TARGETS = {
     "steps_per_s_floor": 300.0,  # below this a laptop run of the report takes too long
@@ -191,7 +191,7 @@ def cmd_env(args: argparse.Namespace) -> int:
 
 
 def cmd_learn(args: argparse.Namespace) -> int:
-    from pixelreach.bench_learn import bench_learn, print_learn
+    from pixelreach.tools.bench_learn import bench_learn, print_learn
 
     episodes = {"arm": args.episodes_arm, "gripper": args.episodes_gripper}
     report = bench_learn(
@@ -210,7 +210,7 @@ def cmd_learn(args: argparse.Namespace) -> int:
 # -- command line ---------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
-        prog="python -m pixelreach.bench",
+        prog="pixelreach-bench",
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )

@@ -1,0 +1,1 @@
+"""Tools over finished runs and sweeps: study tables and figures, README pictures, benchmarks."""

@@ -1,0 +1,37 @@
+"""The command-line apps: Hydra entry points over the configs shipped in pixelreach/conf.
+
+Installed as console scripts (``pixelreach-train``, ``pixelreach-evaluate``), reachable as
+``python -m pixelreach train|evaluate ...``, and wrapped by the repository's train.py and
+evaluate.py. The configs live inside the package, so an installed wheel runs from any directory.
+"""
+
+from __future__ import annotations
+
+import hydra
+from omegaconf import DictConfig
+
+from pixelreach.training import config, evaluate, launch
+
+CONFIGS = "pkg://pixelreach.conf"
+
+
+@hydra.main(version_base="1.3", config_path=CONFIGS, config_name="config")
+def _train(cfg: DictConfig) -> float:
+    return launch.run_job(cfg)
+
+
+@hydra.main(version_base="1.3", config_path=CONFIGS, config_name="evaluate")
+def _evaluate(cfg: DictConfig) -> None:
+    evaluate.cli(cfg)
+
+
+def train() -> None:
+    """``pixelreach-train [overrides]``: train (``-m`` sweeps), the report's values by default."""
+    config.register()
+    _train()
+
+
+def evaluate_main() -> None:
+    """``pixelreach-evaluate checkpoint=<run dir> [episodes=100] [sim_gap=true]``."""
+    evaluate.register()
+    _evaluate()
