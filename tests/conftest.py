@@ -34,7 +34,7 @@ def snapshot():
     """What an env's camera sees now and where its bodies are, read without stepping anything."""
 
     def take(env: PixelReachEnv) -> dict:
-        cam = env.camera
+        cam = env.camera.spec
         raw = env.sim.render(
             cam.width, cam.height, gl_list(view_matrix(cam)), gl_list(projection_matrix(cam))
         )

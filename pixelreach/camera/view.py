@@ -2,31 +2,90 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+MAX_PIXELS = 1024  # per side: TinyRenderer's cost grows with the area (a 1024^2 frame takes ~0.1 s)
+MAX_METRES = 100.0  # eye and look-at within this box around the origin; the world is ~2 m across
 
-@dataclass(frozen=True)
+
+def _point(value):
+    """A list of floats from any sequence of numbers; anything else is left for validate()."""
+    numbers = isinstance(value, (list, tuple)) and all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) for v in value
+    )
+    return [float(v) for v in value] if numbers else value
+
+
+@dataclass
 class CameraSpec:
-    """The side camera of the original world (reference §1.3): 3 m from the arm plane."""
+    """The side camera of the original world: 3 m from the arm's plane, looking along +y.
 
-    width: int = 64  # image width, pixels
-    height: int = 64  # image height, pixels
-    eye: tuple[float, float, float] = (0.5, -3.0, 0.85)  # camera position, metres
-    target: tuple[float, float, float] = (0.5, 0.0, 0.85)  # point looked at, metres (along +y)
-    up: tuple[float, float, float] = (0.0, 0.0, 1.0)  # image up direction
-    fov: float = 60.0  # vertical field of view, degrees
-    near: float = 0.1  # near clip plane, metres
-    far: float = 100.0  # far clip plane, metres
+    The one declaration of the camera's parameters: PixelReachEnv's ``camera=`` keyword and the
+    ``env.camera`` config group both build this.
+    """
+
+    width: int = 64
+    """Image width (pixels); the network input width (the original's INPUT_WIDTH)."""
+    height: int = 64
+    """Image height (pixels) (INPUT_HEIGHT)."""
+    eye: list[float] = field(default_factory=lambda: [0.5, -3.0, 0.85])
+    """Camera position (metres)."""
+    target: list[float] = field(default_factory=lambda: [0.5, 0.0, 0.85])
+    """Point the camera looks at (metres)."""
+    up: list[float] = field(default_factory=lambda: [0.0, 0.0, 1.0])
+    """Image up direction (unit-free; need not be normalised)."""
+    fov: float = 60.0
+    """Vertical field of view (degrees)."""
+    near: float = 0.1
+    """Near clip plane (metres)."""
+    far: float = 100.0
+    """Far clip plane (metres)."""
 
     def __post_init__(self):
-        if self.width < 8 or self.height < 8:
-            raise ValueError(
-                f"camera width/height must be >= 8 pixels, got {self.width}x{self.height}"
+        self.eye, self.target, self.up = _point(self.eye), _point(self.target), _point(self.up)
+
+    def validate(self, prefix: str = "camera.") -> CameraSpec:
+        """Raise ValueError ``<key>=<value> <bound>`` for the first bad field; return self."""
+
+        def require(name: str, ok: bool, bound: str) -> None:
+            if not ok:
+                raise ValueError(f"{prefix}{name}={getattr(self, name)!r} {bound}")
+
+        for name in ("width", "height"):
+            value = getattr(self, name)
+            ok = isinstance(value, int) and not isinstance(value, bool)
+            require(
+                name,
+                ok and 8 <= value <= MAX_PIXELS,
+                f"must be a whole number in [8, {MAX_PIXELS}]",
             )
-        if not 1.0 <= self.fov <= 170.0:
-            raise ValueError(f"camera fov must be in [1, 170] degrees, got {self.fov}")
+        for name in ("eye", "target", "up"):
+            v = np.asarray(getattr(self, name), dtype=object)
+            ok = v.shape == (3,) and all(isinstance(x, (int, float)) for x in v)
+            ok = ok and all(np.isfinite(float(x)) and abs(x) <= MAX_METRES for x in v)
+            require(name, ok, f"must be 3 finite numbers within ±{MAX_METRES:g} m")
+        forward = np.subtract(self.target, self.eye)
+        require("target", np.linalg.norm(forward) >= 1e-3, "must be at least 1 mm from the eye")
+        require(
+            "up",
+            np.linalg.norm(np.cross(forward, self.up)) > 1e-6 * np.linalg.norm(self.up)
+            and np.linalg.norm(self.up) > 0,
+            "must not be zero or parallel to the view direction",
+        )
+        require(
+            "fov",
+            isinstance(self.fov, (int, float)) and 1.0 <= self.fov <= 170.0,
+            "must be in [1, 170] degrees",
+        )
+        require(
+            "near",
+            isinstance(self.near, (int, float)) and 0 < self.near < self.far,
+            "must be > 0 and below far",
+        )
+        require("far", isinstance(self.far, (int, float)) and self.far <= 1e4, "must be <= 10000")
+        return self
 
     @property
     def aspect(self) -> float:

@@ -12,7 +12,9 @@ lr: 0.01
 device: auto
 
 agent:
-  lr: ${lr}
+  lr: ${lr}  # one key: set lr (validation refuses an agent.lr that differs)
+env:
+  gamma: ${agent.gamma}  # the potential-based shaping discounts with the agent's gamma
 
 hydra:
   run:

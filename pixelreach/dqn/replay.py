@@ -38,6 +38,13 @@ def available_memory_bytes() -> int | None:
         return None
 
 
+def slots_for(capacity: int, extra_slots: int | None = None) -> int:
+    """Frame slots for ``capacity`` transitions: one per episode's last frame, plus the pending
+    frame (see the module docstring)."""
+    margin = capacity // 10 + 2 if extra_slots is None else max(2, int(extra_slots))
+    return capacity + margin
+
+
 class ReplayMemory:
     """Circular replay of (s_t, a_t, r_t, s_{t+1}, terminated) with frames stored once."""
 
@@ -51,9 +58,7 @@ class ReplayMemory:
         if capacity < 1:
             raise ValueError(f"capacity must be >= 1, got {capacity}")
         self.capacity = int(capacity)
-        # One slot per episode's last frame, plus the pending frame (see module docstring).
-        margin = self.capacity // 10 + 2 if extra_slots is None else max(2, int(extra_slots))
-        self.n_slots = self.capacity + margin
+        self.n_slots = slots_for(self.capacity, extra_slots)
         self.obs_shape = tuple(int(d) for d in obs_shape)
         self.rng = rng
         frame_bytes = int(np.prod(self.obs_shape))

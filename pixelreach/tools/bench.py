@@ -65,8 +65,8 @@ def bench_env(steps: int = 2000, repeats: int = 5, seed: int = 0, warmup: int = 
 
     env = gym.make("PixelReach-v0")
     base = env.unwrapped
-    spec = base.camera
-    view, proj = base._view, base._proj  # the matrices the env renders its frames with
+    spec = base.camera.spec
+    view, proj = base.camera.view, base.camera.proj  # the matrices the env renders frames with
     rng = np.random.default_rng(seed)
     n_actions = int(env.action_space.n)
     episodes = 0

@@ -107,7 +107,7 @@ def evaluate(args: EvalConfig) -> dict:
     except ValueError as err:
         raise EvalError(str(err)) from None
     run_dir, bundle, cfg = load(args.checkpoint, device)
-    kwargs = env_kwargs(cfg.env) | {"sim_gap": gap, "domain_randomization": False}
+    kwargs = env_kwargs(cfg) | {"sim_gap": gap, "domain_randomization": False}
     try:
         env = PixelReachEnv(**kwargs, render_mode="human" if args.render == "human" else None)
     except RuntimeError as err:  # the GUI without a display

@@ -127,7 +127,7 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
     random.seed(cfg.seed)
     np.random.seed(cfg.seed)
     torch.manual_seed(cfg.seed)
-    env = PixelReachEnv(**env_kwargs(cfg.env))
+    env = PixelReachEnv(**env_kwargs(cfg))
     agent = DQNAgent(
         env.observation_space, env.action_space, cfg.agent, device=device, seed=cfg.seed
     )
@@ -233,7 +233,7 @@ def finish(cfg: Config, run_dir: Path, prog: Progress, agent: DQNAgent, log: Run
 
 
 def record_greedy(cfg: Config, agent: DQNAgent, log: RunLog, run_dir: Path, step: int) -> None:
-    env = PixelReachEnv(**env_kwargs(cfg.env), render_mode="rgb_array")
+    env = PixelReachEnv(**env_kwargs(cfg), render_mode="rgb_array")
     try:
         for k in range(cfg.train.video_episodes):
             obs, _ = env.reset(seed=cfg.seed + 1000 + k)

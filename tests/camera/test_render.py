@@ -16,7 +16,7 @@ def teal(frame: np.ndarray) -> np.ndarray:
 
 
 def tube_pixel(env) -> np.ndarray:
-    return project(env.camera, [env.world.tube_x, 0.0, env.world.spec.length / 2])[0]
+    return project(env.camera.spec, [env.world.tube_x, 0.0, env.world.spec.length / 2])[0]
 
 
 def near(mask: np.ndarray, col_row, radius: float) -> tuple[int, int]:

@@ -38,7 +38,7 @@ def test_projection_matrix_matches_pybullet(spec):
 def test_default_camera_is_the_originals():
     spec = CameraSpec()
     assert (spec.width, spec.height, spec.fov) == (64, 64, 60.0)
-    assert spec.eye == (0.5, -3.0, 0.85)
+    assert spec.eye == [0.5, -3.0, 0.85]
     # looking along +y
     forward = np.subtract(spec.target, spec.eye)
     np.testing.assert_allclose(forward / np.linalg.norm(forward), [0, 1, 0])
@@ -63,10 +63,26 @@ def test_project_by_hand():
 
 @pytest.mark.parametrize("fov", [0.5, 0.0, 171.0, 200.0])
 def test_fov_out_of_range(fov):
-    with pytest.raises(ValueError, match="fov"):
-        CameraSpec(fov=fov)
+    with pytest.raises(ValueError, match=r"camera.fov=.* must be in \[1, 170\] degrees"):
+        CameraSpec(fov=fov).validate()
 
 
 def test_tiny_image_rejected():
-    with pytest.raises(ValueError, match="width/height"):
-        CameraSpec(width=4, height=64)
+    with pytest.raises(ValueError, match=r"camera.width=4 must be a whole number in \[8, 1024\]"):
+        CameraSpec(width=4, height=64).validate()
+
+
+@pytest.mark.parametrize(
+    "kwargs, key",
+    [
+        ({"eye": [1, 2]}, "eye"),
+        ({"eye": [0.5, 0.0, 0.85]}, "target"),  # the eye on its own look-at point
+        ({"target": [0.0, float("nan"), 0.0]}, "target"),
+        ({"up": [0.0, 1.0, 0.0]}, "up"),  # along the view direction
+        ({"width": 4096}, "width"),
+        ({"near": 0.0}, "near"),
+    ],
+)
+def test_impossible_cameras_are_refused_naming_the_key(kwargs, key):
+    with pytest.raises(ValueError, match=rf"^env\.camera\.{key}="):
+        CameraSpec(**kwargs).validate("env.camera.")

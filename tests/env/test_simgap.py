@@ -7,7 +7,7 @@ import pytest
 
 from pixelreach.env import PixelReachEnv, simgap
 from pixelreach.env.simgap import NOMINAL, PRESETS, SimGap
-from pixelreach.training.config import EnvConfig
+from pixelreach.env.config import EnvConfig
 
 
 def pose(*angles):
@@ -36,9 +36,9 @@ def test_bad_preset_names_it_and_lists_the_presets(make):
 
 
 def test_bad_preset_in_the_config_names_the_key():
-    with pytest.raises(ValueError, match=r"env.sim_gap='bogus' is not one of none, mild"):
-        EnvConfig(sim_gap="bogus")
-    assert EnvConfig(sim_gap="True").sim_gap == "default"
+    with pytest.raises(ValueError, match=r"env.sim_gap='bogus' must be one of none, mild"):
+        EnvConfig(sim_gap="bogus").validate("env.")
+    assert EnvConfig(sim_gap="True").validate().sim_gap == "default"
 
 
 def test_presets_grow_from_mild_to_harsh():
@@ -64,7 +64,7 @@ def test_sample_stays_within_the_preset_and_uses_the_rng():
 # -- the clean env is untouched -----------------------------------------------------------------
 def test_none_preset_is_the_clean_env(make_env, helpers):
     clean, none = make_env(), make_env(sim_gap="none")
-    assert none.gap == NOMINAL and none._gap is None
+    assert none.gap == NOMINAL and none.observe.gap is None  # the clean fast path
     a, b = helpers.rollout(clean, 0, 30), helpers.rollout(none, 0, 30)
     for x, y in zip(a[0], b[0], strict=True):
         np.testing.assert_array_equal(x, y)

@@ -1,0 +1,96 @@
+"""What the agent sees: the side camera's frame (the original's), or the lesson's state vector."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import gymnasium as gym
+import numpy as np
+
+from pixelreach.camera import (
+    CameraSpec,
+    gl_list,
+    perturb_frame,
+    projection_matrix,
+    to_rgb_uint8,
+    view_matrix,
+)
+from pixelreach.env.simgap import SimGap
+from pixelreach.sim import BulletSim, World
+
+# State bounds: angles (rad), joint velocities (rad/s, clipped), target position (m). Finite, as
+# Gymnasium's checker asks; the arm never comes near 50 rad/s at these torques.
+STATE_BOUNDS = (np.pi, 50.0, 5.0)
+
+
+class Camera:
+    """The nominal camera and the one that renders (a sim gap may move it), as GL matrices."""
+
+    def __init__(self, sim: BulletSim, spec: CameraSpec, render_size: int):
+        self.sim, self.spec, self.render_size = sim, spec, render_size
+        self.aim(spec)
+
+    def aim(self, spec: CameraSpec) -> None:
+        self.view = gl_list(view_matrix(spec))
+        self.proj = gl_list(projection_matrix(spec))
+        self.big = replace(spec, width=self.render_size, height=self.render_size)
+        self.big_proj = gl_list(projection_matrix(self.big))
+
+    def set_gap(self, gap: SimGap) -> None:
+        spec = self.spec
+        if gap.camera_moved:
+            spec = replace(
+                spec,
+                eye=list(np.add(spec.eye, gap.eye_shift)),
+                target=list(np.add(spec.target, gap.target_shift)),
+                fov=spec.fov + gap.fov_shift,
+            )
+        self.aim(spec)
+
+    def frame(self) -> np.ndarray:
+        """The observation: (height, width, 3) uint8 from the rendering camera."""
+        w, h = self.spec.width, self.spec.height
+        return to_rgb_uint8(self.sim.render(w, h, self.view, self.proj), w, h)
+
+    def view_frame(self) -> np.ndarray:
+        """render()'s larger rgb_array view from the same pose."""
+        n = self.render_size
+        return to_rgb_uint8(self.sim.render(n, n, self.view, self.big_proj), n, n)
+
+
+class Pixels:
+    """The camera's frame, with the sim gap's colour cast and sensor noise when in force."""
+
+    def __init__(self, camera: Camera, rng):
+        self.camera, self.rng = camera, rng  # rng: a callable returning the env's np_random
+        spec = camera.spec
+        self.space = gym.spaces.Box(0, 255, (spec.height, spec.width, 3), np.uint8)
+        self.gap: SimGap | None = None
+
+    def set_gap(self, gap: SimGap) -> None:
+        self.gap = gap if gap.frame_changed else None
+
+    def __call__(self) -> np.ndarray:
+        frame, gap = self.camera.frame(), self.gap
+        if gap is not None:
+            frame = perturb_frame(frame, gap.color_gain, gap.pixel_noise, self.rng())
+        return frame
+
+
+class State:
+    """Joint angles (rad), joint velocities (rad/s) and the target's position (m), float32."""
+
+    def __init__(self, world: World, target):
+        self.arm, self.target = world.arm, target  # target: a callable giving (x, y, z)
+        n = len(self.arm.joints)
+        angle, speed, where = STATE_BOUNDS
+        high = np.array([angle] * n + [speed] * n + [where] * 3, np.float32)
+        self.space = gym.spaces.Box(-high, high, dtype=np.float32)
+
+    def set_gap(self, gap: SimGap) -> None:
+        pass
+
+    def __call__(self) -> np.ndarray:
+        a, space = self.arm, self.space
+        state = np.concatenate([a.angles, a.velocities, self.target()]).astype(np.float32)
+        return np.clip(state, space.low, space.high)
