@@ -73,9 +73,11 @@ class Config:
         checks.integer("seed", self.seed, 0, SEED_MAX - self.train.repeats + 1)
         checks.choice("device", self.device, ("auto", "cpu", "cuda"))
         checks.require(
-            "device", self.device, self.device != "cuda" or torch.cuda.is_available(),
+            "device",
+            self.device,
+            self.device != "cuda" or torch.cuda.is_available(),
             "needs a CUDA device, and torch sees none",
-        )  # fmt: skip
+        )
         self.env.validate("env.")
         try:
             self.agent.validate()
@@ -83,37 +85,57 @@ class Config:
             raise checks.ConfigError(str(err).replace("AgentConfig.", "agent.")) from None
         self.train.validate()
         # One key each: agent.lr follows lr, and the potential's discount follows agent.gamma.
-        checks.require("agent.lr", self.agent.lr, self.agent.lr == self.lr,
-                       f"differs from lr={self.lr!r}: set lr, which agent.lr follows")  # fmt: skip
         checks.require(
-            "env.gamma", self.env.gamma, self.env.gamma == self.agent.gamma,
+            "agent.lr",
+            self.agent.lr,
+            self.agent.lr == self.lr,
+            f"differs from lr={self.lr!r}: set lr, which agent.lr follows",
+        )
+        checks.require(
+            "env.gamma",
+            self.env.gamma,
+            self.env.gamma == self.agent.gamma,
             f"differs from agent.gamma={self.agent.gamma!r}: set agent.gamma, which it follows",
-        )  # fmt: skip
+        )
         self._check_agent_fits_env()
         return self
 
     def _check_agent_fits_env(self) -> None:
         env, agent = self.env, self.agent
         # The DQN needs discrete actions and image observations; torque/state are the lesson's.
-        for key, value, ok in (("control", env.control, ("position", "velocity")),
-                               ("obs", env.obs, ("pixels",))):  # fmt: skip
+        for key, value, ok in (
+            ("control", env.control, ("position", "velocity")),
+            ("obs", env.obs, ("pixels",)),
+        ):
             checks.require(
-                f"env.{key}", value, value in ok,
+                f"env.{key}",
+                value,
+                value in ok,
                 f"is for python -m pixelreach.lesson; the DQN takes {' or '.join(ok)}",
-            )  # fmt: skip
+            )
         cam = env.camera
         for key in ("width", "height"):
-            checks.require(f"env.camera.{key}", getattr(cam, key), getattr(cam, key) >= MIN_FRAME,
-                           f"must be >= {MIN_FRAME} pixels for the DQN's three convolutions")  # fmt: skip
-        checks.require("agent.seq_len", agent.seq_len, agent.seq_len <= env.max_steps,
-                       f"must be <= env.max_steps={env.max_steps} (a sequence lies within an episode)")  # fmt: skip
+            checks.require(
+                f"env.camera.{key}",
+                getattr(cam, key),
+                getattr(cam, key) >= MIN_FRAME,
+                f"must be >= {MIN_FRAME} pixels for the DQN's three convolutions",
+            )
+        checks.require(
+            "agent.seq_len",
+            agent.seq_len,
+            agent.seq_len <= env.max_steps,
+            f"must be <= env.max_steps={env.max_steps} (a sequence lies within an episode)",
+        )
         need = slots_for(agent.replay_memory) * cam.width * cam.height * 3
         have = available_memory_bytes()
         checks.require(
-            "agent.replay_memory", agent.replay_memory, have is None or need <= have,
+            "agent.replay_memory",
+            agent.replay_memory,
+            have is None or need <= have,
             f"of {cam.width}x{cam.height} frames needs {need / 2**30:.1f} GiB, "
             f"more than the {(have or 0) / 2**30:.1f} GiB available",
-        )  # fmt: skip
+        )
 
     @staticmethod
     def from_dict(saved: dict) -> Config:

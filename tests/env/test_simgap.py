@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from pixelreach.env import PixelReachEnv, simgap
-from pixelreach.env.simgap import NOMINAL, PRESETS, SimGap
 from pixelreach.env.config import EnvConfig
+from pixelreach.env.simgap import NOMINAL, PRESETS, SimGap
 
 
 def pose(*angles):
