@@ -1,0 +1,255 @@
+"""What SAC and TD3 share: acting, storing, the update schedule, target networks, seeding and
+exact checkpoints. A subclass builds its networks and writes one gradient update."""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+from pathlib import Path
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+import torch
+from torch import nn
+
+from pixelreach.sac.config import OffPolicyConfig
+from pixelreach.sac.replay import ReplayBuffer
+
+Batch = dict[str, torch.Tensor]
+
+
+def td_target(
+    reward: torch.Tensor, terminated: torch.Tensor, next_value: torch.Tensor, gamma: float
+) -> torch.Tensor:
+    """r + gamma (1 - terminated) V(s'): terminated transitions don't bootstrap, truncated do."""
+    return reward + gamma * (1.0 - terminated.to(reward.dtype)) * next_value
+
+
+def polyak_update(target: nn.Module, source: nn.Module, tau: float) -> None:
+    """target <- (1 - tau) target + tau source, for every parameter."""
+    with torch.no_grad():
+        for t, s in zip(target.parameters(), source.parameters(), strict=True):
+            t.lerp_(s, tau)
+
+
+def optimizer_step(optimizer: torch.optim.Optimizer, loss: torch.Tensor) -> None:
+    optimizer.zero_grad(set_to_none=True)
+    loss.backward()
+    optimizer.step()
+
+
+def _check_spaces(name: str, obs_space: gym.Space, action_space: gym.Space) -> None:
+    if not isinstance(obs_space, gym.spaces.Box) or obs_space.dtype != np.float32:
+        raise ValueError(f"{name} needs a float32 Box observation space, got {obs_space}")
+    if not isinstance(action_space, gym.spaces.Box) or not (
+        np.all(action_space.low == -1.0) and np.all(action_space.high == 1.0)
+    ):
+        raise ValueError(f"{name} needs a Box(-1, 1) action space, got {action_space}")
+
+
+class OffPolicyAgent:
+    """Base of SACAgent and TD3Agent, driven like DQNAgent.
+
+    Loop: ``begin_episode(obs)``; then per step ``a = act(obs)``, env.step(a),
+    ``observe(a, r, obs', terminated, truncated)``, ``learn()``.
+
+    Subclasses set the class attributes below and implement _build, _explore_action,
+    _greedy_action, _update and exploration.
+    """
+
+    algorithm: ClassVar[str]
+    config_cls: ClassVar[type[OffPolicyConfig]]
+    _NETS: ClassVar[tuple[str, ...]]  # attribute names of the nn.Modules to checkpoint
+    _OPTIMIZERS: ClassVar[tuple[str, ...]]
+    _TENSORS: ClassVar[tuple[str, ...]] = ()  # learned tensors outside modules (log alpha)
+
+    def __init__(
+        self,
+        obs_space: gym.spaces.Box,
+        action_space: gym.spaces.Box,
+        cfg: OffPolicyConfig | None = None,
+        device: str | torch.device = "cpu",
+        seed: int = 0,
+    ) -> None:
+        name = type(self).__name__
+        _check_spaces(name, obs_space, action_space)
+        cfg = self.config_cls() if cfg is None else cfg
+        if not isinstance(cfg, self.config_cls):
+            raise ValueError(f"{name} needs a {self.config_cls.__name__}, got {type(cfg).__name__}")
+        self.cfg = cfg.validate()
+        self.device = torch.device(device)
+        self.seed = int(seed)
+        self.obs_shape = tuple(int(d) for d in obs_space.shape)
+        self.action_shape = tuple(int(d) for d in action_space.shape)
+        self.obs_dim = math.prod(self.obs_shape)
+        self.act_dim = math.prod(self.action_shape)
+        # Weight init from the seed without touching the caller's global torch RNG; every later
+        # torch draw uses self.generator, every numpy draw self.rng.
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(self.seed)
+            self._build(self.obs_dim, self.act_dim)
+        self.generator = torch.Generator(device=self.device)
+        self.generator.manual_seed(self.seed)
+        self.rng = np.random.Generator(np.random.PCG64(self.seed))
+        self.replay = ReplayBuffer(
+            self.cfg.replay_size, self.obs_shape, self.action_shape, self.rng
+        )
+        self.steps = 0  # non-greedy act() calls, never reset
+        self.updates = 0  # gradient updates (critic steps) taken
+        self._obs: np.ndarray | None = None  # the state the next observe() leaves from
+
+    # ------------------------------------------------------------ subclass API
+
+    def _build(self, obs_dim: int, act_dim: int) -> None:
+        """Create the networks on self.device and their optimizers (seeded by the caller)."""
+        raise NotImplementedError
+
+    def _explore_action(self, obs: torch.Tensor) -> np.ndarray:
+        """An exploring action for a (1, obs_dim) observation, once learning has started."""
+        raise NotImplementedError
+
+    def _greedy_action(self, obs: torch.Tensor) -> torch.Tensor:
+        """The noise-free action (1, act_dim)."""
+        raise NotImplementedError
+
+    def _update(self, batch: Batch) -> dict[str, float]:
+        """One gradient update on ``batch``; self.updates already counts it."""
+        raise NotImplementedError
+
+    @property
+    def exploration(self) -> float:
+        """The current exploration level, for logging."""
+        raise NotImplementedError
+
+    # ------------------------------------------------------------------ acting
+
+    def _obs_tensor(self, obs: np.ndarray) -> torch.Tensor:
+        flat = np.asarray(obs, dtype=np.float32).reshape(1, self.obs_dim)
+        return torch.tensor(flat, device=self.device)  # a copy: read-only arrays are fine
+
+    def _to_action(self, action: torch.Tensor) -> np.ndarray:
+        return action.cpu().numpy().reshape(self.action_shape).astype(np.float32)
+
+    def reset_hidden(self) -> None:
+        """No recurrent state here; kept so one runner drives every agent."""
+
+    def begin_episode(self, obs: np.ndarray) -> None:
+        """Call at every training env reset; greedy evaluation episodes need not."""
+        self._obs = np.array(obs, dtype=np.float32).reshape(self.obs_shape)
+
+    def act(self, obs: np.ndarray, greedy: bool = False) -> np.ndarray:
+        """An action in [-1, 1] for ``obs``: uniform random for the first learning_starts
+        steps, then the policy with exploration noise. greedy=True: the noise-free policy,
+        no random draws, steps unchanged."""
+        x = self._obs_tensor(obs)
+        if greedy:
+            with torch.no_grad():
+                return self._to_action(self._greedy_action(x))
+        random_phase = self.steps < self.cfg.learning_starts
+        self.steps += 1
+        if random_phase:
+            return self.rng.uniform(-1.0, 1.0, self.action_shape).astype(np.float32)
+        with torch.no_grad():
+            return self._explore_action(x)
+
+    def observe(
+        self,
+        action: np.ndarray,
+        reward: float,
+        next_obs: np.ndarray,
+        terminated: bool,
+        truncated: bool,
+    ) -> None:
+        """Store the step's transition (terminated stops bootstrapping; truncated does not)."""
+        if self._obs is None:
+            raise RuntimeError("observe() before begin_episode() of this episode")
+        next_obs = np.array(next_obs, dtype=np.float32).reshape(self.obs_shape)
+        self.replay.add(self._obs, np.asarray(action), reward, next_obs, terminated)
+        self._obs = None if terminated or truncated else next_obs
+
+    # ---------------------------------------------------------------- learning
+
+    def _sample(self) -> Batch:
+        batch = self.replay.sample(self.cfg.batch_size)
+        out = {k: torch.from_numpy(v).to(self.device) for k, v in batch.items()}
+        for key in ("obs", "next_obs", "action"):  # the networks see flat vectors
+            out[key] = out[key].flatten(1)
+        return out
+
+    def learn(self) -> dict[str, float] | None:
+        """updates_per_step gradient updates; the last one's metrics ("loss": critic loss,
+        "q_mean", ...), or None until learning starts."""
+        c = self.cfg
+        if self.steps < c.learning_starts or len(self.replay) < c.batch_size:
+            return None
+        metrics: dict[str, float] = {}
+        for _ in range(c.updates_per_step):
+            batch = self._sample()
+            self.updates += 1
+            metrics = self._update(batch)
+        return metrics
+
+    # ------------------------------------------------------------- checkpoints
+
+    def state_dict(self) -> dict[str, Any]:
+        """A deep copy of everything that shapes future behaviour, for an exact resume.
+
+        Only tensors, Python scalars/str/None and containers of them, so
+        torch.load(..., weights_only=True) reads it back.
+        """
+        state = {
+            "algorithm": self.algorithm,
+            "cfg": dataclasses.asdict(self.cfg),
+            "seed": self.seed,
+            "nets": {n: dict(getattr(self, n).state_dict()) for n in self._NETS},
+            "optimizers": {n: getattr(self, n).state_dict() for n in self._OPTIMIZERS},
+            "tensors": {n: getattr(self, n).detach() for n in self._TENSORS},
+            "steps": self.steps,
+            "updates": self.updates,
+            "obs": None if self._obs is None else torch.from_numpy(self._obs),
+            "rng": self.rng.bit_generator.state,
+            "torch_rng": self.generator.get_state(),
+        }
+        state = copy.deepcopy(state)  # tensors are live references otherwise
+        state["replay"] = self.replay.state_dict()  # already a copy
+        return state
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        if state["algorithm"] != self.algorithm:
+            raise ValueError(
+                f"a {state['algorithm']!r} checkpoint cannot load into {type(self).__name__}"
+            )
+        for n in self._NETS:
+            getattr(self, n).load_state_dict(state["nets"][n])
+        for n in self._OPTIMIZERS:
+            getattr(self, n).load_state_dict(state["optimizers"][n])
+        with torch.no_grad():
+            for n in self._TENSORS:
+                getattr(self, n).copy_(state["tensors"][n])
+        self.steps = int(state["steps"])
+        self.updates = int(state["updates"])
+        obs = state["obs"]
+        self._obs = None if obs is None else obs.cpu().numpy().copy()
+        self.rng.bit_generator.state = state["rng"]  # the replay shares this generator
+        self.generator.set_state(state["torch_rng"].cpu())
+        self.replay.load_state_dict(state["replay"])
+
+    def save(self, path: str | Path) -> None:
+        torch.save(self.state_dict(), Path(path))
+
+    @classmethod
+    def load(
+        cls,
+        path: str | Path,
+        obs_space: gym.spaces.Box,
+        action_space: gym.spaces.Box,
+        device: str | torch.device = "cpu",
+    ) -> OffPolicyAgent:
+        """Rebuild an agent, its config and seed included, from save()."""
+        state = torch.load(Path(path), map_location=device, weights_only=True)
+        cfg = cls.config_cls(**state["cfg"])
+        agent = cls(obs_space, action_space, cfg, device=device, seed=state["seed"])
+        agent.load_state_dict(state)
+        return agent

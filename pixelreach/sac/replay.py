@@ -1,0 +1,97 @@
+"""Circular float replay of (obs, action, reward, next_obs, terminated) with uniform sampling.
+
+Each row stores its own next_obs: vector observations are small, so storing them twice is
+simpler than sharing frames across rows and costs little.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import torch
+
+
+class ReplayBuffer:
+    """Fixed-capacity ring of transitions; the oldest row is overwritten once full."""
+
+    _ARRAYS = ("obs", "action", "reward", "next_obs", "terminated")
+
+    def __init__(
+        self,
+        capacity: int,
+        obs_shape: tuple[int, ...],
+        action_shape: tuple[int, ...],
+        rng: np.random.Generator,
+    ) -> None:
+        if capacity < 1:
+            raise ValueError(f"capacity={capacity!r} must be >= 1")
+        self.capacity = int(capacity)
+        self.obs_shape = tuple(int(d) for d in obs_shape)
+        self.action_shape = tuple(int(d) for d in action_shape)
+        self.rng = rng  # shared with the owner, who also saves its state
+        self.obs = np.zeros((self.capacity, *self.obs_shape), np.float32)
+        self.action = np.zeros((self.capacity, *self.action_shape), np.float32)
+        self.reward = np.zeros(self.capacity, np.float32)
+        self.next_obs = np.zeros_like(self.obs)
+        self.terminated = np.zeros(self.capacity, bool)  # the bootstrap mask; truncation isn't
+        self._cursor = 0  # the row the next add() writes
+        self._size = 0  # rows holding a transition
+
+    def __len__(self) -> int:
+        return self._size
+
+    def add(
+        self,
+        obs: np.ndarray,
+        action: np.ndarray,
+        reward: float,
+        next_obs: np.ndarray,
+        terminated: bool,
+    ) -> None:
+        k = self._cursor
+        self.obs[k] = obs
+        self.action[k] = action
+        self.reward[k] = reward
+        self.next_obs[k] = next_obs
+        self.terminated[k] = bool(terminated)
+        self._cursor = (k + 1) % self.capacity
+        self._size = min(self._size + 1, self.capacity)
+
+    def sample(self, batch: int) -> dict[str, np.ndarray]:
+        """``batch`` rows drawn uniformly with replacement: obs/next_obs (B, *obs_shape),
+        action (B, *action_shape) float32, reward (B,) float32, terminated (B,) bool."""
+        if self._size == 0:
+            raise ValueError("cannot sample from an empty replay buffer")
+        idx = self.rng.integers(0, self._size, size=batch)
+        return {name: getattr(self, name)[idx] for name in self._ARRAYS}
+
+    def state_dict(self) -> dict[str, Any]:
+        """A copy of the rows used so far (as torch tensors) and the cursor; not the rng."""
+        # Rows [0, size) are exactly the written ones: the ring fills from row 0.
+        state: dict[str, Any] = {
+            name: torch.from_numpy(getattr(self, name)[: self._size].copy())
+            for name in self._ARRAYS
+        }
+        state.update(capacity=self.capacity, cursor=self._cursor, size=self._size)
+        return state
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        obs_shape = tuple(state["obs"].shape[1:])
+        action_shape = tuple(state["action"].shape[1:])
+        if (state["capacity"], obs_shape, action_shape) != (
+            self.capacity,
+            self.obs_shape,
+            self.action_shape,
+        ):
+            raise ValueError(
+                f"replay state for capacity {state['capacity']}, obs {obs_shape}, action "
+                f"{action_shape} does not fit capacity {self.capacity}, obs {self.obs_shape}, "
+                f"action {self.action_shape}"
+            )
+        size = int(state["size"])
+        for name in self._ARRAYS:
+            array = getattr(self, name)
+            array[size:] = 0
+            np.copyto(array[:size], state[name].numpy())
+        self._cursor, self._size = int(state["cursor"]), size
