@@ -228,6 +228,7 @@ class OffPolicyAgent:
         with torch.no_grad():
             for n in self._TENSORS:
                 getattr(self, n).copy_(state["tensors"][n])
+        self.seed = int(state["seed"])
         self.steps = int(state["steps"])
         self.updates = int(state["updates"])
         obs = state["obs"]

@@ -11,6 +11,7 @@ validate() raises ValueError("<field>=<value!r> <bound>"); callers add their own
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from numbers import Real
 from typing import Any
@@ -75,7 +76,8 @@ class OffPolicyConfig:
         _check_real("tau", self.tau, 0.0, 1.0, "(]")
         sizes = self.hidden_sizes
         if (
-            not isinstance(sizes, (list, tuple))
+            not isinstance(sizes, Sequence)
+            or isinstance(sizes, str)
             or not sizes
             or not all(_is_int(n) and n >= 1 for n in sizes)
         ):

@@ -16,7 +16,9 @@ SMALL = {"hidden_sizes": (32, 32), "batch_size": 16, "learning_starts": 20, "rep
 def make_agent(kind: str, env: gym.Env | None = None, seed: int = 0, **cfg):
     env = env or PointGoalEnv()
     agent_cls, cfg_cls = AGENTS[kind]
-    return agent_cls(env.observation_space, env.action_space, cfg_cls(**{**SMALL, **cfg}), seed=seed)
+    return agent_cls(
+        env.observation_space, env.action_space, cfg_cls(**{**SMALL, **cfg}), seed=seed
+    )
 
 
 def run(agent, env: gym.Env, steps: int, seed: int = 0, obs=None, learn: bool = True):

@@ -1,0 +1,135 @@
+"""Checkpoints are data: weights_only loading, an identical next step, an exact resume."""
+
+import copy
+import io
+
+import numpy as np
+import pytest
+import torch
+
+from .common import AGENTS, make_agent, run
+from .point_env import PointGoalEnv
+
+KINDS = sorted(AGENTS)
+
+
+def assert_plain_data(value, where="state"):
+    """Only tensors, Python scalars/str/None and plain lists/tuples/dicts of them."""
+    if value is None or isinstance(value, torch.Tensor):
+        return
+    if type(value) in (int, float, bool, str):
+        return
+    if type(value) in (list, tuple):
+        for i, item in enumerate(value):
+            assert_plain_data(item, f"{where}[{i}]")
+        return
+    assert type(value) is dict, f"{where} is a {type(value).__name__}"
+    for key, item in value.items():
+        assert type(key) in (str, int), f"{where} has a {type(key).__name__} key"
+        assert_plain_data(item, f"{where}[{key!r}]")
+
+
+def through_bytes(state: dict) -> dict:
+    buffer = io.BytesIO()
+    torch.save(state, buffer)
+    buffer.seek(0)
+    return torch.load(buffer, weights_only=True)
+
+
+def parameters(agent) -> dict[str, torch.Tensor]:
+    return {
+        f"{net}.{name}": p
+        for net in agent._NETS
+        for name, p in getattr(agent, net).state_dict().items()
+    } | {n: getattr(agent, n) for n in agent._TENSORS}
+
+
+def assert_same_parameters(a, b):
+    pa, pb = parameters(a), parameters(b)
+    assert pa.keys() == pb.keys()
+    for name in pa:
+        assert torch.equal(pa[name], pb[name]), name
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_state_dict_is_plain_data(kind):
+    env = PointGoalEnv()
+    agent = make_agent(kind, env)
+    obs, _ = run(agent, env, 40)  # mid-episode, after some updates
+    agent.act(obs)
+    state = agent.state_dict()
+    assert_plain_data(state)
+    assert state["obs"] is not None and len(state["replay"]["obs"]) == 40
+    assert state["algorithm"] == kind and state["cfg"]["hidden_sizes"] == (32, 32)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_weights_only_reload_gives_the_same_next_action_and_loss(kind):
+    env = PointGoalEnv()
+    agent = make_agent(kind, env, seed=7)
+    obs, _ = run(agent, env, 45)
+    assert agent.updates > 0
+    clone = make_agent(kind, env, seed=99)  # the checkpoint's seed and state win
+    clone.load_state_dict(through_bytes(agent.state_dict()))
+    assert (clone.steps, clone.updates, len(clone.replay), clone.seed) == (
+        agent.steps,
+        agent.updates,
+        len(agent.replay),
+        7,
+    )
+    assert clone.exploration == agent.exploration
+    assert_same_parameters(agent, clone)
+    assert np.array_equal(agent.act(obs, greedy=True), clone.act(obs, greedy=True))
+    action, cloned_action = agent.act(obs), clone.act(obs)
+    assert np.array_equal(action, cloned_action)
+    env_clone = copy.deepcopy(env)
+    nxt, reward, term, trunc, _ = env.step(action)
+    env_clone.step(cloned_action)
+    for a in (agent, clone):
+        a.observe(action, reward, nxt, term, trunc)
+    out, cloned_out = agent.learn(), clone.learn()
+    assert out is not None and out == cloned_out  # bit-identical losses and q_mean
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_resume_equals_an_unbroken_run(kind, tmp_path):
+    n, m = 50, 41  # an odd split: TD3's delayed updates straddle it
+    unbroken_env, env = PointGoalEnv(), PointGoalEnv()
+    unbroken = make_agent(kind, unbroken_env, seed=2)
+    _, unbroken_out = run(unbroken, unbroken_env, n + m, seed=5)
+
+    first = make_agent(kind, env, seed=2)
+    obs, first_out = run(first, env, n, seed=5)
+    path = tmp_path / "agent.pt"
+    first.save(path)
+    del first
+    resumed = AGENTS[kind][0].load(path, env.observation_space, env.action_space)
+    _, resumed_out = run(resumed, env, m, obs=obs)
+
+    assert first_out + resumed_out == unbroken_out
+    assert_same_parameters(resumed, unbroken)
+    assert (resumed.steps, resumed.updates) == (unbroken.steps, unbroken.updates)
+    for opt in resumed._OPTIMIZERS:
+        a = getattr(resumed, opt).state_dict()["state"]
+        b = getattr(unbroken, opt).state_dict()["state"]
+        assert all(torch.equal(a[i][k], b[i][k]) for i in a for k in a[i])
+
+
+def test_state_dict_is_a_snapshot():
+    env = PointGoalEnv()
+    agent = make_agent("sac", env)
+    obs, _ = run(agent, env, 30)
+    state = agent.state_dict()
+    frozen = {k: v.clone() for k, v in state["nets"]["actor"].items()}
+    alpha = state["tensors"]["log_alpha"].clone()
+    run(agent, env, 10, obs=obs)
+    assert all(torch.equal(state["nets"]["actor"][k], v) for k, v in frozen.items())
+    assert torch.equal(state["tensors"]["log_alpha"], alpha)
+    assert not torch.equal(agent.log_alpha.detach(), alpha)
+
+
+def test_a_checkpoint_loads_only_into_its_own_algorithm():
+    env = PointGoalEnv()
+    state = make_agent("sac", env).state_dict()
+    with pytest.raises(ValueError, match="'sac' checkpoint cannot load into TD3Agent"):
+        make_agent("td3", env).load_state_dict(state)
