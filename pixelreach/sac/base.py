@@ -143,16 +143,15 @@ class OffPolicyAgent:
         """An action in [-1, 1] for ``obs``: uniform random for the first learning_starts
         steps, then the policy with exploration noise. greedy=True: the noise-free policy,
         no random draws, steps unchanged."""
-        x = self._obs_tensor(obs)
         if greedy:
             with torch.no_grad():
-                return self._to_action(self._greedy_action(x))
+                return self._to_action(self._greedy_action(self._obs_tensor(obs)))
         random_phase = self.steps < self.cfg.learning_starts
         self.steps += 1
         if random_phase:
             return self.rng.uniform(-1.0, 1.0, self.action_shape).astype(np.float32)
         with torch.no_grad():
-            return self._explore_action(x)
+            return self._explore_action(self._obs_tensor(obs))
 
     def observe(
         self,

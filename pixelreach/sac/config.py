@@ -92,7 +92,7 @@ class SACConfig(OffPolicyConfig):
     """SAC with twin critics and automatic entropy tuning (Haarnoja et al. 2018)."""
 
     autotune: bool = True
-    """Learn alpha so the policy entropy tracks target_entropy; False keeps alpha = alpha_init."""
+    """Learn alpha so the entropy tracks target_entropy (flag); False keeps alpha_init."""
     alpha_init: float = 1.0
     """Entropy temperature at the start (reward units per nat of entropy); log alpha = 0."""
     target_entropy: float | None = None
