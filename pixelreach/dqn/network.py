@@ -10,6 +10,12 @@ from torch import nn
 Hidden = tuple[torch.Tensor, torch.Tensor]
 
 
+def dueling_q(value: torch.Tensor, advantage: torch.Tensor) -> torch.Tensor:
+    """Q = V + A − mean_a(A): V (..., 1), A (..., n_actions). Subtracting the mean makes the
+    split identifiable (mean_a Q = V) without changing which action is best."""
+    return value + advantage - advantage.mean(dim=-1, keepdim=True)
+
+
 def _conv_block(c_in: int, c_out: int, i: int) -> list[tuple[str, nn.Module]]:
     return [
         (f"conv{i}", nn.Conv2d(c_in, c_out, kernel_size=5, stride=2)),
@@ -22,6 +28,7 @@ class QNetwork(nn.Module):
     """Three 5x5/stride-2 conv+BN+ReLU blocks (3→16→32→32, no padding), then a linear head.
 
     With ``use_lstm`` an LSTMCell sits between the trunk and the head (the original's DRQN).
+    With ``dueling`` the head gives advantages and a second linear layer ``value`` gives V.
     Input is float (N, C, H, W); 64x64 flattens to 800 features. Use ``eval()`` to act (BatchNorm
     running statistics, works at batch 1) and ``train()`` to learn.
     """
@@ -32,6 +39,7 @@ class QNetwork(nn.Module):
         n_actions: int,
         use_lstm: bool = False,
         lstm_size: int = 32,
+        dueling: bool = False,
     ) -> None:
         super().__init__()
         c, h, w = in_shape
@@ -50,6 +58,7 @@ class QNetwork(nn.Module):
         # the first forward(), after the optimizer, so they never trained (reference §2.6.1).
         self.lstm = nn.LSTMCell(self.feature_size, lstm_size) if use_lstm else None
         self.head = nn.Linear(lstm_size if use_lstm else self.feature_size, n_actions)
+        self.value = nn.Linear(self.head.in_features, 1) if dueling else None
 
     def _trunk_output_size(self) -> int:
         # A dummy forward in eval mode under no_grad: running statistics stay untouched.
@@ -66,6 +75,11 @@ class QNetwork(nn.Module):
             self.trunk.train()
         return int(n)
 
+    def _q(self, z: torch.Tensor) -> torch.Tensor:
+        if self.value is None:
+            return self.head(z)
+        return dueling_q(self.value(z), self.head(z))
+
     @property
     def use_lstm(self) -> bool:
         return self.lstm is not None
@@ -79,9 +93,9 @@ class QNetwork(nn.Module):
         """
         features = self.trunk(x)
         if self.lstm is None:
-            return self.head(features), None
+            return self._q(features), None
         h, c = self.lstm(features, hidden)
-        return self.head(h), (h, c)
+        return self._q(h), (h, c)
 
     def sequence_q(self, x: torch.Tensor, keep: torch.Tensor) -> torch.Tensor:
         """Q-values (B, T, n_actions) over sequences x (B, T, C, H, W), zero state at t = 0.
@@ -93,7 +107,7 @@ class QNetwork(nn.Module):
         b, t = x.shape[:2]
         features = self.trunk(x.flatten(0, 1)).view(b, t, -1)
         if self.lstm is None:
-            return self.head(features)
+            return self._q(features)
         h = features.new_zeros(b, self.lstm.hidden_size)
         c = torch.zeros_like(h)
         outputs = []
@@ -102,4 +116,4 @@ class QNetwork(nn.Module):
             k = keep[:, step, None]
             h, c = h * k, c * k
             outputs.append(h)
-        return self.head(torch.stack(outputs, dim=1))
+        return self._q(torch.stack(outputs, dim=1))
