@@ -18,9 +18,12 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
+from pixelreach.dqn.augment import random_shift
 from pixelreach.dqn.config import AgentConfig
 from pixelreach.dqn.network import Hidden, QNetwork
+from pixelreach.dqn.per import PrioritizedReplay
 from pixelreach.dqn.replay import ReplayMemory
+from pixelreach.dqn.sampling import build_batch, stack_frames
 from pixelreach.dqn.schedule import epsilon_at
 
 
@@ -61,7 +64,13 @@ class DQNAgent:
         # init draws from torch, so all later randomness is self.rng's.
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(self.seed)
-            self.online = QNetwork((c, h, w), self.n_actions, self.cfg.use_lstm, self.cfg.lstm_size)
+            self.online = QNetwork(
+                (c * self.cfg.frame_stack, h, w),
+                self.n_actions,
+                self.cfg.use_lstm,
+                self.cfg.lstm_size,
+                dueling=self.cfg.dueling,
+            )
         self.online.to(self.device)
         self.target: QNetwork | None = None
         if self.cfg.target_update > 0:
@@ -72,10 +81,16 @@ class DQNAgent:
         # foreach: one fused call over all tensors instead of a Python loop (CPU default is off).
         self.optimizer = opt_cls(self.online.parameters(), lr=self.cfg.lr, foreach=True)
         self.rng = np.random.Generator(np.random.PCG64(self.seed))
-        self.replay = ReplayMemory(self.cfg.replay_memory, shape, self.rng)
+        if self.cfg.prioritized:
+            self.replay: ReplayMemory = PrioritizedReplay(
+                self.cfg.replay_memory, shape, self.rng, self.cfg.per_alpha, self.cfg.per_eps
+            )
+        else:
+            self.replay = ReplayMemory(self.cfg.replay_memory, shape, self.rng)
         self.steps = 0  # non-greedy act() calls over all episodes (drives ε), never reset
         self.updates = 0  # optimizer steps taken
         self._hidden: Hidden | None = None  # the acting LSTM state, carried through an episode
+        self._recent: np.ndarray | None = None  # frame_stack > 1: (k, H, W, C), newest last
 
     # ---------------------------------------------------------------- acting
 
@@ -93,8 +108,10 @@ class DQNAgent:
         return x.div_(255.0) if self.cfg.scale_input else x
 
     def reset_hidden(self) -> None:
-        """Zero the acting LSTM state (greedy evaluation episodes, which store no replay)."""
+        """Zero the acting LSTM state and frame stack (greedy evaluation episodes, which store
+        no replay)."""
         self._hidden = None
+        self._recent = None
 
     def begin_episode(self, obs: np.ndarray) -> None:
         """Call at every training env reset: zero the acting LSTM state, start a replay episode.
@@ -102,10 +119,24 @@ class DQNAgent:
         Greedy evaluation episodes, which store nothing, call reset_hidden() instead.
         """
         self._hidden = None
+        self._recent = None
         self.replay.add_first(obs)
+
+    def _push_frame(self, obs: np.ndarray) -> np.ndarray:
+        """The acting frame stack with ``obs`` as its newest frame, as (H, W, k·C).
+
+        Like the LSTM state, it advances on every act() call: one call per env step, or the
+        stacks seen when acting differ from the replay's."""
+        if self._recent is None:  # episode start: the first frame fills the stack
+            self._recent = np.repeat(np.asarray(obs)[None], self.cfg.frame_stack, axis=0)
+        else:
+            self._recent = np.concatenate([self._recent[1:], np.asarray(obs)[None]])
+        return stack_frames(self._recent)
 
     def act(self, obs: np.ndarray, greedy: bool = False) -> int:
         """ε-greedy action for ``obs`` (greedy=True: argmax, no exploration, steps unchanged)."""
+        if self.cfg.frame_stack > 1:
+            obs = self._push_frame(obs)
         explore = False
         if not greedy:
             explore = self.cfg.allow_random and self.rng.random() < self.epsilon
@@ -160,6 +191,7 @@ class DQNAgent:
         action = torch.from_numpy(batch["action"]).to(dev)
         reward = torch.from_numpy(batch["reward"]).to(dev)
         terminated = torch.from_numpy(batch["terminated"]).to(dev)
+        discount = batch.get("discount")  # n-step etc.: γ^m, 0 where terminated
         q, _ = self.online(self._input(batch["obs"]))
         q_sa = q.gather(1, action[:, None]).squeeze(1)  # (B,), like the target: no B×B broadcast
         # s' in separate no-grad passes: cheaper than one grad pass over [s; s'], whose backward
@@ -172,9 +204,15 @@ class DQNAgent:
             else:
                 online_next = self.online(next_x)[0] if self.cfg.double_dqn else None
                 target_next = self.target(next_x)[0]
-            target = td_target(
-                reward, terminated, self._next_values(online_next, target_next), self.cfg.gamma
-            )
+            next_v = self._next_values(online_next, target_next)
+            if discount is None:
+                target = td_target(reward, terminated, next_v, self.cfg.gamma)
+            else:
+                target = reward + torch.from_numpy(discount).to(dev) * next_v
+        if "weight" in batch:  # prioritized replay's importance weights
+            weight = torch.from_numpy(batch["weight"]).to(dev)
+            per_sample = F.smooth_l1_loss(q_sa, target, reduction="none")
+            return (weight * per_sample).mean(), q_sa, target
         return F.smooth_l1_loss(q_sa, target), q_sa, target
 
     def _sequence_loss(
@@ -222,6 +260,8 @@ class DQNAgent:
             return None
         if c.use_lstm:
             batch = self.replay.sample_sequences(c.batch_size, c.seq_len)
+        elif self._uses_components:
+            batch = self._component_batch()
         else:
             batch = self.replay.sample(c.batch_size)
         # BatchNorm batch statistics for the update; the target net is evaluated the same way
@@ -229,7 +269,10 @@ class DQNAgent:
         for net in (self.online, self.target):
             if net is not None and not net.training:
                 net.train()
-        loss, q_sa, _ = self.td_loss(batch)
+        loss, q_sa, target = self.td_loss(batch)
+        if c.prioritized:
+            td_error = (target - q_sa.detach()).cpu().numpy()
+            self.replay.update_priorities(batch["slots"], td_error)  # type: ignore[attr-defined]
         self.optimizer.zero_grad(set_to_none=True)
         loss.backward()
         self._clip_gradients()
@@ -238,6 +281,34 @@ class DQNAgent:
         if self.target is not None and self.updates % c.target_update == 0:
             self.sync_target()
         return {"loss": loss.item(), "q_mean": q_sa.detach().mean().item()}
+
+    @property
+    def _uses_components(self) -> bool:
+        c = self.cfg
+        return c.frame_stack > 1 or c.n_step > 1 or c.augment_shift > 0 or c.prioritized
+
+    @property
+    def per_beta(self) -> float:
+        """The importance-weight exponent now: per_beta annealed linearly to 1 over steps."""
+        c = self.cfg
+        return c.per_beta + (1.0 - c.per_beta) * min(1.0, self.steps / c.per_beta_steps)
+
+    def _component_batch(self) -> dict[str, np.ndarray]:
+        """A batch with the optional components: stacked frames and n-step returns from the
+        stored slots, drawn uniformly or by priority, then randomly shifted."""
+        c = self.cfg
+        if c.prioritized:
+            replay: PrioritizedReplay = self.replay  # type: ignore[assignment]
+            slots, weight = replay.sample_prioritized(c.batch_size, self.per_beta)
+        else:
+            slots, weight = self.replay._sample_valid(c.batch_size), None
+        batch = build_batch(self.replay, slots, c.frame_stack, c.n_step, c.gamma)
+        if weight is not None:
+            batch["weight"], batch["slots"] = weight, slots
+        if c.augment_shift > 0:  # s and s' independently, as DrQ does
+            batch["obs"] = random_shift(batch["obs"], c.augment_shift, self.rng)
+            batch["next_obs"] = random_shift(batch["next_obs"], c.augment_shift, self.rng)
+        return batch
 
     def sync_target(self) -> None:
         """Hard copy of the online network (weights and BatchNorm buffers) into the target."""
@@ -255,6 +326,7 @@ class DQNAgent:
             "target": None if self.target is None else self.target.state_dict(),
             "optimizer": self.optimizer.state_dict(),
             "hidden": self._hidden,
+            "recent_frames": self._recent,
             "steps": self.steps,
             "updates": self.updates,
             "rng": self.rng.bit_generator.state,
@@ -270,6 +342,8 @@ class DQNAgent:
         self.optimizer.load_state_dict(state["optimizer"])
         hidden = state["hidden"]
         self._hidden = None if hidden is None else tuple(t.to(self.device).clone() for t in hidden)
+        recent = state.get("recent_frames")  # absent in bundles from before frame stacking
+        self._recent = None if recent is None else np.array(recent)
         self.steps = int(state["steps"])
         self.updates = int(state["updates"])
         self.rng.bit_generator.state = state["rng"]  # the replay shares this generator

@@ -49,6 +49,27 @@ class AgentConfig:
     """Divide pixels by 255; False feeds 0-255 as the original did."""
     learning_starts: int = 0
     """Agent steps before the first update (agent steps); learning also waits for one batch."""
+    frame_stack: int = 1
+    """Frames stacked as channels, oldest first (frames); 1 = off. The replay still stores each
+    frame once; an episode's first frame is repeated to fill the stack. Not with use_lstm."""
+    n_step: int = 1
+    """Steps summed before bootstrapping (agent steps); 1 = one-step TD. Cut at episode ends:
+    terminated stops bootstrapping, truncated bootstraps from the last frame. Not with use_lstm."""
+    dueling: bool = False
+    """Dueling head: Q = V + A - mean_a(A), a value and an advantage stream on the features."""
+    augment_shift: int = 0
+    """DrQ random shift of update batches, s and s' (pixels); 0 = off. Edge-padded by this many
+    pixels and cropped back per sample; 3 at 64x64 is DrQ's 4 at 84x84. Not with use_lstm."""
+    prioritized: bool = False
+    """Proportional prioritized replay with importance weights in the loss. Not with use_lstm."""
+    per_alpha: float = 0.6
+    """Priority exponent (dimensionless, in [0, 1]; 0 = uniform); used with prioritized."""
+    per_beta: float = 0.4
+    """Importance-weight exponent at step 0 (dimensionless, in [0, 1]); used with prioritized."""
+    per_beta_steps: int = 100000
+    """Agent steps over which beta anneals linearly to 1 (agent steps); used with prioritized."""
+    per_eps: float = 1e-6
+    """Added to |TD error| so no priority is zero (Q units); used with prioritized."""
 
     def validate(self) -> AgentConfig:
         """Raise ValueError naming the first bad field; return self for chaining."""
@@ -59,11 +80,15 @@ class AgentConfig:
             "eps_decay": self.eps_decay,
             "lstm_size": self.lstm_size,
             "seq_len": self.seq_len,
+            "frame_stack": self.frame_stack,
+            "n_step": self.n_step,
+            "per_beta_steps": self.per_beta_steps,
+            "per_eps": self.per_eps,
         }
         for name, value in positive.items():
             if not value > 0:  # also rejects NaN
                 raise ValueError(f"AgentConfig.{name} must be > 0, got {value!r}")
-        for name in ("gamma", "eps_start", "eps_end"):
+        for name in ("gamma", "eps_start", "eps_end", "per_alpha", "per_beta"):
             value = getattr(self, name)
             if not 0.0 <= value <= 1.0:
                 raise ValueError(f"AgentConfig.{name} must be in [0, 1], got {value!r}")
@@ -79,10 +104,20 @@ class AgentConfig:
             raise ValueError(
                 f"AgentConfig.grad_clip_value must be > 0, got {self.grad_clip_value!r}"
             )
-        for name in ("target_update", "learning_starts"):
+        for name in ("target_update", "learning_starts", "augment_shift"):
             value = getattr(self, name)
             if value < 0:
                 raise ValueError(f"AgentConfig.{name} must be >= 0, got {value!r}")
+        if self.use_lstm:  # these assume single transitions; sequences would need their own
+            refused = {
+                "frame_stack": self.frame_stack != 1,
+                "n_step": self.n_step != 1,
+                "augment_shift": self.augment_shift != 0,
+                "prioritized": self.prioritized,
+            }
+            for name, on in refused.items():
+                if on:
+                    raise ValueError(f"AgentConfig.{name} is not supported with use_lstm")
         if self.batch_size > self.replay_memory:
             raise ValueError(
                 f"AgentConfig.batch_size ({self.batch_size}) must not exceed "
