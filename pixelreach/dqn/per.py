@@ -138,5 +138,10 @@ class PrioritizedReplay(ReplayMemory):
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         super().load_state_dict(state)
-        self.tree.set(np.arange(self.n_slots), state["priorities"])
-        self.max_priority = float(state["max_priority"])
+        # A uniform replay's state (prioritized switched on at resume) starts every valid
+        # transition at priority 1.
+        leaves = state.get("priorities")
+        if leaves is None:
+            leaves = self.valid.astype(np.float64)
+        self.tree.set(np.arange(self.n_slots), leaves)
+        self.max_priority = float(state.get("max_priority", 1.0))

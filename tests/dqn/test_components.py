@@ -287,6 +287,10 @@ def test_per_priorities_follow_validity_through_eviction_and_new_entries_get_the
     clone = PrioritizedReplay(10, SHAPE, np.random.default_rng(0), alpha=0.7, extra_slots=3)
     clone.load_state_dict(replay.state_dict())
     assert np.array_equal(clone.tree.nodes, replay.tree.nodes)
+    uniform = ReplayMemory(10, SHAPE, np.random.default_rng(0), extra_slots=3)
+    fill(uniform, [([0.0] * 4, "open")])
+    clone.load_state_dict(uniform.state_dict())
+    assert np.array_equal(clone.tree.leaves, uniform.valid.astype(float))
 
 
 # -------------------------------------------------------------------- the agent
