@@ -1,8 +1,10 @@
 """The DQN agent: ε-greedy acting, replay, one Huber/TD update per call, exact save/load.
 
-The original's bugs fixed here (reference §2.6): the head/LSTM are trained (1), transitions are
-(s_t, a_t, r_t, s_{t+1}) (2), terminated transitions don't bootstrap (3), the acting LSTM state
-advances on every step (5), BatchNorm is in eval mode when acting (6). A target network (4) and
+The original agent's bugs are fixed by default: the head and LSTM are trained, transitions are
+(s_t, a_t, r_t, s_{t+1}) from the first step on, terminated transitions don't bootstrap, the
+acting LSTM state advances on every step and LSTM training replays sequences, BatchNorm is in
+eval mode when acting. Each bug comes back with an AgentConfig switch (lazy_head,
+late_transitions, bootstrap_terminal, lstm_greedy_only, bn_train_acting). A target network and
 Double DQN are options; the defaults reproduce the original's choices otherwise.
 """
 
@@ -20,6 +22,7 @@ import torch.nn.functional as F
 
 from pixelreach.dqn.config import AgentConfig
 from pixelreach.dqn.network import Hidden, QNetwork
+from pixelreach.dqn.quirks import LateTransitions, init_like_torch_0_3
 from pixelreach.dqn.replay import ReplayMemory
 from pixelreach.dqn.schedule import epsilon_at
 
@@ -62,20 +65,40 @@ class DQNAgent:
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(self.seed)
             self.online = QNetwork((c, h, w), self.n_actions, self.cfg.use_lstm, self.cfg.lstm_size)
+            if self.cfg.lazy_head:  # frozen: outside the optimizer, no gradient to keep
+                for lazy in (self.online.head, self.online.lstm):
+                    if lazy is not None:
+                        init_like_torch_0_3(lazy)
+                        lazy.requires_grad_(False)
+        self._check_bn_train_acting()
         self.online.to(self.device)
         self.target: QNetwork | None = None
         if self.cfg.target_update > 0:
             self.target = copy.deepcopy(self.online)
             self.target.requires_grad_(False)
-        # After the whole network exists (the original's lazily-built head missed this, §2.6.1).
+        # After the whole network exists: the original built its head lazily, in the first
+        # forward(), after the optimizer, so the head never trained (lazy_head brings that back).
         opt_cls = {"RMSprop": torch.optim.RMSprop, "Adam": torch.optim.Adam}[self.cfg.optimizer]
+        trainable = [p for p in self.online.parameters() if p.requires_grad]
         # foreach: one fused call over all tensors instead of a Python loop (CPU default is off).
-        self.optimizer = opt_cls(self.online.parameters(), lr=self.cfg.lr, foreach=True)
+        self.optimizer = opt_cls(trainable, lr=self.cfg.lr, foreach=True)
         self.rng = np.random.Generator(np.random.PCG64(self.seed))
         self.replay = ReplayMemory(self.cfg.replay_memory, shape, self.rng)
+        self._late = LateTransitions(self.replay) if self.cfg.late_transitions else None
         self.steps = 0  # non-greedy act() calls over all episodes (drives ε), never reset
         self.updates = 0  # optimizer steps taken
         self._hidden: Hidden | None = None  # the acting LSTM state, carried through an episode
+
+    def _check_bn_train_acting(self) -> None:
+        # Train-mode BatchNorm needs more than one value per channel; at batch 1 that is the
+        # last conv map's area.
+        conv3 = self.online.trunk.conv3
+        if self.cfg.bn_train_acting and self.online.feature_size <= conv3.out_channels:
+            h, w, _ = self.obs_shape
+            raise ValueError(
+                f"AgentConfig.bn_train_acting needs a last conv map larger than 1x1 (frames of at "
+                f"least 37x37), got {h}x{w} frames"
+            )
 
     # ---------------------------------------------------------------- acting
 
@@ -102,7 +125,10 @@ class DQNAgent:
         Greedy evaluation episodes, which store nothing, call reset_hidden() instead.
         """
         self._hidden = None
-        self.replay.add_first(obs)
+        if self._late is not None:
+            self._late.begin_episode(obs)
+        else:
+            self.replay.add_first(obs)
 
     def act(self, obs: np.ndarray, greedy: bool = False) -> int:
         """ε-greedy action for ``obs`` (greedy=True: argmax, no exploration, steps unchanged)."""
@@ -110,16 +136,19 @@ class DQNAgent:
         if not greedy:
             explore = self.cfg.allow_random and self.rng.random() < self.epsilon
             self.steps += 1
-        if explore and not self.cfg.use_lstm:
+        if explore and (not self.cfg.use_lstm or self.cfg.lstm_greedy_only):
+            # lstm_greedy_only: the original skipped the forward pass, and so the state update
             return int(self.rng.integers(self.n_actions))
-        if self.online.training:
-            self.online.eval()  # BatchNorm running statistics; batch 1 works
+        # Eval mode: BatchNorm running statistics; batch 1 works. The original acted in train
+        # mode, normalising each frame by its own statistics (bn_train_acting).
+        if self.online.training != self.cfg.bn_train_acting:
+            self.online.train(self.cfg.bn_train_acting)
         obs = np.ascontiguousarray(obs)  # torch.from_numpy rejects negative strides
         if not obs.flags.writeable:  # ...and warns on read-only arrays
             obs = obs.copy()
         with torch.no_grad():
             q, self._hidden = self.online(self._input(obs[None]), self._hidden)
-        if explore:  # LSTM: the state advanced on this random step too (fix of §2.6.5)
+        if explore:  # LSTM: the state advances on random steps too (the original's did not)
             return int(self.rng.integers(self.n_actions))
         return int(q[0].argmax())
 
@@ -132,7 +161,10 @@ class DQNAgent:
         truncated: bool,
     ) -> None:
         """Store the step's transition (terminated stops bootstrapping; truncated does not)."""
-        self.replay.add(action, reward, next_obs, terminated, truncated)
+        if self._late is not None:
+            self._late.observe(action, reward, next_obs, terminated, truncated)
+        else:
+            self.replay.add(action, reward, next_obs, terminated, truncated)
 
     # -------------------------------------------------------------- learning
 
@@ -145,22 +177,33 @@ class DQNAgent:
             return target_next_q.gather(-1, best).squeeze(-1)
         return target_next_q.max(dim=-1).values
 
+    @property
+    def _sequences(self) -> bool:
+        """Train on sequences; the original's LSTM (lstm_greedy_only) saw single transitions."""
+        return self.cfg.use_lstm and not self.cfg.lstm_greedy_only
+
+    def _terminated(self, batch: dict[str, np.ndarray]) -> torch.Tensor:
+        """The target mask; all False with bootstrap_terminal (the original never masked)."""
+        terminated = torch.from_numpy(batch["terminated"]).to(self.device)
+        return torch.zeros_like(terminated) if self.cfg.bootstrap_terminal else terminated
+
     def td_loss(
         self, batch: dict[str, np.ndarray]
     ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """(loss, Q(s, a), target) for a batch from ReplayMemory.sample, or from
-        sample_sequences with use_lstm (then Q and target are flattened over the valid steps).
+        sample_sequences with use_lstm (then Q and target are flattened over the valid steps;
+        with lstm_greedy_only a sample batch, each transition from a zero LSTM state).
 
         Runs the networks in their current mode; learn() sets train mode, where the no-grad
         s' pass also moves the BatchNorm running statistics (s' frames are the same
         distribution as s, so the acting statistics stay representative)."""
-        if self.cfg.use_lstm:
+        if self._sequences:
             return self._sequence_loss(batch)
         dev = self.device
         action = torch.from_numpy(batch["action"]).to(dev)
         reward = torch.from_numpy(batch["reward"]).to(dev)
-        terminated = torch.from_numpy(batch["terminated"]).to(dev)
-        q, _ = self.online(self._input(batch["obs"]))
+        terminated = self._terminated(batch)
+        q, _ = self.online(self._input(batch["obs"]))  # LSTM: hidden None, a zero state
         q_sa = q.gather(1, action[:, None]).squeeze(1)  # (B,), like the target: no B×B broadcast
         # s' in separate no-grad passes: cheaper than one grad pass over [s; s'], whose backward
         # would cover 2B frames.
@@ -187,7 +230,7 @@ class DQNAgent:
         mask = torch.from_numpy(batch["mask"]).to(dev)
         action = torch.from_numpy(batch["action"]).to(dev)
         reward = torch.from_numpy(batch["reward"]).to(dev)
-        terminated = torch.from_numpy(batch["terminated"]).to(dev)
+        terminated = self._terminated(batch)
         keep = torch.cat([mask, mask.new_ones(mask.shape[0], 1)], dim=1).float()
         q_all = self.online.sequence_q(frames, keep)
         q_sa = q_all[:, :-1].gather(2, action[..., None]).squeeze(2)  # (B, L)
@@ -220,7 +263,7 @@ class DQNAgent:
         c = self.cfg
         if self.steps < c.learning_starts or len(self.replay) < c.batch_size:
             return None
-        if c.use_lstm:
+        if self._sequences:
             batch = self.replay.sample_sequences(c.batch_size, c.seq_len)
         else:
             batch = self.replay.sample(c.batch_size)

@@ -1,4 +1,5 @@
-"""The agent's hyperparameters. Defaults are the report's (section 3.b) / the original's."""
+"""The agent's hyperparameters. Defaults are the report's hyperparameters and the original
+agent's choices, with its bugs fixed; the quirk switches bring those bugs back."""
 
 from __future__ import annotations
 
@@ -47,6 +48,22 @@ class AgentConfig:
     """Double DQN: the online net picks the next action, the target net evaluates it."""
     scale_input: bool = True
     """Divide pixels by 255; False feeds 0-255 as the original did."""
+    # The original agent's bugs, one switch each, all off by default. All on, with
+    # scale_input=False and the other defaults (value clipping, no target net), is the original.
+    lazy_head: bool = False
+    """Never train the head (and LSTM): kept out of the optimizer and given PyTorch 0.3's init,
+    as the original built them in the first forward(), after the optimizer."""
+    late_transitions: bool = False
+    """Store the original's tuples: (s_{t-1}, a_t, s_t, r_t) from an episode's 3rd step on, and
+    a terminated step's tuple twice (the second copy is the one marked terminated)."""
+    bootstrap_terminal: bool = False
+    """Bootstrap every target, terminated ones too: r + gamma max_a Q(s', a) (the original)."""
+    bn_train_acting: bool = False
+    """Act with BatchNorm in train mode: statistics of the single frame, running stats updated
+    (the original; needs a last conv map larger than 1x1, i.e. frames of at least 37x37)."""
+    lstm_greedy_only: bool = False
+    """With use_lstm, the original's LSTM: the acting state advances on greedy steps only, and
+    each update replays single transitions from a zero state (no sequences)."""
     learning_starts: int = 0
     """Agent steps before the first update (agent steps); learning also waits for one batch."""
 
@@ -83,9 +100,23 @@ class AgentConfig:
             value = getattr(self, name)
             if value < 0:
                 raise ValueError(f"AgentConfig.{name} must be >= 0, got {value!r}")
+        for name in QUIRKS:
+            value = getattr(self, name)
+            if not isinstance(value, bool):  # a string "false" would switch the quirk on
+                raise ValueError(f"AgentConfig.{name} must be a bool, got {value!r}")
         if self.batch_size > self.replay_memory:
             raise ValueError(
                 f"AgentConfig.batch_size ({self.batch_size}) must not exceed "
                 f"replay_memory ({self.replay_memory})"
             )
         return self
+
+
+# The switches that bring back the original agent's bugs (see AgentConfig).
+QUIRKS = (
+    "lazy_head",
+    "late_transitions",
+    "bootstrap_terminal",
+    "bn_train_acting",
+    "lstm_greedy_only",
+)
