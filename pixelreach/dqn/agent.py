@@ -290,7 +290,10 @@ class DQNAgent:
     # ------------------------------------------------------------ checkpoints
 
     def state_dict(self) -> dict[str, Any]:
-        """A deep copy of everything that shapes future behaviour, for an exact resume."""
+        """A deep copy of everything that shapes future behaviour, for an exact resume.
+
+        Data only (tensors, Python scalars and strings, and containers of them), so that
+        torch.load(weights_only=True) reads it back."""
         state = {
             "cfg": dataclasses.asdict(self.cfg),
             "seed": self.seed,
@@ -304,6 +307,8 @@ class DQNAgent:
         }
         state = copy.deepcopy(state)  # tensors are live references otherwise
         state["replay"] = self.replay.state_dict()  # already a copy
+        if self._late is not None:
+            state["late"] = self._late.state_dict()
         return state
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
@@ -317,6 +322,8 @@ class DQNAgent:
         self.updates = int(state["updates"])
         self.rng.bit_generator.state = state["rng"]  # the replay shares this generator
         self.replay.load_state_dict(state["replay"])
+        if self._late is not None:
+            self._late.load_state_dict(state["late"])
 
     def save(self, path: str | Path) -> None:
         torch.save(self.state_dict(), Path(path))
@@ -331,7 +338,9 @@ class DQNAgent:
         device: str | torch.device = "cpu",
     ) -> DQNAgent:
         """Rebuild an agent from save(); ``cfg`` None uses the saved config."""
-        state = torch.load(Path(path), map_location=device, weights_only=False)
+        # On the CPU: load_state_dict moves the network state to the device, and the replay
+        # stays in host memory rather than passing through the accelerator's.
+        state = torch.load(Path(path), map_location="cpu", weights_only=True)
         cfg = cfg or AgentConfig(**state["cfg"])
         agent = cls(obs_space, action_space, cfg, device=device, seed=state["seed"])
         agent.load_state_dict(state)

@@ -5,7 +5,7 @@ it; its successor frame s_{k+1} is slot k+1. Frames are written in strict order,
 frame, so frame number g (counted since construction) lives in slot g % n_slots. A slot is
 ``valid`` (sampleable) once its outgoing transition is known; the newest frame (pending, or the
 last frame of a finished episode) never is. The original stored every state as a separate float
-GPU clone, which is what ran out of memory at 512x512 (reference §2.5).
+GPU clone, which is what ran out of memory at 512x512 frames.
 
 Capacity: there are ``capacity + extra_slots`` frame slots but never more than ``capacity``
 valid transitions (the oldest are evicted). Each episode costs one extra slot for its last
@@ -21,6 +21,7 @@ import warnings
 from typing import Any
 
 import numpy as np
+import torch
 
 
 def available_memory_bytes() -> int | None:
@@ -184,15 +185,20 @@ class ReplayMemory:
     _SCALARS = ("_written", "_evicted", "_count", "_episode_id", "_open")
 
     def state_dict(self) -> dict[str, Any]:
-        """A copy of everything (arrays, cursor, counters); the rng belongs to the owner."""
+        """A copy of everything (arrays as CPU tensors, cursor, counters), data only so that
+        torch.load(weights_only=True) reads it; the rng belongs to the owner."""
         # Only the slots written so far: an early checkpoint stays small and quick to write.
         used = min(self._written, self.n_slots)
-        state: dict[str, Any] = {name: getattr(self, name)[:used].copy() for name in self._ARRAYS}
+        state: dict[str, Any] = {
+            name: torch.from_numpy(getattr(self, name)[:used].copy()) for name in self._ARRAYS
+        }
         state.update({name.lstrip("_"): getattr(self, name) for name in self._SCALARS})
         state["capacity"], state["n_slots"] = self.capacity, self.n_slots
         return state
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Load state_dict(); older bundles held numpy arrays, which load too."""
+        state = {k: v.cpu().numpy() if torch.is_tensor(v) else v for k, v in state.items()}
         fits = state["frames"].shape[1:] == self.frames.shape[1:]
         n_slots = state.get("n_slots", len(state["frames"]))  # older bundles kept every slot
         if state["capacity"] != self.capacity or n_slots != self.n_slots or not fits:

@@ -78,3 +78,47 @@ def test_state_dict_is_a_snapshot():
     fresh.load_state_dict(state)
     assert torch.equal(fresh.online.head.weight, head)
     assert fresh.steps == 10 and fresh.rng.bit_generator.state == state["rng"]
+
+
+def data_only(value, where: str = "state") -> None:
+    """Fail unless ``value`` is tensors, Python scalars, strings, None and containers of them."""
+    if isinstance(value, dict):
+        for k, v in value.items():
+            assert isinstance(k, (str, int)), f"{where}: key {k!r}"
+            data_only(v, f"{where}[{k!r}]")
+    elif isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            data_only(v, f"{where}[{i}]")
+    else:
+        assert value is None or type(value) in (torch.Tensor, bool, int, float, str), (
+            f"{where}: {type(value).__name__}"
+        )
+
+
+@pytest.mark.parametrize("extra", [{}, {"use_lstm": True, "late_transitions": True}])
+def test_state_dict_is_data_only_and_loads_with_weights_only(tmp_path, extra):
+    env = DotLineEnv()
+    agent = make_agent(env=env, batch_size=4, seq_len=3, target_update=5, **extra)
+    obs, _ = run(agent, env, 20, seed=1)
+    agent.act(obs)
+    data_only(agent.state_dict())
+    path = tmp_path / "agent.pt"
+    agent.save(path)
+    state = torch.load(path, weights_only=True)
+    assert state["replay"]["frames"].dtype == torch.uint8
+    clone = DQNAgent.load(path, env.observation_space, env.action_space)
+    assert clone.act(obs) == agent.act(obs)
+    assert clone.learn() == agent.learn()
+
+
+def test_replay_loads_its_older_numpy_state():
+    env = DotLineEnv()
+    agent = make_agent(env=env)
+    run(agent, env, 12, learn=False)
+    state = agent.replay.state_dict()
+    old = {k: v.numpy() if torch.is_tensor(v) else v for k, v in state.items()}
+    clone = make_agent(env=env)
+    clone.replay.load_state_dict(old)
+    for name in ("frames", "action", "reward", "terminated", "episode", "valid"):
+        assert np.array_equal(getattr(clone.replay, name), getattr(agent.replay, name))
+    assert len(clone.replay) == len(agent.replay)
