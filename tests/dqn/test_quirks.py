@@ -1,5 +1,6 @@
 """The original agent's quirks as AgentConfig switches, each off by default."""
 
+import copy
 import hashlib
 import math
 
@@ -12,6 +13,7 @@ from pixelreach.dqn.config import QUIRKS
 
 from .fake_env import DotLineEnv
 from .test_agent import hand_batch, make_agent, run
+from .test_checkpoint import lockstep
 
 # Digests of trajectory_digest() computed with the code as it was before the quirk switches
 # existed: the default agent must stay bit-for-bit what it was. Losses are rounded to 5
@@ -253,3 +255,24 @@ def test_lstm_greedy_only_advances_the_state_on_greedy_steps_and_trains_from_zer
             torch.testing.assert_close(q_sa[i], q[0, batch["action"][i]])
             expected = batch["reward"][i] + 0.9 * (1 - done) * q_next.max()
             torch.testing.assert_close(target[i], expected.float())
+
+
+@pytest.mark.parametrize("use_lstm", [False, True])
+def test_the_original_agent_trains_and_resumes_exactly(tmp_path, use_lstm):
+    """Every quirk on at once, mid-episode save and load, then lockstep with the original."""
+    env = DotLineEnv(size=40)
+    quirks = dict.fromkeys(QUIRKS, True)
+    cfg = AgentConfig(
+        replay_memory=200, batch_size=4, scale_input=False, use_lstm=use_lstm, **quirks
+    )
+    agent = DQNAgent(env.observation_space, env.action_space, cfg, seed=5)
+    obs, results = run(agent, env, 40, seed=3)
+    assert agent.updates > 0 and all(np.isfinite(r["loss"]) for r in results if r)
+    path = tmp_path / "agent.pt"
+    agent.save(path)
+    env_clone = copy.deepcopy(env)
+    clone = DQNAgent.load(path, env.observation_space, env.action_space)
+    assert clone.cfg == agent.cfg
+    lockstep(agent, clone, env, env_clone, obs, obs.copy(), 20)
+    for p, q in zip(agent.online.parameters(), clone.online.parameters(), strict=True):
+        assert torch.equal(p, q)
