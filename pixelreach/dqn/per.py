@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+import torch
 
 from pixelreach.dqn.replay import ReplayMemory
 
@@ -132,7 +133,7 @@ class PrioritizedReplay(ReplayMemory):
 
     def state_dict(self) -> dict[str, Any]:
         state = super().state_dict()
-        state["priorities"] = self.tree.leaves.copy()
+        state["priorities"] = torch.from_numpy(self.tree.leaves.copy())
         state["max_priority"] = self.max_priority
         return state
 
@@ -141,7 +142,6 @@ class PrioritizedReplay(ReplayMemory):
         # A uniform replay's state (prioritized switched on at resume) starts every valid
         # transition at priority 1.
         leaves = state.get("priorities")
-        if leaves is None:
-            leaves = self.valid.astype(np.float64)
+        leaves = self.valid.astype(np.float64) if leaves is None else leaves.numpy()
         self.tree.set(np.arange(self.n_slots), leaves)
         self.max_priority = float(state.get("max_priority", 1.0))
