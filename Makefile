@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 # machines; elsewhere pick your own, e.g. `make install TORCH=torch`.
 TORCH  ?= torch==2.13.0
 
-.PHONY: help install test test-slow lint format bench bench-learn study clean
+.PHONY: help install test test-slow test-wheel lint format bench bench-learn study clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-12s %s\n", $$1, $$2}'
@@ -19,8 +19,11 @@ install:  ## create .venv and install pixelreach (editable) with the dev tools
 test:  ## the default test suite (a few minutes on 2 cores)
 	$(BIN)/python -m pytest -q
 
-test-slow:  ## every test, the slow ones too (learning on the real arm)
+test-slow:  ## every test, the slow ones too (learning on the real arm, the wheel)
 	$(BIN)/python -m pytest -q -m ""
+
+test-wheel:  ## build the wheel, install it in a fresh venv, train/evaluate/study from elsewhere
+	TORCH="$(TORCH)" $(BIN)/python -m pytest -q -m wheel tests/test_wheel.py
 
 lint:  ## ruff check and format check
 	$(BIN)/ruff check .

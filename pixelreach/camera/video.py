@@ -24,13 +24,14 @@ def frame_strip(frames: list[np.ndarray], max_frames: int = 12) -> np.ndarray:
 def write_mp4(
     frames: list[np.ndarray], path: str | Path, fps: float = 10.0, scale: int = 4
 ) -> Path:
-    """Write RGB frames to an mp4 (written to a temp name, then renamed)."""
+    """Write RGB frames to an mp4 at ``path`` (callers that need it atomic pass a temp path)."""
     if not frames:
         raise ValueError("write_mp4 needs at least one frame")
     path = Path(path)
-    tmp = path.with_name(path.stem + ".part.mp4")
     h, w = frames[0].shape[:2]
-    writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w * scale, h * scale))
+    writer = cv2.VideoWriter(
+        str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w * scale, h * scale)
+    )
     if not writer.isOpened():
         raise RuntimeError(f"OpenCV could not open a video writer for {path}")
     try:
@@ -38,7 +39,6 @@ def write_mp4(
             writer.write(cv2.cvtColor(upscale(f, scale), cv2.COLOR_RGB2BGR))
     finally:
         writer.release()
-    tmp.replace(path)
     return path
 
 

@@ -1,4 +1,4 @@
-"""The original's Q-network (DQN.py l.208-300), with its head built eagerly so it trains."""
+"""The original's Q-network (its DQN.py), with the head built eagerly so that it trains."""
 
 from __future__ import annotations
 
@@ -55,7 +55,7 @@ class QNetwork(nn.Module):
         )
         self.feature_size = self._trunk_output_size()
         # Built here, before any optimizer sees parameters(): the original created these lazily in
-        # the first forward(), after the optimizer, so they never trained (reference §2.6.1).
+        # the first forward(), after the optimizer, so they never trained.
         self.lstm = nn.LSTMCell(self.feature_size, lstm_size) if use_lstm else None
         self.head = nn.Linear(lstm_size if use_lstm else self.feature_size, n_actions)
         self.value = nn.Linear(self.head.in_features, 1) if dueling else None

@@ -1,6 +1,6 @@
 """Reward functions: distances and outcomes in, a number and its terms out.
 
-``report`` is the report's (seed 001 §3.a); the other four are the lesson's (seed 000). Every
+``report`` is the report's (its section 3.a); the other four are the course page's. Every
 mode returns its terms as a dict that sums to the reward, so a test can recompute it.
 """
 

@@ -1,4 +1,4 @@
-"""The sim gap (seed 000, lesson 57): the ways a "real" arm differs from the simulated one.
+"""The sim gap, as the course page frames it: the ways a "real" arm differs from the simulated one.
 
 A ``SimGap`` is one concrete perturbed arm. ``PRESETS`` name a few, from ``none`` (the clean sim)
 to ``harsh``. An env built with ``sim_gap=<name>`` runs that arm for good (evaluation on the "real"

@@ -1,4 +1,4 @@
-"""The lesson's own experiment (seed 000): a tiny linear torque policy, hill-climbed on each reward.
+"""The course page's own experiment: a tiny linear torque policy, hill-climbed on each reward.
 
     python -m pixelreach.lesson [--episodes 120] [--seeds 3] [--sigma 0.25] [--gap default]
                                 [--modes sparse,shaped,...] [--out outputs/lesson.json]

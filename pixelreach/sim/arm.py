@@ -30,7 +30,7 @@ ARM_LINKS = (
 # Farthest any arm point lies from each joint's axis, metres (fingertips: 0.71 + 0.87 m from
 # joint1). Turning a joint by dq moves no point further than radius * dq.
 SWEEP_RADIUS = {"base": 1.9, "joint1": 1.65, "joint2": 0.95}
-REST_POSE = {"base": 0.0, "joint1": 0.0, "joint2": 0.25}  # radians (reference §1.4 resetPos)
+REST_POSE = {"base": 0.0, "joint1": 0.0, "joint2": 0.25}  # radians (the original's resetPos)
 
 
 class Arm:

@@ -1,4 +1,4 @@
-"""The control laws: the original's two discrete ones (reference §1.4) and the lesson's torques;
+"""The control laws: the original's two discrete ones and the course page's torques;
 pure joint-space arithmetic.
 
 ``gain`` and ``bias`` are the sim gap's actuation error on each commanded increment: the joint

@@ -1,4 +1,4 @@
-"""Speed benchmarks (DESIGN.md §6): figures printed and written to a JSON file, never asserted.
+"""Speed benchmarks: figures printed and written to a JSON file, never asserted in a test.
 
     pixelreach-bench env [--steps N] [--repeats R] [--out PATH]
     pixelreach-bench learn [--seeds ...] [--jobs 2] [-- train.py overrides]

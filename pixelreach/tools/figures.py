@@ -14,6 +14,7 @@ import numpy as np
 
 from pixelreach.camera import upscale, write_png
 from pixelreach.env import PixelReachEnv
+from pixelreach.training.files import atomic_path
 
 
 def frame_figure(path: Path, angles=(0.9, 0.6)) -> Path:
@@ -25,7 +26,9 @@ def frame_figure(path: Path, angles=(0.9, 0.6)) -> Path:
     finally:
         env.close()
     gap = np.full((256, 8, 3), 255, np.uint8)
-    return write_png(np.concatenate([upscale(obs, 4), gap, big], axis=1), path)
+    with atomic_path(path) as tmp:
+        write_png(np.concatenate([upscale(obs, 4), gap, big], axis=1), tmp)
+    return Path(path)
 
 
 def curves_figure(bench_json: Path, path: Path) -> Path:
@@ -60,7 +63,8 @@ def curves_figure(bench_json: Path, path: Path) -> Path:
         ax.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=120)
     plt.close(fig)
     return path
 

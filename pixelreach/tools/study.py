@@ -1,4 +1,4 @@
-"""Summarise a Hydra sweep: a table in the report's form (Table 3) and its figures.
+"""Summarise a Hydra sweep: a table in the form of the report's Table 3 and its figures.
 
     pixelreach-study outputs/multirun/2026-12-13_20-00-00
     pixelreach-study latest            # the newest sweep under outputs/multirun
@@ -12,8 +12,6 @@ missing jobs are named, never fatal.
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import itertools
 import json
 import math
@@ -24,6 +22,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from pixelreach.training.files import atomic_path, write_csv, write_text
 from pixelreach.training.metrics import rolling_accuracy
 
 REPLICATE_KEYS = ("seed",)  # swept to repeat a setting, not to compare settings
@@ -147,11 +146,7 @@ def _fmt(v) -> str:
 def write_tables(summary: dict, sweep_dir: Path) -> tuple[Path, Path]:
     rows = summary["rows"]
     cols = list(rows[0]) if rows else []
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=cols)
-    writer.writeheader()
-    writer.writerows(rows)
-    (sweep_dir / "study.csv").write_text(buf.getvalue())
+    write_csv(rows, sweep_dir / "study.csv")
     lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     lines += ["| " + " | ".join(_fmt(r[c]) for c in cols) + " |" for r in rows]
     problems = [j for j in summary["jobs"] if j.status != "finished"]
@@ -162,7 +157,7 @@ def write_tables(summary: dict, sweep_dir: Path) -> tuple[Path, Path]:
         ]
         if summary["missing"]:
             lines.append(f"- {summary['missing']} job(s) of the grid have no directory (missing)")
-    (sweep_dir / "study.md").write_text("\n".join(lines) + "\n")
+    write_text("\n".join(lines) + "\n", sweep_dir / "study.md")
     return sweep_dir / "study.md", sweep_dir / "study.csv"
 
 
@@ -194,7 +189,8 @@ def write_figures(summary: dict, sweep_dir: Path) -> list[Path]:
         ax.legend(fontsize=8)
         fig.tight_layout()
         path = sweep_dir / f"{name}.png"
-        fig.savefig(path, dpi=120)
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=120)
         plt.close(fig)
         out.append(path)
     return out

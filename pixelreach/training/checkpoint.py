@@ -1,46 +1,59 @@
-"""One checkpoint bundle per run, written to a temp file and renamed, so a reader never sees a
-half-written file; a bundle without the completion key is refused."""
+"""One checkpoint bundle per run: plain data only, written atomically, read back with
+``torch.load(weights_only=True)``.
+
+A bundle holds tensors, Python numbers, strings, None, and lists/tuples/dicts of them, plus a
+format version: no pickled classes, so loading a file someone sent you cannot run code, and no
+module paths, so moving code never breaks an old run. Anything else is refused in one line.
+"""
 
 from __future__ import annotations
 
-import os
+import pickle
 import random
+import warnings
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import torch
 
+from pixelreach.training.files import atomic_path
+
 FILENAME = "checkpoint.pt"
-_COMPLETE = "__complete__"
+FORMAT = 2  # 1: the pickled bundles of pixelreach 0.1, which are refused now
+KEYS = ("format", "agent", "env", "progress", "rng", "config")
+
+
+class CheckpointError(ValueError):
+    """Not a checkpoint this version can read; the message says why in one line."""
 
 
 def rng_states() -> dict[str, Any]:
+    """The process-wide generators, as plain data."""
+    kind, keys, pos, has_gauss, cached = np.random.get_state()
     return {
         "python": random.getstate(),
-        "numpy": np.random.get_state(),
+        "numpy": [kind, torch.from_numpy(keys.copy()), pos, has_gauss, cached],
         "torch": torch.get_rng_state(),
         "cuda": torch.cuda.get_rng_state_all() if torch.cuda.is_available() else None,
     }
 
 
 def restore_rng(states: dict[str, Any]) -> None:
-    random.setstate(states["python"])
-    np.random.set_state(states["numpy"])
+    version, internal, gauss = states["python"]
+    random.setstate((version, tuple(internal), gauss))
+    kind, keys, pos, has_gauss, cached = states["numpy"]
+    np.random.set_state((kind, keys.numpy(), pos, has_gauss, cached))
     torch.set_rng_state(states["torch"])
     if states.get("cuda") is not None and torch.cuda.is_available():
         torch.cuda.set_rng_state_all(states["cuda"])
 
 
 def save(bundle: dict[str, Any], path: str | Path) -> Path:
-    path = Path(path)
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as f:
-        torch.save({**bundle, _COMPLETE: True}, f)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-    return path
+    """Write ``bundle`` (every key of KEYS but format) to ``path``, atomically."""
+    with atomic_path(path) as tmp:
+        torch.save({**bundle, "format": FORMAT}, tmp)
+    return Path(path)
 
 
 def resolve(location: str | Path) -> Path:
@@ -53,9 +66,29 @@ def resolve(location: str | Path) -> Path:
     return path
 
 
-def load(location: str | Path, device: str = "cpu") -> dict[str, Any]:
+def load(location: str | Path) -> dict[str, Any]:
+    """The bundle at ``location`` (a run directory or its checkpoint.pt), on the CPU.
+
+    FileNotFoundError when there is none; CheckpointError for a file that holds anything but
+    plain data, is truncated or corrupt, or lacks a key (its message, to follow the path)."""
     path = resolve(location)
-    bundle = torch.load(path, map_location=device, weights_only=False)
-    if not bundle.get(_COMPLETE):
-        raise ValueError(f"{path} is not a complete checkpoint")
+    try:
+        with warnings.catch_warnings():  # torch warns about the protocol of foreign pickles
+            warnings.simplefilter("ignore")
+            bundle = torch.load(path, map_location="cpu", weights_only=True)
+    except pickle.UnpicklingError:
+        raise CheckpointError(
+            "holds objects that are not plain data (tensors, numbers, strings): refused "
+            "unread (checkpoints of pixelreach 0.1 were pickled objects and are not readable)"
+        ) from None
+    except Exception as err:  # truncated, zero bytes, not a torch file at all
+        raise CheckpointError(
+            f"is not a readable checkpoint ({type(err).__name__})"
+        ) from None
+    if not isinstance(bundle, dict) or bundle.get("format") != FORMAT:
+        found = bundle.get("format") if isinstance(bundle, dict) else type(bundle).__name__
+        raise CheckpointError(f"is not a pixelreach checkpoint of format {FORMAT} (found {found})")
+    missing = [k for k in KEYS if k not in bundle]
+    if missing:
+        raise CheckpointError(f"is a checkpoint without {', '.join(missing)}")
     return bundle

@@ -25,7 +25,8 @@ from pixelreach.env import STEP_SECONDS, PixelReachEnv, simgap
 from pixelreach.env.rewards import OUTCOMES
 from pixelreach.training import checkpoint as ckpt
 from pixelreach.training.config import Config, env_kwargs
-from pixelreach.training.files import write_json
+from pixelreach.training.episodes import play_greedy
+from pixelreach.training.files import atomic_path, write_json
 from pixelreach.training.loop import pick_device
 
 VIDEO_EPISODES = 3  # episodes recorded with video=true
@@ -87,15 +88,15 @@ def check(args: EvalConfig) -> str | None:
     return None if gap == "none" else gap
 
 
-def load(location: str, device: str) -> tuple[Path, dict, Config]:
+def load(location: str) -> tuple[Path, dict, Config]:
     """(run dir, bundle, config) of a checkpoint; EvalError naming the path otherwise."""
     try:
         path = ckpt.resolve(location)
-        bundle = ckpt.load(path, device=device)
+        bundle = ckpt.load(path)
         cfg = Config.from_dict(bundle["config"])
     except (FileNotFoundError, ValueError) as err:
         raise EvalError(f"checkpoint={location}: {err}") from None
-    except Exception as err:  # not a torch file, or not one of ours
+    except Exception as err:  # a config this version cannot rebuild
         raise EvalError(f"checkpoint={location}: cannot read it ({type(err).__name__})") from None
     return path.parent, bundle, cfg
 
@@ -106,7 +107,7 @@ def evaluate(args: EvalConfig) -> dict:
         device = pick_device(args.device)
     except ValueError as err:
         raise EvalError(str(err)) from None
-    run_dir, bundle, cfg = load(args.checkpoint, device)
+    run_dir, bundle, cfg = load(args.checkpoint)
     kwargs = env_kwargs(cfg) | {"sim_gap": gap, "domain_randomization": False}
     try:
         env = PixelReachEnv(**kwargs, render_mode="human" if args.render == "human" else None)
@@ -129,7 +130,7 @@ def evaluate(args: EvalConfig) -> dict:
         "checkpoint": str(run_dir / ckpt.FILENAME),
         "episodes": args.episodes,
         "seed": args.seed,
-        "trained_episodes": bundle["progress"].episode,
+        "trained_episodes": bundle["progress"]["episode"],
         "trained_with": {
             k: getattr(cfg.env, k)
             for k in ("objective", "reward", "control", "sim_gap", "domain_randomization")
@@ -149,29 +150,11 @@ def run_episodes(
     """Per-episode figures, and the frames of the first ``record`` episodes."""
     episodes, frames = [], []
     for k in range(args.episodes):
-        obs, info = env.reset(seed=args.seed + k)
-        agent.reset_hidden()
-        seen, ret, top_speed, done = [obs], 0.0, 0.0, False
-        while not done:
-            obs, reward, terminated, truncated, info = env.step(agent.act(obs, greedy=True))
-            ret += reward
-            top_speed = max(top_speed, info["tip_speed"])
-            done = terminated or truncated
-            if k < record:
-                seen.append(obs)
-            if args.render == "human":
-                time.sleep(STEP_SECONDS)  # real time
-        episodes.append(
-            {
-                "outcome": info["outcome"],
-                "final_distance": info["distance"],
-                "max_tip_speed": top_speed,
-                "length": info["step"],
-                "return": ret,
-            }
-        )
+        realtime = STEP_SECONDS if args.render == "human" else 0.0
+        played = play_greedy(env, agent, seed=args.seed + k, frames=k < record, realtime=realtime)
+        episodes.append(played.figures())
         if k < record:
-            frames.append((seen, info["outcome"]))
+            frames.append((played.frames, played.outcome))
     return episodes, frames
 
 
@@ -199,7 +182,10 @@ def write_videos(frames, run_dir: Path, tag: str, results: dict, step: int) -> l
     writer = SummaryWriter(str(out))
     try:
         for k, (seen, outcome) in enumerate(frames):
-            paths.append(str(write_mp4(seen, out / f"{tag}_{k}_{outcome}.mp4")))
+            path = out / f"{tag}_{k}_{outcome}.mp4"
+            with atomic_path(path) as tmp:
+                write_mp4(seen, tmp)
+            paths.append(str(path))
             writer.add_images(
                 f"eval_{tag}/episode_{k}_{outcome}", np.stack(seen), step, dataformats="NHWC"
             )

@@ -15,6 +15,7 @@ from hydra.types import RunMode
 from omegaconf import DictConfig
 
 from pixelreach.training.config import Config, validate
+from pixelreach.training.checkpoint import CheckpointError
 from pixelreach.training.files import write_json
 from pixelreach.training.loop import Interrupted, NonFiniteError, train
 
@@ -36,7 +37,7 @@ def run_job(cfg: DictConfig) -> float:
         return _fail(run_dir, str(err), in_sweep, code=130)
     except NonFiniteError as err:
         return _fail(run_dir, str(err), in_sweep, code=1)
-    except FileNotFoundError as err:  # train.resume pointing at no checkpoint
+    except (FileNotFoundError, CheckpointError) as err:  # train.resume: none, or not one of ours
         return _fail(run_dir, str(err), in_sweep, code=2, keep=False)
     except Exception as err:  # a sweep job logs its own failure and lets the others run
         if not in_sweep:

@@ -7,7 +7,7 @@ import math
 import random
 import signal
 import time
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, replace
 from pathlib import Path
 
 import numpy as np
@@ -19,11 +19,10 @@ from pixelreach.dqn import DQNAgent
 from pixelreach.env import PixelReachEnv
 from pixelreach.training import checkpoint
 from pixelreach.training.config import Config, env_kwargs
-from pixelreach.training.files import write_json, write_text
-from pixelreach.training.metrics import Tally
+from pixelreach.training.episodes import play_greedy
+from pixelreach.training.files import atomic_path, write_csv, write_json
+from pixelreach.training.progress import Episode, Progress
 from pixelreach.training.runlog import RunLog
-
-HISTORY_KEYS = ("return", "length", "final_distance", "max_tip_speed")
 
 
 class NonFiniteError(RuntimeError):
@@ -32,49 +31,6 @@ class NonFiniteError(RuntimeError):
 
 class Interrupted(Exception):
     """Ctrl-C or SIGTERM: the run stopped after writing a checkpoint."""
-
-
-@dataclass
-class Episode:
-    """Running figures of the episode in progress."""
-
-    ret: float = 0.0
-    length: int = 0
-    losses: list[float] = field(default_factory=list)
-    qs: list[float] = field(default_factory=list)
-    max_tip_speed: float = 0.0
-
-    def add(self, reward: float, info: dict, update: dict | None) -> None:
-        self.ret += reward
-        self.length += 1
-        self.max_tip_speed = max(self.max_tip_speed, info["tip_speed"])
-        if update is not None:
-            self.losses.append(update["loss"])
-            self.qs.append(update["q_mean"])
-
-    def stats(self, info: dict, epsilon: float) -> dict:
-        return {
-            "return": self.ret,
-            "length": self.length,
-            "epsilon": epsilon,
-            "final_distance": info["distance"],
-            "max_tip_speed": self.max_tip_speed,
-            "loss": float(np.mean(self.losses)) if self.losses else None,
-            "q_mean": float(np.mean(self.qs)) if self.qs else None,
-        }
-
-
-@dataclass
-class Progress:
-    """Counters that a checkpoint carries besides the agent and the env."""
-
-    episode: int = 0  # finished episodes
-    steps: int = 0  # agent steps
-    wall_seconds: float = 0.0  # training time before this process
-    in_episode: bool = False
-    current: Episode = field(default_factory=Episode)
-    tally: Tally = field(default_factory=Tally)
-    history: list[dict] = field(default_factory=list)  # one row per finished episode
 
 
 class StopFlag:
@@ -119,7 +75,12 @@ class Clock:
 
 
 def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
-    bundle = checkpoint.load(cfg.train.resume) if cfg.train.resume else None
+    bundle = None
+    if cfg.train.resume:
+        try:
+            bundle = checkpoint.load(cfg.train.resume)
+        except checkpoint.CheckpointError as err:
+            raise checkpoint.CheckpointError(f"train.resume={cfg.train.resume}: {err}") from None
     if bundle is not None:  # the run's own env/agent/seed; train.* and device from the caller
         cfg = replace(Config.from_dict(bundle["config"]), train=cfg.train, device=cfg.device)
     torch.set_num_threads(cfg.train.torch_threads or 1)
@@ -134,7 +95,7 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
     prog = Progress()
     if bundle is not None:
         agent.load_state_dict(bundle["agent"])
-        prog = bundle["progress"]
+        prog = Progress.from_dict(bundle["progress"])
         obs = env.set_state(bundle["env"])
         checkpoint.restore_rng(bundle["rng"])
     clock = Clock(prog.wall_seconds)
@@ -153,7 +114,7 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
         bundle = {
             "agent": agent.state_dict(),
             "env": env.get_state(),
-            "progress": prog,
+            "progress": prog.to_dict(),
             "rng": checkpoint.rng_states(),
             "config": asdict(cfg),
         }
@@ -178,7 +139,7 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
                         f"({update}); checkpoint saved to {save()}; try a lower lr"
                     )
                 if terminated or truncated:
-                    end_episode(prog, info, agent.epsilon, log, bar)
+                    end_episode(prog, prog.end_episode(info, agent.epsilon), log, bar)
                     if prog.episode % cfg.train.checkpoint_every == 0:
                         save()
                 if stop.raised:
@@ -194,19 +155,12 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
         env.close()
 
 
-def end_episode(prog: Progress, info: dict, epsilon: float, log: RunLog, bar: tqdm) -> None:
-    prog.in_episode = False
-    prog.episode += 1
-    prog.tally.add(info["outcome"])
-    stats = prog.current.stats(info, epsilon)
-    prog.history.append(
-        {"episode": prog.episode, "outcome": info["outcome"], **{k: stats[k] for k in HISTORY_KEYS}}
-    )
+def end_episode(prog: Progress, stats: dict, log: RunLog, bar: tqdm) -> None:
     summary = prog.tally.summary()
     log.episode(prog.episode, summary, prog.tally.counts(), stats)
     bar.update(1)
     bar.set_postfix(
-        acc100=f"{summary['accuracy_last100']:.2f}", eps=f"{epsilon:.3f}", refresh=False
+        acc100=f"{summary['accuracy_last100']:.2f}", eps=f"{stats['epsilon']:.3f}", refresh=False
     )
 
 
@@ -226,7 +180,8 @@ def finish(cfg: Config, run_dir: Path, prog: Progress, agent: DQNAgent, log: Run
         "config": asdict(cfg),
     }
     write_json(results, run_dir / "results.json")
-    write_history(prog.history, run_dir / "episodes.csv")
+    if prog.history:
+        write_csv(prog.history, run_dir / "episodes.csv")
     if cfg.train.video_episodes:
         record_greedy(cfg, agent, log, run_dir, prog.episode)
     return results
@@ -236,16 +191,10 @@ def record_greedy(cfg: Config, agent: DQNAgent, log: RunLog, run_dir: Path, step
     env = PixelReachEnv(**env_kwargs(cfg), render_mode="rgb_array")
     try:
         for k in range(cfg.train.video_episodes):
-            obs, _ = env.reset(seed=cfg.seed + 1000 + k)
-            agent.reset_hidden()
-            seen, views, done = [obs], [env.render()], False
-            while not done:
-                obs, _, terminated, truncated, info = env.step(agent.act(obs, greedy=True))
-                seen.append(obs)
-                views.append(env.render())
-                done = terminated or truncated
-            write_mp4(views, run_dir / f"greedy_{k}_{info['outcome']}.mp4", scale=1)
-            log.frames(f"greedy/episode_{k}_{info['outcome']}", frame_strip(seen), step)
+            played = play_greedy(env, agent, seed=cfg.seed + 1000 + k, frames=True, views=True)
+            with atomic_path(run_dir / f"greedy_{k}_{played.outcome}.mp4") as tmp:
+                write_mp4(played.views, tmp, scale=1)
+            log.frames(f"greedy/episode_{k}_{played.outcome}", frame_strip(played.frames), step)
     finally:
         env.close()
 
@@ -262,11 +211,3 @@ def flat_config(cfg: Config) -> dict:
 
     walk("", asdict(cfg))
     return out
-
-
-def write_history(rows: list[dict], path: Path) -> None:
-    if not rows:
-        return
-    keys = list(rows[0])
-    lines = [",".join(keys)] + [",".join(str(r[k]) for k in keys) for r in rows]
-    write_text("\n".join(lines) + "\n", path)

@@ -37,7 +37,7 @@ def test_construction_leaves_batchnorm_stats_alone_and_is_in_train_mode():
 
 
 def test_head_and_lstm_are_registered_parameters():
-    """The original built them lazily in forward(), after the optimizer (reference §2.6.1)."""
+    """The original built them lazily in forward(), after the optimizer."""
     net = QNetwork((3, 64, 64), 2, use_lstm=True)
     names = {name for name, _ in net.named_parameters()}
     assert {"head.weight", "head.bias", "lstm.weight_ih", "lstm.weight_hh"} <= names

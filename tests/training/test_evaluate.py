@@ -91,7 +91,7 @@ def test_bad_checkpoint_path_is_named(tmp_path, capsys):
     assert err.startswith("error: checkpoint=") and str(missing) in err and err.count("\n") == 1
     not_a_checkpoint = tmp_path / "notes.pt"
     not_a_checkpoint.write_text("hello")
-    with pytest.raises(EvalError, match="cannot read it"):
+    with pytest.raises(EvalError, match="not a readable checkpoint"):
         evaluate(EvalConfig(checkpoint=str(not_a_checkpoint)))
 
 

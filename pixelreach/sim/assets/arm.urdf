@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  The Udacity Deep RL arm (gazebo-arm.world, reference/udacity-arm.md §1.3), rebuilt from its
+  The Udacity Deep RL arm (its gazebo-arm.world; see docs/original.md), rebuilt from its
   numbers. All link frames sit on their joint pivot; geometry offsets are the world-frame
   distances from that pivot at zero joint angles. Masses and inertias are the original's
   (links without an <inertial> there get SDF's default mass 1, I = diag(1)).

@@ -1,0 +1,64 @@
+"""One greedy episode (no exploration, nothing stored or learned), the unit of every evaluation:
+training's end-of-run videos and evaluate.py both play their episodes with this."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+
+@dataclass
+class Played:
+    """What a greedy episode did, and what was seen if asked for."""
+
+    outcome: str
+    final_distance: float  # metres
+    max_tip_speed: float  # m/s
+    length: int  # agent steps
+    ret: float  # undiscounted return
+    frames: list[np.ndarray] = field(default_factory=list)  # the agent's observations
+    views: list[np.ndarray] = field(default_factory=list)  # env.render() images
+
+    def figures(self) -> dict[str, Any]:
+        return {
+            "outcome": self.outcome,
+            "final_distance": self.final_distance,
+            "max_tip_speed": self.max_tip_speed,
+            "length": self.length,
+            "return": self.ret,
+        }
+
+
+def play_greedy(
+    env,
+    agent,
+    seed: int | None = None,
+    options: dict | None = None,
+    frames: bool = False,
+    views: bool = False,
+    realtime: float = 0.0,
+) -> Played:
+    """Reset ``env`` (with ``seed``/``options``) and run ``agent``'s greedy policy to the end.
+
+    ``frames`` keeps the observations, ``views`` the env's render() images; ``realtime`` sleeps
+    that many seconds per step (the pybullet GUI at real speed)."""
+    obs, info = env.reset(seed=seed, options=options)
+    agent.reset_hidden()
+    seen = [obs] if frames else []
+    shown = [env.render()] if views else []
+    ret, top_speed, done = 0.0, 0.0, False
+    while not done:
+        obs, reward, terminated, truncated, info = env.step(agent.act(obs, greedy=True))
+        ret += reward
+        top_speed = max(top_speed, info["tip_speed"])
+        done = terminated or truncated
+        if frames:
+            seen.append(obs)
+        if views:
+            shown.append(env.render())
+        if realtime:
+            time.sleep(realtime)
+    return Played(info["outcome"], info["distance"], top_speed, info["step"], ret, seen, shown)

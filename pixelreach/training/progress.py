@@ -1,0 +1,77 @@
+"""What a run has done so far: the counters, per-episode rows and the running episode, as the
+checkpoint carries them (plain data, see checkpoint.py)."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+
+from pixelreach.training.metrics import Tally
+
+HISTORY_KEYS = ("return", "length", "final_distance", "max_tip_speed")
+
+
+@dataclass
+class Episode:
+    """Running figures of the episode in progress."""
+
+    ret: float = 0.0
+    length: int = 0
+    losses: list[float] = field(default_factory=list)
+    qs: list[float] = field(default_factory=list)
+    max_tip_speed: float = 0.0
+
+    def add(self, reward: float, info: dict, update: dict | None) -> None:
+        self.ret += reward
+        self.length += 1
+        self.max_tip_speed = max(self.max_tip_speed, info["tip_speed"])
+        if update is not None:
+            self.losses.append(update["loss"])
+            self.qs.append(update["q_mean"])
+
+    def stats(self, info: dict, epsilon: float) -> dict:
+        return {
+            "return": self.ret,
+            "length": self.length,
+            "epsilon": epsilon,
+            "final_distance": info["distance"],
+            "max_tip_speed": self.max_tip_speed,
+            "loss": float(np.mean(self.losses)) if self.losses else None,
+            "q_mean": float(np.mean(self.qs)) if self.qs else None,
+        }
+
+
+@dataclass
+class Progress:
+    """Counters that a checkpoint carries besides the agent and the env."""
+
+    episode: int = 0  # finished episodes
+    steps: int = 0  # agent steps
+    wall_seconds: float = 0.0  # training time before this process
+    in_episode: bool = False
+    current: Episode = field(default_factory=Episode)
+    tally: Tally = field(default_factory=Tally)
+    history: list[dict] = field(default_factory=list)  # one row per finished episode
+
+    def end_episode(self, info: dict, epsilon: float) -> dict:
+        """Close the running episode; returns its figures."""
+        self.in_episode = False
+        self.episode += 1
+        self.tally.add(info["outcome"])
+        stats = self.current.stats(info, epsilon)
+        row = {k: stats[k] for k in HISTORY_KEYS}
+        self.history.append({"episode": self.episode, "outcome": info["outcome"], **row})
+        return stats
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, saved: dict[str, Any]) -> Progress:
+        return cls(
+            **{k: v for k, v in saved.items() if k not in ("current", "tally")},
+            current=Episode(**saved["current"]),
+            tally=Tally(**saved["tally"]),
+        )

@@ -1,0 +1,46 @@
+"""Every preset shipped in pixelreach/conf composes and validates, alone and in its group."""
+
+from importlib import resources
+
+import pytest
+from hydra import compose, initialize_config_module
+from omegaconf import open_dict
+
+from pixelreach.training.config import Config, register, validate
+
+CONF = resources.files("pixelreach.conf")
+
+
+def presets(group: str) -> list[str]:
+    return sorted(
+        p.name.removesuffix(".yaml") for p in (CONF / group).iterdir() if p.name.endswith(".yaml")
+    )
+
+
+def compose_cfg(*overrides: str):
+    register()
+    with initialize_config_module(config_module="pixelreach.conf", version_base="1.3"):
+        return compose("config", overrides=list(overrides), return_hydra_config=True)
+
+
+@pytest.mark.parametrize(
+    "override",
+    [f"+experiment={n}" for n in presets("experiment")]
+    + [f"objective={n}" for n in presets("objective")]
+    + [f"reward={n}" for n in presets("reward")],
+)
+def test_every_preset_composes_and_validates(override):
+    cfg = compose_cfg(override)
+    with open_dict(cfg):
+        del cfg["hydra"]  # composed only to prove the preset's hydra/ overrides exist
+    typed = validate(cfg)
+    assert isinstance(typed, Config)
+    group, _, name = override.lstrip("+").partition("=")
+    if group in ("objective", "reward"):
+        assert getattr(typed.env, group) == name
+
+
+def test_the_groups_are_all_there():
+    assert presets("objective") == ["arm", "gripper"]
+    assert set(presets("reward")) == {"report", "sparse", "shaped", "misshaped", "potential"}
+    assert {"debug", "report", "lr_study", "tune"} <= set(presets("experiment"))
