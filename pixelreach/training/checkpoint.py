@@ -82,9 +82,7 @@ def load(location: str | Path) -> dict[str, Any]:
             "unread (checkpoints of pixelreach 0.1 were pickled objects and are not readable)"
         ) from None
     except Exception as err:  # truncated, zero bytes, not a torch file at all
-        raise CheckpointError(
-            f"is not a readable checkpoint ({type(err).__name__})"
-        ) from None
+        raise CheckpointError(f"is not a readable checkpoint ({type(err).__name__})") from None
     if not isinstance(bundle, dict) or bundle.get("format") != FORMAT:
         found = bundle.get("format") if isinstance(bundle, dict) else type(bundle).__name__
         raise CheckpointError(f"is not a pixelreach checkpoint of format {FORMAT} (found {found})")

@@ -14,8 +14,8 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig
 
-from pixelreach.training.config import Config, validate
 from pixelreach.training.checkpoint import CheckpointError
+from pixelreach.training.config import Config, validate
 from pixelreach.training.files import write_json
 from pixelreach.training.loop import Interrupted, NonFiniteError, train
 
