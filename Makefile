@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 # machines; elsewhere pick your own, e.g. `make install TORCH=torch`.
 TORCH  ?= torch==2.13.0
 
-.PHONY: help install test test-slow test-wheel lint format bench bench-learn study clean
+.PHONY: help install test test-slow test-wheel lint format bench bench-learn study reproduce clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-12s %s\n", $$1, $$2}'
@@ -41,6 +41,9 @@ bench-learn:  ## 5 seeds x both objectives -> outputs/bench/learn.json
 
 study:  ## summarise the newest sweep under outputs/multirun (or SWEEP=dir)
 	$(BIN)/pixelreach-study $(or $(SWEEP),latest)
+
+reproduce:  ## the report's sessions, lr study and original agent -> docs/reproduction.md (~15 min)
+	$(BIN)/pixelreach-reproduce --docs
 
 clean:  ## remove caches (keeps outputs/)
 	rm -rf .pytest_cache .ruff_cache build *.egg-info

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-COMMANDS = ("train", "evaluate", "study", "bench", "lesson")
+COMMANDS = ("train", "evaluate", "study", "bench", "reproduce", "lesson")
 
 
 def main() -> int:
@@ -27,6 +27,8 @@ def main() -> int:
         from pixelreach.tools.study import main as run
     elif command == "bench":
         from pixelreach.tools.bench import main as run
+    elif command == "reproduce":
+        from pixelreach.tools.reproduce import main as run
     else:
         from pixelreach.lesson.hill_climb import main as run
     return run()

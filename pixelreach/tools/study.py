@@ -106,23 +106,26 @@ def summarise(sweep_dir: Path) -> dict:
     for value, members in groups.items():
         done = [j for j in members if j.status == "finished"]
         acc = [j.results["accuracy_last100"] for j in done]
-        e80 = [j.results["episodes_to_80"] for j in done if j.results["episodes_to_80"] is not None]
-        rows.append(
-            {
-                **dict(zip(keys, value, strict=True)),
-                "mean_accuracy": _mean(acc),
-                "std": float(np.std(acc)) if acc else None,
-                "runs": len(done),
-                "mean_episodes_to_80": _mean(e80),
-                "reached_80": f"{len(e80)}/{len(done)}",
-                "mean_final_distance": _mean(
-                    [j.results.get("final_distance_last100") for j in done]
-                ),
-                "mean_max_tip_speed": _mean([j.results.get("max_tip_speed_last100") for j in done]),
-                "failed": sum(j.status == "failed" for j in members),
-                "unfinished": sum(j.status in ("unfinished", "not started") for j in members),
-            }
-        )
+        row = {
+            **dict(zip(keys, value, strict=True)),
+            "mean_accuracy": _mean(acc),
+            "std": float(np.std(acc)) if acc else None,
+            "runs": len(done),
+        }
+        for n in (100, 200):  # the report's checkpoints: ~100 runs (arm), ~200 (gripper)
+            at = [float(rolling_accuracy(j.wins, 100)[n - 1]) for j in done if len(j.wins) >= n]
+            row[f"accuracy_at_{n}"] = _mean(at)
+            row[f"std_at_{n}"] = float(np.std(at)) if at else None
+        for level in (80, 90, 95):
+            reached = [j.results.get(f"episodes_to_{level}") for j in done]
+            reached = [e for e in reached if e is not None]
+            row[f"mean_episodes_to_{level}"] = _mean(reached)
+            row[f"reached_{level}"] = f"{len(reached)}/{len(done)}"
+        row["mean_final_distance"] = _mean([j.results.get("final_distance_last100") for j in done])
+        row["mean_max_tip_speed"] = _mean([j.results.get("max_tip_speed_last100") for j in done])
+        row["failed"] = sum(j.status == "failed" for j in members)
+        row["unfinished"] = sum(j.status in ("unfinished", "not started") for j in members)
+        rows.append(row)
     expected = expected_jobs(sweep_dir)
     return {
         "keys": keys,

@@ -40,6 +40,9 @@ class TrainConfig:
     """torch intra-op threads; 0 = 1 (fastest for this small net, and safe in parallel sweeps)."""
     progress: bool = True
     """Show a progress bar."""
+    original_accuracy: bool = False
+    """Score runs as the original's printout did: cumulative accuracy, a win being a final
+    reward >= REWARD_WIN (env.reward_k); results.json always has both (accuracy_original)."""
     repeats: int = 1
     """Seeds trained in this job, seed..seed+repeats-1, each in seed_<n>/; the job returns
     their mean accuracy (for sweepers that should score a setting over several seeds)."""

@@ -45,13 +45,9 @@ def run_job(cfg: DictConfig) -> float:
         return _fail(
             run_dir, f"{type(err).__name__}: {err}", in_sweep, code=1, detail=traceback.format_exc()
         )
-    log.info(
-        "accuracy last100 %.3f after %d episodes (%s)",
-        results["accuracy_last100"],
-        results["episodes"],
-        run_dir,
-    )
-    return float(results["accuracy_last100"])
+    key = "accuracy_original" if typed.train.original_accuracy else "accuracy_last100"
+    log.info("%s %.3f after %d episodes (%s)", key, results[key], results["episodes"], run_dir)
+    return float(results[key])
 
 
 def train_repeats(cfg: Config, run_dir: Path, in_sweep: bool) -> dict:
@@ -68,6 +64,7 @@ def train_repeats(cfg: Config, run_dir: Path, in_sweep: bool) -> dict:
         "seeds": [r["config"]["seed"] for r in runs],
         "accuracy_last100": float(np.mean([r["accuracy_last100"] for r in runs])),
         "accuracy_last100_per_seed": [r["accuracy_last100"] for r in runs],
+        "accuracy_original": float(np.mean([r["accuracy_original"] for r in runs])),
     }
     write_json(results, run_dir / "results.json")
     return results

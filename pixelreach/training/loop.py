@@ -21,6 +21,7 @@ from pixelreach.training import checkpoint
 from pixelreach.training.config import Config, env_kwargs
 from pixelreach.training.episodes import play_greedy
 from pixelreach.training.files import atomic_path, write_csv, write_json
+from pixelreach.training.metrics import Tally
 from pixelreach.training.progress import Episode, Progress
 from pixelreach.training.runlog import RunLog
 
@@ -92,7 +93,7 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
     agent = DQNAgent(
         env.observation_space, env.action_space, cfg.agent, device=device, seed=cfg.seed
     )
-    prog = Progress()
+    prog = Progress(tally=Tally(win_reward=cfg.env.reward_k))
     if bundle is not None:
         agent.load_state_dict(bundle["agent"])
         prog = Progress.from_dict(bundle["progress"])
@@ -139,7 +140,7 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
                         f"({update}); checkpoint saved to {save()}; try a lower lr"
                     )
                 if terminated or truncated:
-                    end_episode(prog, prog.end_episode(info, agent.epsilon), log, bar)
+                    end_episode(prog, prog.end_episode(info, reward, agent.epsilon), log, bar)
                     if prog.episode % cfg.train.checkpoint_every == 0:
                         save()
                 if stop.raised:

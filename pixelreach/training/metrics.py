@@ -37,13 +37,17 @@ class Tally:
     """Per-episode outcomes of a training run and the figures derived from them."""
 
     outcomes: list[str] = field(default_factory=list)
+    final_rewards: list[float] = field(default_factory=list)  # each episode's last reward
+    win_reward: float | None = None  # REWARD_WIN: the original counted a win as a final
+    # reward at or above it (None: no such count)
 
     @property
     def wins(self) -> list[bool]:
         return [o == "win" for o in self.outcomes]
 
-    def add(self, outcome: str) -> None:
+    def add(self, outcome: str, final_reward: float = 0.0) -> None:
         self.outcomes.append(outcome)
+        self.final_rewards.append(float(final_reward))
 
     def counts(self) -> Counter:
         return Counter(self.outcomes)
@@ -57,4 +61,11 @@ class Tally:
             "episodes_to_80": episodes_to(wins, 0.8),
             "episodes_to_90": episodes_to(wins, 0.9),
             "episodes_to_95": episodes_to(wins, 0.95),
+            "accuracy_original": self.original_accuracy(),
         }
+
+    def original_accuracy(self) -> float | None:
+        """The original's printout: cumulative, a win being a final reward >= REWARD_WIN."""
+        if self.win_reward is None or not self.final_rewards:
+            return None
+        return sum(r >= self.win_reward for r in self.final_rewards) / len(self.final_rewards)

@@ -10,7 +10,7 @@ import numpy as np
 
 from pixelreach.training.metrics import Tally
 
-HISTORY_KEYS = ("return", "length", "final_distance", "max_tip_speed")
+HISTORY_KEYS = ("return", "length", "epsilon", "final_distance", "max_tip_speed")
 
 
 @dataclass
@@ -55,11 +55,11 @@ class Progress:
     tally: Tally = field(default_factory=Tally)
     history: list[dict] = field(default_factory=list)  # one row per finished episode
 
-    def end_episode(self, info: dict, epsilon: float) -> dict:
-        """Close the running episode; returns its figures."""
+    def end_episode(self, info: dict, reward: float, epsilon: float) -> dict:
+        """Close the running episode that ended with ``reward``; returns its figures."""
         self.in_episode = False
         self.episode += 1
-        self.tally.add(info["outcome"])
+        self.tally.add(info["outcome"], reward)
         stats = self.current.stats(info, epsilon)
         row = {k: stats[k] for k in HISTORY_KEYS}
         self.history.append({"episode": self.episode, "outcome": info["outcome"], **row})

@@ -31,6 +31,8 @@ class RunLog:
         w.add_scalar("accuracy/last100", summary["accuracy_last100"], n)
         w.add_scalar("accuracy/cumulative", summary["accuracy_cumulative"], n)
         w.add_scalar("accuracy/ma50", summary["accuracy_ma50"], n)
+        if summary.get("accuracy_original") is not None:
+            w.add_scalar("accuracy/original", summary["accuracy_original"], n)
         for name in OUTCOMES:
             w.add_scalar(f"episode/outcome_{name}", counts.get(name, 0), n)
         for tag, key in (

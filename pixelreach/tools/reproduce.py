@@ -1,0 +1,350 @@
+"""The report reproduced from one command: its sessions, its lr study, the original agent's.
+
+    pixelreach-reproduce [--out outputs/reproduce] [--docs]      (or: make reproduce)
+
+Runs, through the installed training app (Hydra multiruns, two jobs at a time):
+  objective1   objective=arm,      seeds 0-4, 200 episodes (the report: > 95 % after ~100 runs)
+  objective2   objective=gripper,  seeds 0-4, 300 episodes (> 95 % after ~200; 80 % overall at 230)
+  lr_study     the report's Table 3 with the fixed agent: lr 0.1 / 0.01 / 0.001 x 5 seeds x 100
+  lr_original  the same with every quirk of the original agent on (+quirks=all)
+then writes <out>/reproduction.md with its figures; --docs also copies them to docs/. Every run
+is seeded, so a second run prints the same numbers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import shutil
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+from tqdm import tqdm
+
+from pixelreach.training.files import atomic_path, write_bytes, write_json, write_text
+from pixelreach.training.metrics import episodes_to, rolling_accuracy
+
+SEEDS = "0,1,2,3,4"
+STAGES = {
+    "objective1": ["objective=arm", f"seed={SEEDS}", "train.episodes=200"],
+    "objective2": ["objective=gripper", f"seed={SEEDS}", "train.episodes=300"],
+    "lr_study": ["+experiment=lr_study"],
+    "lr_original": ["+experiment=lr_study", "+quirks=all"],
+}
+JOBS = {"objective1": 5, "objective2": 5, "lr_study": 15, "lr_original": 15}
+# The report's Table 3 (objective 2, 5 trials of 100 runs): lr -> (average result, std).
+TABLE3 = {"0.1": (0.726, 0.115), "0.01": (0.198, 0.185), "0.001": (0.402, 0.288)}
+PHASES = ((1, 45, "exploration"), (45, 100, "transition"), (100, None, "plateau"))
+
+
+@dataclass
+class Run:
+    overrides: dict[str, str]
+    results: dict
+    wins: np.ndarray  # per episode
+    epsilon: np.ndarray  # ε at each episode's end
+
+
+def run_stage(name: str, out: Path, bar: tqdm, extra: list[str]) -> Path:
+    """One multirun into out/<name>; the bar advances as its jobs finish."""
+    sweep = out / name
+    cmd = [sys.executable, "-m", "pixelreach", "train", "-m", *STAGES[name], *extra]
+    cmd += ["train.video_episodes=0", f"hydra.sweep.dir={sweep}"]
+    log = out / f"{name}.log"
+    log.parent.mkdir(parents=True, exist_ok=True)
+    done_before = bar.n
+    with open(log, "w") as f:
+        proc = subprocess.Popen(cmd, stdout=f, stderr=subprocess.STDOUT)
+        while proc.poll() is None:
+            time.sleep(1.0)
+            bar.n = done_before + len(list(sweep.glob("*/results.json")))
+            bar.refresh()
+    bar.n = max(bar.n, done_before + JOBS[name])
+    bar.refresh()
+    if proc.returncode != 0:
+        raise RuntimeError(f"stage {name} failed (exit {proc.returncode}); see {log}")
+    return sweep
+
+
+def read_runs(sweep: Path) -> list[Run]:
+    runs = []
+    for job in sorted(p for p in sweep.iterdir() if (p / "results.json").is_file()):
+        overrides = {}
+        for item in yaml.safe_load((job / ".hydra" / "overrides.yaml").read_text()) or []:
+            key, _, value = item.partition("=")
+            overrides[key.lstrip("+")] = value
+        with open(job / "episodes.csv") as f:
+            rows = list(csv.DictReader(f))
+        wins = np.array([r["outcome"] == "win" for r in rows])
+        epsilon = np.array([float(r["epsilon"]) for r in rows])
+        runs.append(Run(overrides, json.loads((job / "results.json").read_text()), wins, epsilon))
+    return runs
+
+
+def mean_std(values) -> tuple[float, float, int]:
+    values = [v for v in values if v is not None]
+    if not values:
+        return float("nan"), float("nan"), 0
+    return float(np.mean(values)), float(np.std(values)), len(values)
+
+
+def fmt(stat: tuple[float, float, int], pct: bool = True) -> str:
+    m, s, n = stat
+    if n == 0:
+        return "never"
+    return f"{m:.1%} ± {s:.1%}" if pct else f"{m:.0f} ± {s:.0f} (n={n})"
+
+
+def at(run: Run, n: int, window: int = 100) -> float | None:
+    return float(rolling_accuracy(list(run.wins), window)[n - 1]) if len(run.wins) >= n else None
+
+
+def cumulative(run: Run, n: int) -> float | None:
+    return float(run.wins[:n].mean()) if len(run.wins) >= n else None
+
+
+def headline(obj1: list[Run], obj2: list[Run]) -> list[tuple[str, str, str]]:
+    """(what the report says, its number, pixelreach's figure over 5 seeds)."""
+
+    def reached(runs, level):
+        return [episodes_to(list(r.wins), level) for r in runs]
+
+    def final(runs):
+        return [r.results["accuracy_last100"] for r in runs]
+
+    return [
+        ("objective 1 eventually over 95 % (last 100)", "> 95 %", fmt(mean_std(final(obj1)))),
+        (
+            "objective 1 over 95 % after ~100 runs: last-100 at episode 100",
+            "95 %",
+            fmt(mean_std([at(r, 100) for r in obj1])),
+        ),
+        (
+            "objective 1: episodes to 95 % (last 100)",
+            "~100",
+            fmt(mean_std(reached(obj1, 0.95)), pct=False),
+        ),
+        ("objective 2 eventually over 95 % (last 100)", "> 95 %", fmt(mean_std(final(obj2)))),
+        (
+            "objective 2 over 95 % after ~200 runs: last-100 at episode 200",
+            "95 %",
+            fmt(mean_std([at(r, 200) for r in obj2])),
+        ),
+        (
+            "objective 2: episodes to 95 % (last 100)",
+            "~200",
+            fmt(mean_std(reached(obj2, 0.95)), pct=False),
+        ),
+        (
+            "objective 2: overall (cumulative) success after 230 runs",
+            "80 %",
+            fmt(mean_std([cumulative(r, 230) for r in obj2])),
+        ),
+    ]
+
+
+def table3(fixed: list[Run], original: list[Run]) -> list[dict]:
+    rows = []
+    for lr, (value, std) in TABLE3.items():
+        row = {"lr": lr, "report": value, "report_std": std, "report_as_failure": 1 - value}
+        for name, runs in (("fixed", fixed), ("original", original)):
+            m, s, n = mean_std(
+                [
+                    r.results["accuracy_last100"]
+                    for r in runs
+                    if float(r.overrides["lr"]) == float(lr)
+                ]
+            )
+            row[name], row[f"{name}_std"], row[f"{name}_runs"] = m, s, n
+        rows.append(row)
+    return rows
+
+
+def curve_band(runs: list[Run], fn) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    curves = [fn(r) for r in runs]
+    n = min(map(len, curves))
+    stack = np.stack([c[:n] for c in curves])
+    return np.arange(1, n + 1), stack.mean(0), stack.std(0)
+
+
+def figures(obj1: list[Run], obj2: list[Run], rows: list[dict], out: Path) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    paths = []
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+    for ax, runs, title, aim in (
+        (axes[0], obj1, "objective 1 (any arm part)", 100),
+        (axes[1], obj2, "objective 2 (gripper base)", 200),
+    ):
+        x, m, s = curve_band(runs, lambda r: rolling_accuracy(list(r.wins), 100))
+        ax.plot(x, m, color="C0", label="last-100 accuracy (mean of 5 seeds)")
+        ax.fill_between(x, m - s, m + s, color="C0", alpha=0.2)
+        ax.axhline(0.95, color="k", ls=":", lw=1)
+        ax.axvline(aim, color="k", ls="--", lw=0.8, label=f"the report: > 95 % after ~{aim}")
+        twin = ax.twinx()
+        x, e, _ = curve_band(runs, lambda r: r.epsilon)
+        twin.plot(x, e, color="C3", lw=1, label="ε")
+        twin.set(ylabel="ε", ylim=(0, 1))
+        ax.set(title=title, xlabel="episode", ylabel="accuracy", ylim=(0, 1.02))
+        ax.legend(loc="lower right", fontsize=8)
+        twin.legend(loc="center right", fontsize=8)
+    fig.tight_layout()
+    paths.append(_save(fig, out / "reproduction_accuracy.png"))
+
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    x, m, s = curve_band(obj2, lambda r: rolling_accuracy(list(r.wins), 50))
+    for (lo, hi, name), shade in zip(PHASES, (0.12, 0.06, 0.0), strict=True):
+        ax.axvspan(lo, hi or x[-1], color="k", alpha=shade, lw=0)
+        ax.text((lo + (hi or x[-1])) / 2, 0.04, name, ha="center", fontsize=8)
+    ax.plot(x, m, color="C0", label="success, 50-episode moving average (5 seeds)")
+    ax.fill_between(x, m - s, m + s, color="C0", alpha=0.2)
+    twin = ax.twinx()
+    x, e, _ = curve_band(obj2, lambda r: r.epsilon)
+    twin.plot(x, e, color="C3", lw=1, label="ε")
+    twin.set(ylabel="ε", ylim=(0, 1))
+    ax.set(
+        title="objective 2, the report's three phases",
+        xlabel="episode",
+        ylabel="success (moving average 50)",
+        ylim=(0, 1.02),
+    )
+    ax.legend(loc="center right", fontsize=8)
+    twin.legend(loc="right", fontsize=8, bbox_to_anchor=(1.0, 0.35))
+    fig.tight_layout()
+    paths.append(_save(fig, out / "reproduction_phases.png"))
+
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    x = np.arange(len(rows))
+    bars = (
+        ("report", "report's column as accuracy", "C7"),
+        ("report_as_failure", "the column as failure rate (1 − x)", "C8"),
+        ("fixed", "pixelreach, fixed agent", "C0"),
+        ("original", "pixelreach, original agent", "C1"),
+    )
+    for k, (key, label, colour) in enumerate(bars):
+        err = [
+            r.get(f"{key}_std", r["report_std"] if key.startswith("report") else 0) for r in rows
+        ]
+        ax.bar(
+            x + (k - 1.5) * 0.2,
+            [r[key] for r in rows],
+            0.2,
+            yerr=err,
+            capsize=2,
+            color=colour,
+            label=label,
+        )
+    ax.set(
+        xticks=x,
+        xticklabels=[f"lr {r['lr']}" for r in rows],
+        ylim=(0, 1.05),
+        ylabel="accuracy over 100 episodes",
+        title="Table 3 (objective 2, 5 seeds)",
+    )
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    paths.append(_save(fig, out / "reproduction_table3.png"))
+    return paths
+
+
+def _save(fig, path: Path) -> Path:
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=120)
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    return path
+
+
+def page(head: list[tuple[str, str, str]], rows: list[dict], pictures: list[Path]) -> str:
+    lines = [
+        "# The report reproduced",
+        "",
+        "Made by `pixelreach-reproduce --docs` (`make reproduce`): every figure is the mean ± "
+        "standard deviation over seeds 0–4 of this machine's runs; the report's numbers are "
+        "quoted from its text. A second run gives the same numbers (seeded, CPU).",
+        "",
+        "## The report's results",
+        "",
+        "| the report says | its number | pixelreach (fixed agent, 5 seeds) |",
+        "|---|---|---|",
+        *[f"| {what} | {theirs} | {ours} |" for what, theirs, ours in head],
+        "",
+        f"![accuracy]({pictures[0].name})",
+        "",
+        f"![phases]({pictures[1].name})",
+        "",
+        "## Table 3, under both readings",
+        "",
+        "| lr | report's column | read as failure rate | std | pixelreach fixed agent | "
+        "pixelreach original agent |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['lr']} | {r['report']:.3f} | {r['report_as_failure']:.3f} | "
+            f"{r['report_std']:.3f} | {r['fixed']:.3f} ± {r['fixed_std']:.3f} | "
+            f"{r['original']:.3f} ± {r['original_std']:.3f} |"
+        )
+    lines += ["", f"![table 3]({pictures[2].name})", ""]
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="pixelreach-reproduce",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--out", default="outputs/reproduce", help="where runs and page go")
+    parser.add_argument("--docs", action="store_true", help="also copy the page into docs/")
+    parser.add_argument("--reuse", action="store_true", help="only rebuild the page from --out")
+    parser.add_argument("overrides", nargs="*", help="extra training overrides for every stage")
+    args = parser.parse_args(argv)
+    out = Path(args.out)
+    started = time.perf_counter()
+    if not args.reuse:
+        if out.exists():
+            shutil.rmtree(out)
+        with tqdm(total=sum(JOBS.values()), unit="run", desc="reproduce") as bar:
+            for name in STAGES:
+                bar.set_postfix(stage=name)
+                run_stage(name, out, bar, args.overrides)
+    obj1, obj2 = read_runs(out / "objective1"), read_runs(out / "objective2")
+    head = headline(obj1, obj2)
+    rows = table3(read_runs(out / "lr_study"), read_runs(out / "lr_original"))
+    pictures = figures(obj1, obj2, rows, out)
+    text = page(head, rows, pictures)
+    md = write_text(text + "\n", out / "reproduction.md")
+    write_json(
+        {"headline": head, "table3": rows, "seconds": time.perf_counter() - started},
+        out / "reproduction.json",
+    )
+    for what, theirs, ours in head:
+        print(f"  {what:<64} report {theirs:>7}   pixelreach {ours}")
+    for r in rows:
+        print(
+            f"  Table 3 lr {r['lr']:<6} report {r['report']:.3f} "
+            f"(as failure {r['report_as_failure']:.3f})"
+            f"   fixed {r['fixed']:.3f} ± {r['fixed_std']:.3f}   original {r['original']:.3f} ± "
+            f"{r['original_std']:.3f}"
+        )
+    if args.docs:
+        for path in (md, *pictures):
+            write_bytes(path.read_bytes(), Path("docs") / path.name)
+        print("  copied reproduction.md and its figures to docs/")
+    print(f"  wrote {md} in {time.perf_counter() - started:.0f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
