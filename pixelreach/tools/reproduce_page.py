@@ -1,0 +1,155 @@
+"""The reproduction page's figures and markdown (pixelreach-reproduce writes them)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from pixelreach.training.files import atomic_path
+from pixelreach.training.metrics import rolling_accuracy
+
+# The report's three phases of objective 2's moving-average curve (episodes).
+PHASES = ((1, 45, "exploration"), (45, 100, "transition"), (100, None, "plateau"))
+
+
+@dataclass
+class Run:
+    overrides: dict[str, str]
+    results: dict
+    wins: np.ndarray  # per episode
+    epsilon: np.ndarray  # ε at each episode's end
+
+
+def curve_band(runs: list[Run], fn) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    curves = [fn(r) for r in runs]
+    n = min(map(len, curves))
+    stack = np.stack([c[:n] for c in curves])
+    return np.arange(1, n + 1), stack.mean(0), stack.std(0)
+
+
+def figures(obj1: list[Run], obj2: list[Run], rows: list[dict], out: Path) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    paths = []
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+    for ax, runs, title, aim in (
+        (axes[0], obj1, "objective 1 (any arm part)", 100),
+        (axes[1], obj2, "objective 2 (gripper base)", 200),
+    ):
+        x, m, s = curve_band(runs, lambda r: rolling_accuracy(list(r.wins), 100))
+        ax.plot(x, m, color="C0", label="last-100 accuracy (mean of 5 seeds)")
+        ax.fill_between(x, m - s, m + s, color="C0", alpha=0.2)
+        ax.axhline(0.95, color="k", ls=":", lw=1)
+        ax.axvline(aim, color="k", ls="--", lw=0.8, label=f"the report: > 95 % after ~{aim}")
+        twin = ax.twinx()
+        x, e, _ = curve_band(runs, lambda r: r.epsilon)
+        twin.plot(x, e, color="C3", lw=1, label="ε")
+        twin.set(ylabel="ε", ylim=(0, 1))
+        ax.set(title=title, xlabel="episode", ylabel="accuracy", ylim=(0, 1.02))
+        ax.legend(loc="lower right", fontsize=8)
+        twin.legend(loc="center right", fontsize=8)
+    fig.tight_layout()
+    paths.append(_save(fig, out / "reproduction_accuracy.png"))
+
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    x, m, s = curve_band(obj2, lambda r: rolling_accuracy(list(r.wins), 50))
+    for (lo, hi, name), shade in zip(PHASES, (0.12, 0.06, 0.0), strict=True):
+        ax.axvspan(lo, hi or x[-1], color="k", alpha=shade, lw=0)
+        ax.text((lo + (hi or x[-1])) / 2, 0.04, name, ha="center", fontsize=8)
+    ax.plot(x, m, color="C0", label="success, 50-episode moving average (5 seeds)")
+    ax.fill_between(x, m - s, m + s, color="C0", alpha=0.2)
+    twin = ax.twinx()
+    x, e, _ = curve_band(obj2, lambda r: r.epsilon)
+    twin.plot(x, e, color="C3", lw=1, label="ε")
+    twin.set(ylabel="ε", ylim=(0, 1))
+    ax.set(
+        title="objective 2, the report's three phases",
+        xlabel="episode",
+        ylabel="success (moving average 50)",
+        ylim=(0, 1.02),
+    )
+    ax.legend(loc="center right", fontsize=8)
+    twin.legend(loc="right", fontsize=8, bbox_to_anchor=(1.0, 0.35))
+    fig.tight_layout()
+    paths.append(_save(fig, out / "reproduction_phases.png"))
+
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    x = np.arange(len(rows))
+    bars = (
+        ("report", "report's column as accuracy", "C7"),
+        ("report_as_failure", "the column as failure rate (1 − x)", "C8"),
+        ("fixed", "pixelreach, fixed agent", "C0"),
+        ("original", "pixelreach, original agent", "C1"),
+    )
+    for k, (key, label, colour) in enumerate(bars):
+        err = [
+            r.get(f"{key}_std", r["report_std"] if key.startswith("report") else 0) for r in rows
+        ]
+        ax.bar(
+            x + (k - 1.5) * 0.2,
+            [r[key] for r in rows],
+            0.2,
+            yerr=err,
+            capsize=2,
+            color=colour,
+            label=label,
+        )
+    ax.set(
+        xticks=x,
+        xticklabels=[f"lr {r['lr']}" for r in rows],
+        ylim=(0, 1.05),
+        ylabel="accuracy over 100 episodes",
+        title="Table 3 (objective 2, 5 seeds)",
+    )
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    paths.append(_save(fig, out / "reproduction_table3.png"))
+    return paths
+
+
+def _save(fig, path: Path) -> Path:
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=120)
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    return path
+
+
+def page(head: list[tuple[str, str, str]], rows: list[dict], pictures: list[Path]) -> str:
+    lines = [
+        "# The report reproduced",
+        "",
+        "Made by `pixelreach-reproduce --docs` (`make reproduce`): every figure is the mean ± "
+        "standard deviation over seeds 0–4 of this machine's runs; the report's numbers are "
+        "quoted from its text. A second run gives the same numbers (seeded, CPU).",
+        "",
+        "## The report's results",
+        "",
+        "| the report says | its number | pixelreach (fixed agent, 5 seeds) |",
+        "|---|---|---|",
+        *[f"| {what} | {theirs} | {ours} |" for what, theirs, ours in head],
+        "",
+        f"![accuracy]({pictures[0].name})",
+        "",
+        f"![phases]({pictures[1].name})",
+        "",
+        "## Table 3, under both readings",
+        "",
+        "| lr | report's column | read as failure rate | std | pixelreach fixed agent | "
+        "pixelreach original agent |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['lr']} | {r['report']:.3f} | {r['report_as_failure']:.3f} | "
+            f"{r['report_std']:.3f} | {r['fixed']:.3f} ± {r['fixed_std']:.3f} | "
+            f"{r['original']:.3f} ± {r['original_std']:.3f} |"
+        )
+    lines += ["", f"![table 3]({pictures[2].name})", ""]
+    return "\n".join(lines)

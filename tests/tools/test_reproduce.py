@@ -1,0 +1,53 @@
+"""pixelreach-reproduce: its arithmetic on runs made by hand, and (slow) the whole pipeline."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from pixelreach.tools.reproduce import TABLE3, cumulative, headline, table3
+from pixelreach.tools.reproduce_page import Run
+
+
+def run(wins, lr=None, accuracy=None) -> Run:
+    wins = np.array(wins, bool)
+    results = {"accuracy_last100": float(wins[-100:].mean()) if accuracy is None else accuracy}
+    return Run({"lr": lr} if lr else {}, results, wins, np.linspace(0.9, 0.05, len(wins)))
+
+
+def test_headline_reads_the_reports_checkpoints():
+    obj1 = [run([False] * 10 + [True] * 190) for _ in range(2)]  # 90 % at 100, 100 % at 200
+    obj2 = [run([False] * 100 + [True] * 200), run([False] * 50 + [True] * 250)]
+    rows = {what: ours for what, _, ours in headline(obj1, obj2)}
+    assert rows["objective 1 over 95 % after ~100 runs: last-100 at episode 100"] == "90.0% ± 0.0%"
+    assert rows["objective 1: episodes to 95 % (last 100)"] == "105 ± 0 (n=2)"
+    # cumulative success after 230 runs: 130/230 and 180/230
+    assert cumulative(obj2[0], 230) == pytest.approx(130 / 230)
+    m = (130 / 230 + 180 / 230) / 2
+    assert rows["objective 2: overall (cumulative) success after 230 runs"].startswith(f"{m:.1%}")
+
+
+def test_table3_groups_by_lr_and_reads_the_column_both_ways():
+    fixed = [run([True], lr="0.1", accuracy=a) for a in (0.2, 0.4)]
+    fixed += [run([True], lr=lr, accuracy=0.5) for lr in ("0.01", "0.001")]
+    rows = table3(fixed, fixed)
+    by_lr = {r["lr"]: r for r in rows}
+    assert by_lr["0.1"]["fixed"] == pytest.approx(0.3) and by_lr["0.1"]["fixed_runs"] == 2
+    assert by_lr["0.1"]["fixed_std"] == pytest.approx(0.1)
+    for lr, (value, _) in TABLE3.items():
+        assert by_lr[lr]["report_as_failure"] == pytest.approx(1 - value)
+
+
+@pytest.mark.slow
+def test_the_pipeline_writes_the_page(tmp_path):
+    out = tmp_path / "reproduce"
+    cmd = [sys.executable, "-m", "pixelreach", "reproduce", "--out", str(out),
+           "train.episodes=3", "env.max_steps=8", "agent.replay_memory=500"]  # fmt: skip
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    page = (out / "reproduction.md").read_text()
+    assert "Table 3" in page and (out / "reproduction_phases.png").stat().st_size > 1000
+    data = json.loads((out / "reproduction.json").read_text())
+    assert len(data["table3"]) == 3 and all(r["fixed_runs"] == 5 for r in data["table3"])
