@@ -1,0 +1,46 @@
+"""Golden rollouts: the default env's frames, rewards, flags and infos are bit-identical to those
+recorded before the point-reach task, the moving/annulus tube and the second camera were added."""
+
+import hashlib
+
+import numpy as np
+import pytest
+
+from pixelreach.env import PixelReachEnv
+
+# sha256 of a 200-step seeded random rollout (seed 7, resets included); see digest() below.
+GOLDEN = {
+    "default": "f9bf6a5dd9df02775bb8bfd8dc74d4eb87047d359f043a0b2aa0c4479c7dc6ac",
+    "randomized": "6ac189c6c24642d46805425fae97ce80695b72039fd657faa0cc4b2406b46a41",
+    "velocity_dof3": "e8cd85c9280d559a05e6eab24dfc38f2cffdcb4fb926514c1980bc98e1b5f879",
+}
+CONFIGS = {
+    "default": {},
+    "randomized": {"target_randomize": True},
+    "velocity_dof3": {"control": "velocity", "dof": 3},
+}
+
+
+def digest(env: PixelReachEnv, seed: int = 7, steps: int = 200) -> str:
+    rng = np.random.default_rng(seed)
+    h = hashlib.sha256()
+
+    def record(obs, info):
+        h.update(np.ascontiguousarray(obs).tobytes())
+        h.update(repr((info["outcome"], info["step"], info["target_x"])).encode())
+        h.update(np.array([info["distance"], info["tip_speed"]], np.float64).tobytes())
+        h.update(np.asarray(info["angles"], np.float64).tobytes())
+
+    record(*env.reset(seed=seed))
+    for _ in range(steps):
+        obs, reward, terminated, truncated, info = env.step(int(rng.integers(env.action_space.n)))
+        record(obs, info)
+        h.update(np.array([reward], np.float64).tobytes() + bytes([terminated, truncated]))
+        if terminated or truncated:
+            record(*env.reset())
+    return h.hexdigest()
+
+
+@pytest.mark.parametrize("name", list(CONFIGS))
+def test_seeded_rollout_is_bit_identical(make_env, name):
+    assert digest(make_env(**CONFIGS[name])) == GOLDEN[name]
