@@ -1,6 +1,14 @@
 """Everything that calls pybullet: the client, the arm, the world, contacts."""
 
-from pixelreach.sim.arm import ARM_LINKS, Arm
+from pixelreach.sim.arm import (
+    ARM_LINKS,
+    BASE_LIMIT,
+    JOINT_RANGE,
+    LINK1,
+    LINK2,
+    PIVOT_Z,
+    Arm,
+)
 from pixelreach.sim.client import BulletSim
 from pixelreach.sim.control import (
     CONTROLS,
@@ -14,6 +22,11 @@ from pixelreach.sim.world import Touch, TubeSpec, World
 
 __all__ = [
     "ARM_LINKS",
+    "BASE_LIMIT",
+    "JOINT_RANGE",
+    "LINK1",
+    "LINK2",
+    "PIVOT_Z",
     "Arm",
     "BulletSim",
     "CONTROLS",

@@ -31,15 +31,22 @@ ARM_LINKS = (
 # joint1). Turning a joint by dq moves no point further than radius * dq.
 SWEEP_RADIUS = {"base": 1.9, "joint1": 1.65, "joint2": 0.95}
 REST_POSE = {"base": 0.0, "joint1": 0.0, "joint2": 0.25}  # radians (reference §1.4 resetPos)
+BASE_LIMIT = 0.75  # the URDF's base joint range is ±0.75 rad
+LINK1, LINK2 = 0.71, 0.795  # joint1 to joint2 and joint2 to the tip, metres
+PIVOT_Z = 0.30  # joint1's pivot height, metres (x = 0)
+JOINT_RANGE = (-0.75, 2.0)  # the URDF's joint1 and joint2 limits, radians
+LIMIT_TOL = 1e-9  # rad: a joint this close to a limit counts as at it (clamps land exactly on it)
 
 
 class Arm:
     """Joint bookkeeping and link geometry. Motion is kinematic (teleport and hold) in position
     and velocity control; in torque control pybullet's dynamics move the joints."""
 
-    def __init__(self, sim: BulletSim, dof: int = 2):
+    def __init__(self, sim: BulletSim, dof: int = 2, base_limit: float = BASE_LIMIT):
         if dof not in (2, 3):
             raise ValueError(f"dof must be 2 or 3, got {dof}")
+        if not 0 < base_limit <= np.pi:
+            raise ValueError(f"base_limit must be in (0, pi] rad, got {base_limit}")
         self.sim = sim
         self.body = sim.load_urdf(URDF)
         joints = {name: (idx, child, lo, hi) for idx, name, child, lo, hi in sim.joints(self.body)}
@@ -50,6 +57,12 @@ class Arm:
         self.joints = [joints[n][0] for n in self.joint_names]
         self.lower = np.array([joints[n][2] for n in self.joint_names])
         self.upper = np.array([joints[n][3] for n in self.joint_names])
+        if base_limit != BASE_LIMIT:
+            # The clamps of position/velocity control read lower/upper; torque control meets
+            # pybullet's own limit constraint, which changeDynamics moves too.
+            sim.set_joint_limits(self.body, joints["base"][0], -base_limit, base_limit)
+            if "base" in self.joint_names:
+                self.lower[0], self.upper[0] = -base_limit, base_limit
         self.sweep_radius = np.array([SWEEP_RADIUS[n] for n in self.joint_names])
         self._all_joints = [joints[n][0] for n in ("base", "joint1", "joint2")]
         self._middle = self.link_index["gripper_middle"]
@@ -107,6 +120,28 @@ class Arm:
     def sync(self) -> None:
         """Read back where the physics moved the joints."""
         self.angles, self.velocities = self.read_angles()
+
+    def limit_hits(self, angles=None) -> int:
+        """How many controlled joints are at (or past) a limit."""
+        q = self.angles if angles is None else angles
+        return int(np.count_nonzero((q <= self.lower + LIMIT_TOL) | (q >= self.upper - LIMIT_TOL)))
+
+    def hold_limits(self) -> np.ndarray:
+        """Make the limits hard under torque control; returns which joints are at a limit.
+
+        pybullet turns the URDF's <limit> into a joint-limit constraint that also acts with the
+        motors off, but it is soft: at 20 N·m a joint overshoots 2.0 rad by ~0.04 rad and
+        springs back, at 1000 N·m by ~0.17 rad. So a joint found past a limit after a physics
+        step is put back on it, its outward velocity dropped (an inelastic end stop)."""
+        q, v = self.read_angles()
+        over, under = q > self.upper, q < self.lower
+        if over.any() or under.any():
+            for i in np.flatnonzero(over | under):
+                limit = self.upper[i] if over[i] else self.lower[i]
+                outward = v[i] > 0 if over[i] else v[i] < 0
+                self.sim.teleport_joint(self.body, self.joints[i], limit, 0.0 if outward else v[i])
+                q[i] = limit
+        return (q <= self.lower + LIMIT_TOL) | (q >= self.upper - LIMIT_TOL)
 
     def torque_mode(self, friction: float = 0.0) -> None:
         """Motors off on the controlled joints (the base stays locked with dof=2), with Coulomb

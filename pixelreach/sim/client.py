@@ -128,6 +128,13 @@ class BulletSim:
         )
         return self.call(pybullet.createMultiBody, 0.0, col, vis, list(position))
 
+    def create_marker(self, radius: float, position, rgba) -> int:
+        """A sphere that is drawn but collides with nothing (a goal the camera can show)."""
+        vis = self.call(
+            pybullet.createVisualShape, pybullet.GEOM_SPHERE, radius=radius, rgbaColor=list(rgba)
+        )
+        return self.call(pybullet.createMultiBody, 0.0, -1, vis, list(position))
+
     def move_body(self, body: int, position) -> None:
         self.call(pybullet.resetBasePositionAndOrientation, body, list(position), [0, 0, 0, 1])
 
@@ -148,6 +155,17 @@ class BulletSim:
             info = self.call(pybullet.getJointInfo, body, j)
             out.append((j, info[1].decode(), info[12].decode(), info[8], info[9]))
         return out
+
+    def set_joint_limits(self, body: int, joint: int, lower: float, upper: float) -> None:
+        """Replace a joint's URDF limits (rad) in the physics' own limit constraint; getJointInfo
+        keeps reporting the URDF's values."""
+        self.call(
+            pybullet.changeDynamics,
+            body,
+            joint,
+            jointLowerLimit=float(lower),
+            jointUpperLimit=float(upper),
+        )
 
     def teleport_joint(self, body: int, joint: int, angle: float, velocity: float = 0.0) -> None:
         self.call(pybullet.resetJointState, body, joint, float(angle), float(velocity))

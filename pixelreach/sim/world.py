@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pixelreach.sim.arm import Arm
+from pixelreach.sim.arm import BASE_LIMIT, Arm
 from pixelreach.sim.client import BulletSim
 
 
@@ -16,7 +16,7 @@ class TubeSpec:
 
     radius: float = 0.05  # metres
     length: float = 0.15  # metres
-    x: float = 1.15  # centre along x, metres (y = 0)
+    x: float = 1.15  # centre along x, metres (y = 0 unless placed elsewhere)
     rgba: tuple[float, float, float, float] = (0.01, 0.5, 0.5, 1.0)  # the original's teal
 
 
@@ -26,6 +26,7 @@ class Touch:
 
     links: frozenset[str]  # arm links touching the tube
     grounded: bool  # gripper_middle's lowest point at or below the ground threshold
+    limits: int = 0  # controlled joints that were at or past a joint limit during the move
 
     @property
     def any(self) -> bool:
@@ -37,31 +38,41 @@ class World:
         self,
         sim: BulletSim,
         dof: int = 2,
-        tube: TubeSpec = TubeSpec(),
+        tube: TubeSpec | None = TubeSpec(),
         ground_z: float = 0.05,
         contact_margin: float = 0.0,
+        base_limit: float = BASE_LIMIT,
     ):
+        """``tube=None`` builds a world without a tube (the point-reach task's)."""
         self.sim = sim
         self.spec = tube
         self.ground_z = ground_z  # metres: the original's groundContact
         self.contact_margin = contact_margin  # metres: how close counts as touching
         self.ground = sim.create_plane(20.0, (0.75, 0.75, 0.72, 1.0))
-        self.arm = Arm(sim, dof)
-        self.tube = sim.create_cylinder(
-            tube.radius, tube.length, (tube.x, 0.0, tube.length / 2), tube.rgba
-        )
-        self.tube_x = tube.x
+        self.arm = Arm(sim, dof, base_limit)
+        self.tube = None
+        if tube is not None:
+            self.tube = sim.create_cylinder(
+                tube.radius, tube.length, (tube.x, 0.0, tube.length / 2), tube.rgba
+            )
+            self.tube_x, self.tube_y = tube.x, 0.0
 
-    def place_tube(self, x: float) -> None:
-        self.tube_x = float(x)
-        self.sim.move_body(self.tube, (self.tube_x, 0.0, self.spec.length / 2))
+    def place_tube(self, x: float, y: float = 0.0) -> None:
+        self.tube_x, self.tube_y = float(x), float(y)
+        self.sim.move_body(self.tube, (self.tube_x, self.tube_y, self.spec.length / 2))
 
     def tube_aabb(self) -> np.ndarray:
-        r, length = self.spec.radius, self.spec.length
-        return np.array([[self.tube_x - r, -r, 0.0], [self.tube_x + r, r, length]])
+        r, length, x, y = self.spec.radius, self.spec.length, self.tube_x, self.tube_y
+        return np.array([[x - r, y - r, 0.0], [x + r, y + r, length]])
+
+    def add_marker(self, radius: float, rgba) -> int:
+        """A drawn, non-colliding sphere (moved with ``sim.move_body``)."""
+        return self.sim.create_marker(radius, (0.0, 0.0, -1.0), rgba)
 
     def touch(self, frame=None) -> Touch:
-        links = self.sim.touching_links(self.tube, self.arm.body, self.contact_margin)
+        links = ()
+        if self.tube is not None:
+            links = self.sim.touching_links(self.tube, self.arm.body, self.contact_margin)
         grounded = bool(self.arm.middle_aabb(frame)[0, 2] <= self.ground_z)
         return Touch(frozenset(self.arm.link_names[i] for i in links), grounded)
 
@@ -70,6 +81,8 @@ class World:
         lowest point is more than ``reach`` above the ground threshold."""
         if self.arm.middle_aabb()[0, 2] - reach <= self.ground_z:
             return False
+        if self.tube is None:
+            return True
         return not self.sim.touching_links(self.tube, self.arm.body, reach + self.contact_margin)
 
     def torque_mode(self, friction: float = 0.0) -> None:
@@ -83,20 +96,23 @@ class World:
     ) -> Touch:
         """``steps`` physics steps with ``torques`` (N·m) on the joints, plus the nominal arm's
         gravity compensation when ``compensate``; pybullet clears torques after each step, so
-        they are applied every time. Stops at the first contact, checked after each step."""
+        they are applied every time. Stops at the first contact, checked after each step. The
+        joint limits are hard end stops (Arm.hold_limits)."""
         arm, sim = self.arm, self.sim
         torques = np.asarray(torques, dtype=np.float64)
         touch = Touch(frozenset(), False)
         hold, _ = arm.dynamics_state()
+        limited = np.zeros(len(arm.joints), dtype=bool)
         for _ in range(steps):
             sim.apply_torques(arm.body, arm.joints, torques + hold if compensate else torques)
             sim.step()
+            limited |= arm.hold_limits()
             hold, frame = arm.dynamics_state()
             touch = self.touch(frame)
             if touch.grounded or touch.links & stop_links:
                 break
         arm.sync()
-        return touch
+        return Touch(touch.links, touch.grounded, int(np.count_nonzero(limited)))
 
     def move(self, targets, substeps: int, stop_links: frozenset[str]) -> Touch:
         """Sweep the joints to ``targets`` in ``substeps`` straight joint-space pieces, checking
@@ -113,4 +129,4 @@ class World:
             touch = self.touch()
             if touch.grounded or touch.links & stop_links:
                 break
-        return touch
+        return Touch(touch.links, touch.grounded, self.arm.limit_hits())
