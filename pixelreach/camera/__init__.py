@@ -3,10 +3,18 @@
 from pixelreach.camera.frames import to_chw_float, to_rgb_uint8
 from pixelreach.camera.noise import perturb_frame
 from pixelreach.camera.video import frame_strip, upscale, write_mp4, write_png
-from pixelreach.camera.view import CameraSpec, gl_list, project, projection_matrix, view_matrix
+from pixelreach.camera.view import (
+    CameraSpec,
+    TopCameraSpec,
+    gl_list,
+    project,
+    projection_matrix,
+    view_matrix,
+)
 
 __all__ = [
     "CameraSpec",
+    "TopCameraSpec",
     "gl_list",
     "project",
     "projection_matrix",

@@ -92,6 +92,25 @@ class CameraSpec:
         return self.width / self.height
 
 
+@dataclass
+class TopCameraSpec(CameraSpec):
+    """A camera looking straight down on the arm's base, +x up the image and +y to its left.
+
+    Its defaults see the whole reachable floor (radius 1.55 m at the tube's top, 0.15 m: the
+    frame's half side is 1.6 m there), so a second camera needs no pose to watch any tube
+    placement; any field may still be set, as for CameraSpec.
+    """
+
+    eye: list[float] = field(default_factory=lambda: [0.0, 0.0, 3.6])
+    """Camera position (metres): 3.6 m above the base."""
+    target: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    """Point the camera looks at (metres): the base's foot."""
+    up: list[float] = field(default_factory=lambda: [1.0, 0.0, 0.0])
+    """Image up direction: +x, the arm's rest reach direction."""
+    fov: float = 50.0
+    """Vertical field of view (degrees)."""
+
+
 def view_matrix(spec: CameraSpec) -> np.ndarray:
     """4x4 world-to-camera matrix (gluLookAt)."""
     eye, target, up = (np.asarray(v, dtype=np.float64) for v in (spec.eye, spec.target, spec.up))
