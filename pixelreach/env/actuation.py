@@ -1,4 +1,4 @@
-"""How an action moves the arm through one 0.1 s agent step, one class per control mode.
+"""How an action moves the arm through one agent step (step_seconds), one class per control mode.
 
 Each actuator also carries the sim gap's actuation error: a gain and a bias on every commanded
 increment, and a latency queue that makes actions act some steps late. Adding a control mode
@@ -23,8 +23,6 @@ from pixelreach.sim import (
     velocity_targets,
 )
 
-STEP_SECONDS = 0.1  # one agent step = one frame of the original's 10 Hz camera
-
 
 class Actuator:
     """The common part: the sim gap's error and latency around a mode's ``drive``."""
@@ -35,6 +33,7 @@ class Actuator:
         self.n_joints = len(self.arm.joints)
         self.gap = NOMINAL
         self._pending: deque = deque()  # actions still in flight (latency)
+        self.effort = 0.0  # ||a||^2 of the agent's last action, in action fractions
         self.reset()
 
     def set_gap(self, gap: SimGap) -> None:
@@ -47,12 +46,17 @@ class Actuator:
     def step(self, action) -> Touch:
         """Apply ``action`` (or, with latency, the one it displaces); returns what it ran into."""
         action = self.parse(action)
+        self.effort = self.effort_of(action)  # the agent's choice pays, even while in flight
         if self._pending:
             self._pending.append(action)
             action = self._pending.popleft()
         return self.drive(action, self.gap.gain, self.gap.offset)
 
     def parse(self, action):
+        raise NotImplementedError
+
+    def effort_of(self, action) -> float:
+        """||a||^2 of a parsed action, in fractions of the mode's full command."""
         raise NotImplementedError
 
     def drive(self, action, gain: float, bias: float) -> Touch:
@@ -77,12 +81,15 @@ class _Kinematic(Actuator):
     def parse(self, action) -> int:
         return int(action)
 
+    def effort_of(self, action) -> float:
+        return 1.0  # one joint, one full increment
+
     def drive(self, action, gain: float, bias: float) -> Touch:
         before = self.arm.angles
         touch = self.world.move(
             self.targets(action, gain, bias), self.cfg.substeps, self.stop_links
         )
-        self.arm.velocities = (self.arm.angles - before) / STEP_SECONDS
+        self.arm.velocities = (self.arm.angles - before) / self.cfg.step_seconds
         return touch
 
     def targets(self, action, gain: float, bias: float) -> np.ndarray:
@@ -151,6 +158,10 @@ class TorqueControl(Actuator):
 
     def parse(self, action) -> np.ndarray:
         return np.array(action, dtype=np.float64)
+
+    def effort_of(self, action) -> float:
+        fraction = np.clip(action, -1.0, 1.0)  # what joint_torques applies
+        return float(fraction @ fraction)
 
     def drive(self, action, gain: float, bias: float) -> Touch:
         c = self.cfg

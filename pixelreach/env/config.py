@@ -3,20 +3,42 @@
 
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass, field
 
 from pixelreach import checks
-from pixelreach.camera import CameraSpec
+from pixelreach.camera import CameraSpec, TopCameraSpec
+from pixelreach.env import workspace
 from pixelreach.env.objective import OBJECTIVES
-from pixelreach.env.rewards import REWARDS
+from pixelreach.env.rewards import POINT_REWARDS, REWARDS
 from pixelreach.env.simgap import PRESETS, SimGap, resolve
 from pixelreach.sim import ARM_LINKS, CONTROLS
 
 OBSERVATIONS = ("pixels", "state")
+TASKS = ("tube", "point")
+PLACEMENTS = ("line", "annulus")
+STEP_SECONDS = 0.1  # step_seconds' default: one frame of the original's 10 Hz camera
 # Where the tube can stand and still be touched: the arm (joint1 at 0.3 m, 0.71 m to joint2,
 # 0.795 m on to the tip, joints within [-0.75, 2.0] rad) sweeps the tube's height from x ≈ 0.5 m
-# out to x ≈ 1.5 m.
+# out to x ≈ 1.5 m; turned by the base, that is the radius of the annulus.
 TUBE_X_REACH = (0.5, 1.5)
+MAX_PHYSICS_STEP = 1 / 60  # s: pybullet's joint dynamics go unstable on much longer steps
+
+
+def _span(key: str, value, reach: tuple[float, float], unit: str) -> None:
+    """A [lo, hi] pair of finite numbers inside ``reach``: the message names the arm's reach."""
+    ok = isinstance(value, (list, tuple)) and len(value) == 2
+    ok = ok and all(isinstance(v, numbers.Real) and not isinstance(v, bool) for v in value)
+    ok = ok and all(map(math.isfinite, value)) and value[0] <= value[1]
+    checks.require(key, value, ok, "must be [lo, hi], two finite numbers with lo <= hi")
+    low, high = reach
+    checks.require(
+        key,
+        list(value),
+        low <= value[0] and value[1] <= high,
+        f"is outside the arm's reach: must lie within [{low:.4g}, {high:.4g}] {unit}",
+    )
 
 
 @dataclass
@@ -24,14 +46,26 @@ class EnvConfig:
     objective: str = "arm"
     """Which parts may touch the tube: "arm" (any link) or "gripper" (the gripper base only)."""
     reward: str = "report"
-    """report | sparse | shaped | misshaped | potential (pixelreach.env.rewards)."""
+    """report | sparse | shaped | misshaped | potential (pixelreach.env.rewards); report is the
+    tube task's only."""
     control: str = "position"
     """"position" (target ±joint_delta), "velocity" (velocity ±velocity_delta) or "torque"."""
     dof: int = 2
     """Controlled joints: 2 (base locked, the original) or 3 (base unlocked)."""
+    task: str = "tube"
+    """"tube" (touch the tube, the original's) or "point" (bring the tip to a goal point, the
+    lesson's torque-arm task; pixelreach.env.point_reach)."""
     max_steps: int = 100
-    """Timeout (agent steps of 0.1 s)."""
+    """Timeout (agent steps of step_seconds)."""
+    step_seconds: float = STEP_SECONDS
+    """Duration of one agent step (s): the control and camera period, 0.1 = the original's 10 Hz.
+    Tip speeds, kinematic joint velocities, the moving tube and the torque physics step
+    (step_seconds / torque_substeps) follow it."""
     camera: CameraSpec = field(default_factory=CameraSpec)
+    camera2: TopCameraSpec | None = None
+    """A second camera whose frame is stacked after the first's: pixels become (H, W, 6). Its
+    defaults look straight down on the whole floor the arm reaches ({} = that pose); it must
+    have camera's width and height. null = one camera."""
     renderer: str = "tiny"
     """"tiny" (TinyRenderer: CPU, headless, deterministic) or "egl" (GPU, optional)."""
     render_size: int = 256
@@ -55,7 +89,22 @@ class EnvConfig:
     target_randomize: bool = False
     """Draw the tube's x per episode from target_x_range (the original's optional challenge)."""
     target_x_range: list[float] = field(default_factory=lambda: [0.9, 1.3])
-    """Range of the randomized tube x (metres)."""
+    """Range of the randomized (and of the moving) tube's x (metres)."""
+    target_speed: float = 0.0
+    """Speed of the moving tube (m/s; 0 = still): it slides along x within target_x_range,
+    turning at the ends, from a start x and direction drawn per episode (target_randomize not
+    needed; reset options target_x and target_direction = +1/-1 set them)."""
+    target_placement: str = "line"
+    """"line" (on the x axis: target_x, target_randomize, target_speed) or "annulus" (drawn per
+    episode anywhere in target_radius_range x target_angle_range around the base; dof=3)."""
+    target_radius_range: list[float] = field(default_factory=lambda: [0.9, 1.3])
+    """Annulus: tube centre's distance from the base's axis (metres), drawn uniform in area."""
+    target_angle_range: list[float] = field(default_factory=lambda: [-0.75, 0.75])
+    """Annulus: tube centre's bearing about the base's z axis (rad, 0 = +x, + toward +y); must
+    lie within ±base_limit."""
+    base_limit: float = 0.75
+    """The base joint's range, ±base_limit (rad; 0.75 = the URDF's, the original's): it bounds
+    position/velocity control and is the torque arm's end stop."""
     reward_k: float = 10.0
     """K (REWARD_WIN): win K(2 - t/t_max), ground and wrong contact -K, timeout -2K."""
     reward_alpha: float | None = None
@@ -68,12 +117,28 @@ class EnvConfig:
     """Continuous reward scale (> 0); null = Table 1."""
     gamma: float = 0.9
     """Discount of the potential-based shaping term; training sets it from agent.gamma."""
+    action_penalty: float = 0.0
+    """Energy cost per step: an "action" reward term -action_penalty * ||a||^2 (reward per
+    squared action fraction; torque: a in [-1, 1] per joint, clipped; a discrete action moves
+    one joint by one increment, ||a||^2 = 1). 0 = off, no term."""
+    goal_tolerance: float = 0.05
+    """Point task: the tip within this distance of the goal reaches it (metres, > 0)."""
+    goal_radius_range: list[float] = field(default_factory=lambda: [0.9, 1.45])
+    """Point task: goal distance from joint1's pivot at (x, z) = (0, 0.3) (metres), drawn
+    uniform in area; within the tip's reach, [0.816, 1.505] with the elbow bent forward."""
+    goal_angle_range: list[float] = field(default_factory=lambda: [0.3, 1.6])
+    """Point task: goal tilt about joint1's pivot from the vertical toward +x (rad, joint1's
+    sense: 0 = straight up, pi/2 = level); reachable at every radius and clear of the ground."""
+    reach_ends_episode: bool = True
+    """Point task: reaching the goal ends the episode (terminated); false lets it run on to
+    max_steps (to watch overshoot: outcome "win" on each step within the tolerance)."""
     obs: str = "pixels"
-    """"pixels" (RGB frames) or "state" (joint angles rad, velocities rad/s, tube centre m)."""
+    """"pixels" (RGB frames) or "state" (joint angles rad, velocities rad/s, and the task's
+    target m: the tube's centre or the goal point)."""
     max_torque: float = 20.0
     """Torque-control bound per joint (N·m); actions in [-1, 1] are fractions of it."""
     torque_substeps: int = 12
-    """Physics steps per 0.1 s agent step under torque control (count; 12 = 120 Hz)."""
+    """Physics steps per agent step under torque control (count; 12 = 120 Hz at 0.1 s)."""
     gravity_compensation: bool = True
     """Torque control adds the nominal arm's gravity torques (N·m), as a real arm's controller."""
     sim_gap: str | None = None
@@ -84,6 +149,8 @@ class EnvConfig:
     def __post_init__(self):
         if isinstance(self.camera, dict):
             self.camera = CameraSpec(**self.camera)
+        if isinstance(self.camera2, dict):
+            self.camera2 = TopCameraSpec(**self.camera2)
 
     def validate(self, prefix: str = "") -> EnvConfig:
         """Raise ConfigError ``<prefix><key>=<value> <bound>`` for the first bad field."""
@@ -105,8 +172,29 @@ class EnvConfig:
         checks.positive(f"{p}velocity_delta", self.velocity_delta, 2.75)
         # Above the probe's lowest point at rest (1.735 m) every episode would end at reset.
         checks.within(f"{p}ground_z", self.ground_z, 0.0, 1.7)
-        checks.within(f"{p}target_x", self.target_x, *TUBE_X_REACH)
-        checks.interval(f"{p}target_x_range", self.target_x_range, *TUBE_X_REACH)
+        checks.finite(f"{p}target_x", self.target_x)
+        low, high = TUBE_X_REACH
+        checks.require(
+            f"{p}target_x",
+            self.target_x,
+            low <= self.target_x <= high,
+            f"is outside the arm's reach: must be in [{low}, {high}] m",
+        )
+        _span(f"{p}target_x_range", self.target_x_range, TUBE_X_REACH, "m")
+        checks.choice(f"{p}task", self.task, TASKS)
+        checks.positive(f"{p}step_seconds", self.step_seconds, 10.0)
+        if self.control == "torque":
+            dt = self.step_seconds / self.torque_substeps
+            checks.require(
+                f"{p}step_seconds",
+                self.step_seconds,
+                dt <= MAX_PHYSICS_STEP,
+                f"with torque_substeps={self.torque_substeps} makes a physics step of {dt:.4g} s:"
+                f" must be <= 1/60 s (raise torque_substeps)",
+            )
+        self._check_tube_placement(p)
+        self._check_point_task(p)
+        checks.within(f"{p}action_penalty", self.action_penalty, 0.0, 1e6)
         if self.win_links is not None:
             checks.require(
                 f"{p}win_links",
@@ -133,4 +221,60 @@ class EnvConfig:
             except ValueError:
                 checks.choice(f"{p}sim_gap", self.sim_gap, (*PRESETS, "true", "null"))
         self.camera.validate(f"{p}camera.")
+        if self.camera2 is not None:
+            self.camera2.validate(f"{p}camera2.")
+            for key in ("width", "height"):
+                value, want = getattr(self.camera2, key), getattr(self.camera, key)
+                checks.require(
+                    f"{p}camera2.{key}",
+                    value,
+                    value == want,
+                    f"must equal camera.{key}={want} (the two frames are stacked as channels)",
+                )
         return self
+
+    def _check_tube_placement(self, p: str) -> None:
+        checks.within(f"{p}target_speed", self.target_speed, 0.0, 10.0)
+        checks.choice(f"{p}target_placement", self.target_placement, PLACEMENTS)
+        checks.positive(f"{p}base_limit", self.base_limit, math.pi)
+        _span(f"{p}target_radius_range", self.target_radius_range, TUBE_X_REACH, "m")
+        bearing = (-self.base_limit, self.base_limit)
+        if self.target_placement != "annulus":  # the angle range waits for its base_limit
+            bearing = (-math.pi, math.pi)
+        _span(f"{p}target_angle_range", self.target_angle_range, bearing, "rad (±base_limit)")
+        if self.target_placement == "annulus":
+            checks.require(
+                f"{p}target_placement",
+                self.target_placement,
+                self.dof == 3,
+                f"needs dof=3 (the base turns to face the tube), got dof={self.dof}",
+            )
+            checks.require(
+                f"{p}target_speed",
+                self.target_speed,
+                self.target_speed == 0,
+                "slides the tube along x: needs target_placement=line",
+            )
+
+    def _check_point_task(self, p: str) -> None:
+        checks.positive(f"{p}goal_tolerance", self.goal_tolerance, 0.5)
+        _span(f"{p}goal_radius_range", self.goal_radius_range, workspace.RADIUS_REACH, "m")
+        reach = workspace.angle_reach(*self.goal_radius_range)
+        _span(f"{p}goal_angle_range", self.goal_angle_range, reach, "rad at those radii")
+        if self.task != "point":
+            return
+        checks.require(
+            f"{p}reward",
+            self.reward,
+            self.reward in POINT_REWARDS,
+            f"is the tube task's: task=point takes {', '.join(POINT_REWARDS)}",
+        )
+        floor = self.ground_z + self.goal_tolerance + workspace.PROBE_CLEARANCE
+        low = workspace.lowest_z(self.goal_radius_range, self.goal_angle_range)
+        checks.require(
+            f"{p}goal_angle_range",
+            list(self.goal_angle_range),
+            low >= floor,
+            f"puts goals as low as z={low:.3f} m, below ground_z + goal_tolerance + "
+            f"{workspace.PROBE_CLEARANCE} m = {floor:.3f} m (lower the high end)",
+        )

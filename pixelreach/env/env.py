@@ -1,10 +1,11 @@
 """PixelReach-v0: the Udacity arm as a Gymnasium env, observed through its 64x64 side camera.
 
 The env only wires its parts: the world (pixelreach.sim), an actuator for the control mode
-(actuation.py), the task (task.py) and an observation (observation.py). Besides the original's
-discrete position/velocity control from pixels it offers the course page's MDP:
-``control="torque"`` (a Box of joint torques, real dynamics) and ``obs="state"``. ``sim_gap`` runs
-a perturbed "real" arm and ``domain_randomization`` draws one per episode (simgap.py).
+(actuation.py), the task (task.py, point_reach.py) and an observation (observation.py). Besides
+the original's discrete position/velocity control from pixels it offers the course page's MDP:
+``control="torque"`` (a Box of joint torques, real dynamics), ``obs="state"`` and
+``task="point"``. ``sim_gap`` runs a perturbed "real" arm and ``domain_randomization`` draws one
+per episode (simgap.py).
 """
 
 from __future__ import annotations
@@ -15,13 +16,16 @@ import gymnasium as gym
 import numpy as np
 
 from pixelreach.env import simgap
-from pixelreach.env.actuation import ACTUATORS, STEP_SECONDS
-from pixelreach.env.config import EnvConfig
+from pixelreach.env.actuation import ACTUATORS
+from pixelreach.env.config import STEP_SECONDS, EnvConfig
 from pixelreach.env.observation import Camera, Pixels, State
-from pixelreach.env.task import TubeTouch
+from pixelreach.env.point_reach import PointReach
+from pixelreach.env.task import Task, TubeTouch
 from pixelreach.sim import BulletSim, TubeSpec, World
 
-__all__ = ["PixelReachEnv", "STEP_SECONDS"]
+__all__ = ["PixelReachEnv", "STEP_SECONDS", "TASKS"]
+
+TASKS: dict[str, type[Task]] = {"tube": TubeTouch, "point": PointReach}
 
 
 class PixelReachEnv(gym.Env):
@@ -36,17 +40,25 @@ class PixelReachEnv(gym.Env):
             raise ValueError(f"render_mode={render_mode!r} must be None, rgb_array or human")
         self.cfg = cfg = EnvConfig(**kwargs).validate()
         self.render_mode = render_mode
-        sim_kw = {"timestep": STEP_SECONDS / cfg.torque_substeps} if cfg.control == "torque" else {}
+        self.metadata = {**self.metadata, "render_fps": 1.0 / cfg.step_seconds}
+        sim_kw = {}
+        if cfg.control == "torque":
+            sim_kw = {"timestep": cfg.step_seconds / cfg.torque_substeps}
         self.sim = BulletSim(gui=render_mode == "human", renderer=cfg.renderer, **sim_kw)
-        self.world = World(self.sim, cfg.dof, TubeSpec(x=cfg.target_x), cfg.ground_z)
+        task = TASKS[cfg.task]
+        tube = TubeSpec(x=cfg.target_x) if task.uses_tube else None
+        self.world = World(self.sim, cfg.dof, tube, cfg.ground_z, base_limit=cfg.base_limit)
         self.arm = self.world.arm
-        self.task = TubeTouch(self.world, cfg)
+        self.task = task(self.world, cfg)
         self.actuator = ACTUATORS[cfg.control](self.world, cfg, self.task.stop_links)
         self.camera = Camera(self.sim, cfg.camera, cfg.render_size)
+        self.camera2 = (
+            None if cfg.camera2 is None else Camera(self.sim, cfg.camera2, cfg.render_size)
+        )
         if cfg.obs == "state":
             self.observe = State(self.world, self.task.target)
         else:
-            self.observe = Pixels(self.camera, lambda: self.np_random)
+            self.observe = Pixels(self.camera, lambda: self.np_random, self.camera2)
         self.action_space = self.actuator.action_space
         self.observation_space = self.observe.space
         self._init_gap(cfg.sim_gap)
@@ -65,18 +77,22 @@ class PixelReachEnv(gym.Env):
         frame = self.arm.middle_frame()
         self._tip = self.arm.tip(frame)
         distance = self.task.begin(frame)
-        return self.observe(), self._info(None, distance, 0.0, {})
+        return self.observe(), self._info(None, distance, 0.0, {}, self.arm.limit_hits())
 
     def step(self, action):
+        self.task.advance()
         touch = self.actuator.step(action)
         self._step += 1
         frame = self.arm.middle_frame()
         tip, previous = self.arm.tip(frame), self._tip
-        self._tip, speed = tip, float(np.linalg.norm(tip - previous)) / STEP_SECONDS
-        distance, outcome = self.task.distance(frame), self.task.outcome(touch, self._step)
-        reward, terms = self.task.reward(outcome, distance, self._step)
-        info = self._info(outcome, distance, speed, terms)
-        return self.observe(), reward, outcome in TERMINAL, outcome == "timeout", info
+        self._tip, speed = tip, float(np.linalg.norm(tip - previous)) / self.cfg.step_seconds
+        distance = self.task.distance(frame)
+        outcome = self.task.outcome(touch, self._step, distance)
+        reward, terms = self.task.reward(outcome, distance, self._step, self.actuator.effort)
+        terminated = outcome in self.task.terminal
+        truncated = not terminated and self._step >= self.cfg.max_steps
+        info = self._info(outcome, distance, speed, terms, touch.limits)
+        return self.observe(), reward, terminated, truncated, info
 
     def render(self):
         return self.camera.view_frame() if self.render_mode == "rgb_array" else None
@@ -96,6 +112,15 @@ class PixelReachEnv(gym.Env):
     def gap(self) -> simgap.SimGap:
         """The perturbation in force (the nominal arm when clean)."""
         return self.actuator.gap
+
+    # -- placements and curriculum (the task's; here for wrappers' env.call) ---------------------
+    def evaluation_placements(self, n: int, seed: int = 0) -> list[dict[str, Any]]:
+        """``n`` reset-options dicts spanning the task's range (Task.evaluation_placements)."""
+        return self.task.evaluation_placements(n, seed)
+
+    def set_difficulty(self, level: float) -> None:
+        """Scale the drawn placement ranges to ``level`` in [0, 1] from the next reset on."""
+        self.task.set_difficulty(level)
 
     # -- exact resume ---------------------------------------------------------------------------
     def get_state(self) -> dict[str, Any]:
@@ -138,12 +163,14 @@ class PixelReachEnv(gym.Env):
             self._set_gap(spec)
 
     def _set_gap(self, gap: simgap.SimGap) -> None:
-        """Put ``gap`` in force on the actuator (error, latency, masses) and the camera."""
+        """Put ``gap`` in force on the actuator (error, latency, masses) and the cameras."""
         self.actuator.set_gap(gap)
         self.camera.set_gap(gap)
+        if self.camera2 is not None:  # the same jitter moves both
+            self.camera2.set_gap(gap)
         self.observe.set_gap(gap)
 
-    def _info(self, outcome, distance, speed, terms) -> dict[str, Any]:
+    def _info(self, outcome, distance, speed, terms, limit_hits) -> dict[str, Any]:
         return {
             "outcome": outcome,
             "distance": distance,
@@ -151,10 +178,7 @@ class PixelReachEnv(gym.Env):
             "tip_speed": speed,
             "step": self._step,
             "reward_terms": terms,
-            "avg_delta": self.reward_fn.avg_delta,
             "angles": self.arm.angles.copy(),
-            "target_x": self.world.tube_x,
+            "joint_limit_hits": limit_hits,
+            **self.task.info(),
         }
-
-
-TERMINAL = frozenset({"win", "wrong_contact", "ground"})

@@ -59,22 +59,31 @@ class Camera:
 
 
 class Pixels:
-    """The camera's frame, with the sim gap's colour cast and sensor noise when in force."""
+    """The camera's frame, with the sim gap's colour cast and sensor noise when in force; with a
+    second camera, both frames stacked as channels (H, W, 6), each perturbed alike."""
 
-    def __init__(self, camera: Camera, rng):
+    def __init__(self, camera: Camera, rng, camera2: Camera | None = None):
         self.camera, self.rng = camera, rng  # rng: a callable returning the env's np_random
+        self.camera2 = camera2
         spec = camera.spec
-        self.space = gym.spaces.Box(0, 255, (spec.height, spec.width, 3), np.uint8)
+        channels = 3 if camera2 is None else 6
+        self.space = gym.spaces.Box(0, 255, (spec.height, spec.width, channels), np.uint8)
         self.gap: SimGap | None = None
 
     def set_gap(self, gap: SimGap) -> None:
         self.gap = gap if gap.frame_changed else None
 
-    def __call__(self) -> np.ndarray:
-        frame, gap = self.camera.frame(), self.gap
+    def _frame(self, camera: Camera) -> np.ndarray:
+        frame, gap = camera.frame(), self.gap
         if gap is not None:
             frame = perturb_frame(frame, gap.color_gain, gap.pixel_noise, self.rng())
         return frame
+
+    def __call__(self) -> np.ndarray:
+        frame = self._frame(self.camera)
+        if self.camera2 is None:
+            return frame
+        return np.concatenate([frame, self._frame(self.camera2)], axis=2)
 
 
 class State:

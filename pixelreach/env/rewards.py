@@ -1,7 +1,9 @@
 """Reward functions: distances and outcomes in, a number and its terms out.
 
-``report`` is the report's (seed 001 §3.a); the other four are the lesson's (seed 000). Every
-mode returns its terms as a dict that sums to the reward, so a test can recompute it.
+``report`` is the report's (seed 001 §3.a); the other four are the lesson's (seed 000), for the
+tube (``Reward``) and for the point-reach task (``PointReward``). Every mode returns its terms as
+a dict that sums to the reward, so a test can recompute it; ``action_penalty`` is an optional
+extra term for every task and mode.
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ import math
 from dataclasses import dataclass
 
 REWARDS = ("report", "sparse", "shaped", "misshaped", "potential")
+POINT_REWARDS = ("sparse", "shaped", "misshaped", "potential")  # report is the tube's
 OUTCOMES = ("win", "wrong_contact", "ground", "timeout")
 
 # Table 1 of the report: the continuous reward's parameters per objective.
@@ -27,6 +30,11 @@ def win_reward(k: float, t: int, t_max: int) -> float:
 def low_pass(avg: float, delta: float, alpha: float) -> float:
     """<d>_t = alpha <d>_{t-1} + (1 - alpha) d_t: the report's code (its eq. 1 prints alpha - 1)."""
     return alpha * avg + (1.0 - alpha) * delta
+
+
+def action_penalty(coefficient: float, effort: float) -> float:
+    """-c ||a||^2, the energy cost of one step (``effort`` = ||a||^2 in action fractions)."""
+    return -coefficient * effort
 
 
 def exponential_reward(avg_delta: float, alpha1: float, beta: float, epsilon: float) -> float:
@@ -100,3 +108,41 @@ class Reward:
         return {
             "progress": exponential_reward(self.avg_delta, self.alpha1, self.beta, self.epsilon)
         }
+
+
+@dataclass
+class PointReward:
+    """The lesson's four rewards for reaching a point, with the previous distance as state.
+
+    sparse: 1 on the steps that end within the tolerance ("win"); shaped: -d; misshaped:
+    6 (d_{t-1} - d_t); potential: sparse + gamma Phi(s') - Phi(s) with Phi = -d and Phi = 0 in an
+    absorbing (terminal) state.
+    """
+
+    mode: str = "sparse"
+    gamma: float = 0.9  # discount of the potential-based shaping term
+    misshape_gain: float = 6.0  # the lesson's approach-speed multiplier
+
+    def __post_init__(self):
+        if self.mode not in POINT_REWARDS:
+            raise ValueError(f"point reward must be one of {POINT_REWARDS}, got {self.mode!r}")
+        self.reset(0.0)
+
+    def reset(self, distance: float) -> None:
+        self.prev_distance = distance
+
+    def __call__(self, outcome: str | None, distance: float, absorbing: bool) -> tuple[float, dict]:
+        """Reward of a step that ended ``distance`` metres from the goal with ``outcome``;
+        ``absorbing`` when that outcome ends the episode (terminated, not truncated)."""
+        prev, self.prev_distance = self.prev_distance, distance
+        win = 1.0 if outcome == "win" else 0.0
+        if self.mode == "sparse":
+            terms = {"win": win}
+        elif self.mode == "shaped":
+            terms = {"distance": -distance}
+        elif self.mode == "misshaped":
+            terms = {"approach_speed": self.misshape_gain * (prev - distance)}
+        else:
+            phi_next = 0.0 if absorbing else -distance
+            terms = {"win": win, "shaping": self.gamma * phi_next - (-prev)}
+        return float(sum(terms.values())), terms

@@ -1,24 +1,87 @@
-"""The task: where the target is, when an episode ends, and what each step earns.
+"""The tasks: where the target is, when an episode ends, and what each step earns.
 
 ``TubeTouch`` is the original project's: touch the tube with an allowed part of the arm, without
-grounding the gripper, within ``max_steps``. A new task is a class with the same methods.
+grounding the gripper, within ``max_steps``. Its tube stands still at target_x, is drawn per
+episode along x (``target_randomize``), slides back and forth (``target_speed``) or stands
+anywhere in an annulus around the base (``target_placement="annulus"``). ``PointReach``
+(point_reach.py) is the lesson's. A new task is a subclass of ``Task`` named in env.TASKS.
 """
 
 from __future__ import annotations
 
-from typing import Any
+import math
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from pixelreach.env.config import EnvConfig
+from pixelreach import checks
+from pixelreach.env import placement
 from pixelreach.env.objective import WIN_LINKS, classify
-from pixelreach.env.rewards import TABLE1, Reward
+from pixelreach.env.placement import Span
+from pixelreach.env.rewards import TABLE1, Reward, action_penalty
 from pixelreach.sim import Touch, World, box_distance
 
+if TYPE_CHECKING:
+    from pixelreach.env.config import EnvConfig
 
-class TubeTouch:
+TERMINAL = frozenset({"win", "wrong_contact", "ground"})
+
+
+class Task:
+    """What every task shares: the curriculum level, the evaluation placements, the target's
+    motion hook and the optional action penalty. Subclasses set ``spans`` (the drawn
+    coordinates, empty for a fixed target) and implement place/target/distance/outcome/_reward."""
+
+    uses_tube = True  # the world builds the tube for this task
+    terminal = TERMINAL  # outcomes that end an episode (terminated); the rest run to max_steps
+    win_links: frozenset[str] = frozenset()
+    stop_links: frozenset[str] = frozenset()  # contacts that end a move
+
     def __init__(self, world: World, cfg: EnvConfig):
         self.world, self.arm, self.cfg = world, world.arm, cfg
+        self.level = 1.0
+        self.spans: tuple[Span, ...] = ()
+
+    # -- curriculum and evaluation (driven by the training side) --------------------------------
+    def set_difficulty(self, level: float) -> None:
+        """Shrink every drawn range to ``level`` (0..1) of its width about its centre, from the
+        next reset on (1 = the configured ranges; a fixed target is unaffected)."""
+        checks.within("difficulty", level, 0.0, 1.0)
+        self.level = float(level)
+
+    def evaluation_placements(self, n: int, seed: int = 0) -> list[dict[str, Any]]:
+        """``n`` reset-options dicts spanning the task's full range, its edges included (see
+        placement.grid), in an order shuffled by their own RNG from ``seed`` so that any prefix
+        is spread out; the env's np_random is never touched."""
+        checks.integer("n", n, 1)
+        options = self._grid(n)
+        order = np.random.default_rng(seed).permutation(n)
+        return [dict(options[i]) for i in order]
+
+    def _grid(self, n: int) -> list[dict[str, Any]]:
+        return placement.grid(self.spans, n)
+
+    def advance(self) -> None:
+        """Move the target through one agent step (before the arm moves); still by default."""
+
+    # -- one step's reward ----------------------------------------------------------------------
+    def reward(
+        self, outcome: str | None, distance: float, step: int, effort: float
+    ) -> tuple[float, dict]:
+        """The task's reward and its terms, plus the "action" term -action_penalty * effort."""
+        reward, terms = self._reward(outcome, distance, step)
+        if self.cfg.action_penalty:
+            terms = {**terms, "action": action_penalty(self.cfg.action_penalty, effort)}
+            reward = float(sum(terms.values()))
+        return reward, terms
+
+    def _reward(self, outcome, distance, step) -> tuple[float, dict]:
+        raise NotImplementedError
+
+
+class TubeTouch(Task):
+    def __init__(self, world: World, cfg: EnvConfig):
+        super().__init__(world, cfg)
         self.win_links = frozenset(cfg.win_links or WIN_LINKS[cfg.objective])
         # contacts that end a move and an episode: every arm link, or only the winning ones
         self.stop_links = frozenset(self.arm.link_index) - {"world"}
@@ -40,18 +103,55 @@ class TubeTouch:
             alpha1=pick("alpha1"),
             beta=pick("beta"),
         )
+        self.annulus = cfg.target_placement == "annulus"
+        self.travel = cfg.target_speed * cfg.step_seconds  # metres per agent step
+        if self.annulus:
+            self.spans = (
+                Span("target_radius", *cfg.target_radius_range, radial=True),
+                Span("target_angle", *cfg.target_angle_range),
+            )
+        elif cfg.target_randomize or self.travel > 0:
+            self.spans = (Span("target_x", *cfg.target_x_range),)
+        self.direction = 1  # the moving tube's, along x
+        self.bounds = tuple(cfg.target_x_range)  # this episode's sliding range
 
     def place(self, rng: np.random.Generator, options: dict[str, Any]) -> None:
-        """Stand the tube for a new episode: ``options["target_x"]``, a draw, or the fixed x."""
-        x = options.get("target_x")
-        if x is None:
-            c = self.cfg
-            x = rng.uniform(*c.target_x_range) if c.target_randomize else c.target_x
-        self.world.place_tube(x)
+        """Stand the tube for a new episode: the options' coordinates, draws for the others, or
+        the fixed target_x. A moving tube also takes ``options["target_direction"]`` (+1/-1)."""
+        if not self.spans:
+            x = options.get("target_x")
+            self.world.place_tube(self.cfg.target_x if x is None else x)
+            return
+        drawn = placement.draw(self.spans, rng, options, self.level)
+        if self.annulus:
+            r, a = drawn["target_radius"], drawn["target_angle"]
+            self.world.place_tube(r * math.cos(a), r * math.sin(a))
+            return
+        self.world.place_tube(drawn["target_x"])
+        if self.travel > 0:
+            given = options.get("target_direction")
+            self.direction = (1 if rng.random() < 0.5 else -1) if given is None else int(given)
+            self.bounds = self.spans[0].scaled(self.level)
+
+    def advance(self) -> None:
+        if self.travel > 0:
+            x, self.direction = placement.bounce(
+                self.world.tube_x, self.direction, self.travel, *self.bounds
+            )
+            self.world.place_tube(x)
+
+    def _grid(self, n: int) -> list[dict[str, Any]]:
+        if not self.spans:
+            return [{"target_x": self.cfg.target_x} for _ in range(n)]
+        options = super()._grid(n)
+        if self.travel > 0:  # both directions, alternating along the line
+            for i, o in enumerate(options):
+                o["target_direction"] = 1 if i % 2 == 0 else -1
+        return options
 
     def target(self) -> tuple[float, float, float]:
         """The tube's centre (metres), what a state observation shows."""
-        return (self.world.tube_x, 0.0, self.world.spec.length / 2)
+        return (self.world.tube_x, self.world.tube_y, self.world.spec.length / 2)
 
     def distance(self, frame) -> float:
         """gripper_middle's box to the tube's (metres), the original's BoxDistance."""
@@ -62,7 +162,7 @@ class TubeTouch:
         self.reward_fn.reset(distance)
         return distance
 
-    def outcome(self, touch: Touch, step: int) -> str | None:
+    def outcome(self, touch: Touch, step: int, distance: float) -> str | None:
         """win | wrong_contact | ground | timeout, or None while the episode goes on."""
         outcome = classify(touch.links & self.stop_links, self.win_links)
         if outcome is None and touch.grounded:
@@ -71,12 +171,29 @@ class TubeTouch:
             outcome = "timeout"
         return outcome
 
-    def reward(self, outcome: str | None, distance: float, step: int) -> tuple[float, dict]:
+    def _reward(self, outcome: str | None, distance: float, step: int) -> tuple[float, dict]:
         return self.reward_fn(outcome, distance, step)
 
+    def info(self) -> dict[str, Any]:
+        return {
+            "target_x": self.world.tube_x,
+            "target": list(self.target()),
+            "avg_delta": self.reward_fn.avg_delta,
+        }
+
     def get_state(self) -> dict[str, Any]:
-        return {"tube_x": self.world.tube_x, "reward": dict(vars(self.reward_fn))}
+        return {
+            "tube_x": self.world.tube_x,
+            "tube_y": self.world.tube_y,
+            "direction": self.direction,
+            "bounds": list(self.bounds),
+            "level": self.level,
+            "reward": dict(vars(self.reward_fn)),
+        }
 
     def set_state(self, state: dict[str, Any]) -> None:
-        self.world.place_tube(state["tube_x"])
+        self.world.place_tube(state["tube_x"], state.get("tube_y", 0.0))
+        self.direction = int(state.get("direction", 1))
+        self.bounds = tuple(state.get("bounds", self.cfg.target_x_range))
+        self.level = float(state.get("level", 1.0))
         vars(self.reward_fn).update(state["reward"])

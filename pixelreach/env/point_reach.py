@@ -1,0 +1,95 @@
+"""The lesson's task for the torque arm: bring the tip within ``goal_tolerance`` of a goal point.
+
+The goal is drawn per episode in the arm's x–z plane (y = 0), polar about joint1's pivot: a
+radius in goal_radius_range and a tilt from the vertical in goal_angle_range (workspace.py; the
+config refuses regions the arm cannot reach or that lie too near the ground). There is no tube;
+a drawn, non-colliding sphere of the tolerance's radius shows the goal to a camera. The episode
+ends on reach ("win", terminated, unless ``reach_ends_episode`` is off), on the probe's ground
+contact ("ground") or at max_steps ("timeout", truncated). Reach is checked at the end of each
+agent step.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from pixelreach.env import placement, workspace
+from pixelreach.env.placement import Span
+from pixelreach.env.rewards import PointReward
+from pixelreach.env.task import TERMINAL, Task
+from pixelreach.sim import Touch, World
+
+if TYPE_CHECKING:
+    from pixelreach.env.config import EnvConfig
+
+GOAL_RGBA = (0.1, 0.85, 0.1, 1.0)  # green: unlike any arm part or the ground
+
+
+class PointReach(Task):
+    uses_tube = False
+
+    def __init__(self, world: World, cfg: EnvConfig):
+        super().__init__(world, cfg)
+        if not cfg.reach_ends_episode:
+            self.terminal = TERMINAL - {"win"}
+        self.spans = (
+            Span("goal_radius", *cfg.goal_radius_range, radial=True),
+            Span("goal_angle", *cfg.goal_angle_range),
+        )
+        self.reward_fn = PointReward(mode=cfg.reward, gamma=cfg.gamma)
+        self.marker = world.add_marker(cfg.goal_tolerance, GOAL_RGBA)
+        self.goal = np.zeros(3)
+        self.polar = (0.0, 0.0)  # this episode's (radius m, tilt rad)
+
+    def place(self, rng: np.random.Generator, options: dict[str, Any]) -> None:
+        """A new goal: ``options["goal_radius"]`` / ``["goal_angle"]`` where given, else drawn."""
+        drawn = placement.draw(self.spans, rng, options, self.level)
+        self._set_goal(drawn["goal_radius"], drawn["goal_angle"])
+
+    def _set_goal(self, radius: float, angle: float) -> None:
+        self.polar = (float(radius), float(angle))
+        x, z = workspace.to_xz(*self.polar)
+        self.goal = np.array([x, 0.0, z])
+        self.world.sim.move_body(self.marker, self.goal)
+
+    def target(self) -> tuple[float, float, float]:
+        """The goal (metres), what a state observation shows."""
+        return tuple(self.goal)
+
+    def distance(self, frame) -> float:
+        """The tip (gripper_middle's far end) to the goal, metres."""
+        return float(np.linalg.norm(self.arm.tip(frame) - self.goal))
+
+    def begin(self, frame) -> float:
+        distance = self.distance(frame)
+        self.reward_fn.reset(distance)
+        return distance
+
+    def outcome(self, touch: Touch, step: int, distance: float) -> str | None:
+        """win (within the tolerance) | ground | timeout, or None while the episode goes on."""
+        if distance <= self.cfg.goal_tolerance:
+            return "win"
+        if touch.grounded:
+            return "ground"
+        return "timeout" if step >= self.cfg.max_steps else None
+
+    def _reward(self, outcome: str | None, distance: float, step: int) -> tuple[float, dict]:
+        return self.reward_fn(outcome, distance, outcome in self.terminal)
+
+    def info(self) -> dict[str, Any]:
+        goal = self.goal.tolist()
+        return {"goal": goal, "target": goal}
+
+    def get_state(self) -> dict[str, Any]:
+        return {
+            "polar": list(self.polar),
+            "level": self.level,
+            "reward": dict(vars(self.reward_fn)),
+        }
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        self._set_goal(*state["polar"])
+        self.level = float(state["level"])
+        vars(self.reward_fn).update(state["reward"])
