@@ -126,7 +126,7 @@ class EnvConfig:
     goal_radius_range: list[float] = field(default_factory=lambda: [0.9, 1.45])
     """Point task: goal distance from joint1's pivot at (x, z) = (0, 0.3) (metres), drawn
     uniform in area; within the tip's reach, [0.816, 1.505] with the elbow bent forward."""
-    goal_angle_range: list[float] = field(default_factory=lambda: [0.3, 1.6])
+    goal_angle_range: list[float] = field(default_factory=lambda: [0.3, 1.5])
     """Point task: goal tilt about joint1's pivot from the vertical toward +x (rad, joint1's
     sense: 0 = straight up, pi/2 = level); reachable at every radius and clear of the ground."""
     reach_ends_episode: bool = True

@@ -103,3 +103,30 @@ def test_moving_the_tube_moves_its_pixels(make_env, x):
     assert not np.array_equal(obs_a[row, col], obs_b[row, col])
     # the rest of the picture (the arm, the sky) is unchanged
     np.testing.assert_array_equal(obs_a[:40], obs_b[:40])
+
+
+# -- the second (top-down) camera ---------------------------------------------------------------
+TOP = {"camera2": {}, "target_placement": "annulus", "dof": 3, "base_limit": 1.6}
+
+
+@pytest.mark.parametrize(("radius", "angle"), [(0.9, 0.0), (1.3, 0.7), (1.1, -1.5), (1.3, 1.5)])
+def test_second_camera_shows_the_tube_where_project_says(make_env, radius, angle):
+    env = make_env(**TOP, target_angle_range=[-1.5, 1.5])
+    obs, info = env.reset(seed=0, options={"target_radius": radius, "target_angle": angle})
+    assert obs.shape == (64, 64, 6) and env.observation_space.contains(obs)
+    x, y, _ = info["target"]
+    top = project(env.camera2.spec, [x, y, env.world.spec.length])[0]  # the tube's top face
+    inside, outside = near(teal(obs[..., 3:]), top, radius=2.5)
+    assert inside >= 2 and outside == 0
+    # the bearing shows: +x is up the image, +y to its left
+    assert np.sign(round(32 - top[0], 6)) == np.sign(round(y, 6))
+
+
+def test_sim_gap_moves_both_cameras(make_env):
+    clean = make_env(**TOP)
+    gapped = make_env(**TOP, sim_gap="harsh")
+    a, _ = clean.reset(seed=0)
+    b, _ = gapped.reset(seed=0)
+    assert gapped.camera2.view != clean.camera2.view and gapped.camera.view != clean.camera.view
+    for channels in (slice(0, 3), slice(3, 6)):
+        assert np.any(a[..., channels] != b[..., channels])
