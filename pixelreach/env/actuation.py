@@ -144,7 +144,8 @@ class VelocityControl(_Kinematic):
 
 class TorqueControl(Actuator):
     """The lesson's: a Box in [-1, 1] per joint, the torque as a fraction of max_torque N·m,
-    integrated by pybullet's dynamics (motors off, optional gravity compensation)."""
+    integrated by pybullet's dynamics (motors off, optional gravity compensation). The joint
+    limits are pybullet's soft constraint, or hard end stops with hard_joint_limits."""
 
     def __init__(self, world: World, cfg: EnvConfig, stop_links: frozenset[str]):
         world.torque_mode()
@@ -166,7 +167,9 @@ class TorqueControl(Actuator):
     def drive(self, action, gain: float, bias: float) -> Touch:
         c = self.cfg
         torques = joint_torques(action, c.max_torque, self.n_joints, gain, bias)
-        return self.world.drive(torques, c.torque_substeps, self.stop_links, c.gravity_compensation)
+        return self.world.drive(
+            torques, c.torque_substeps, self.stop_links, c.gravity_compensation, c.hard_joint_limits
+        )
 
 
 ACTUATORS: dict[str, type[Actuator]] = {

@@ -139,6 +139,10 @@ class EnvConfig:
     """Torque-control bound per joint (N·m); actions in [-1, 1] are fractions of it."""
     torque_substeps: int = 12
     """Physics steps per agent step under torque control (count; 12 = 120 Hz at 0.1 s)."""
+    hard_joint_limits: bool = False
+    """Torque control: joint limits as hard end stops (a joint past one is put back on it, its
+    outward velocity dropped). false = pybullet's own limit constraint, which also holds with
+    the motors off but is soft (~0.04 rad overshoot at 20 N·m): the torque arm as before."""
     gravity_compensation: bool = True
     """Torque control adds the nominal arm's gravity torques (N·m), as a real arm's controller."""
     sim_gap: str | None = None

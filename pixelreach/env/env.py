@@ -29,9 +29,16 @@ TASKS: dict[str, type[Task]] = {"tube": TubeTouch, "point": PointReach}
 
 
 class PixelReachEnv(gym.Env):
-    """Touch the tube. Keyword arguments are EnvConfig's fields (pixelreach.env.config), each
-    documented there with its unit; pixels and Discrete(2*dof) actions by default (a moves
-    joint a//2, even +, odd -)."""
+    """Touch the tube (or, task="point", reach a goal). Keyword arguments are EnvConfig's
+    fields (pixelreach.env.config), each documented there with its unit; pixels and
+    Discrete(2*dof) actions by default (a moves joint a//2, even +, odd -).
+
+    info, every task: outcome, distance (m: the gripper's box to the tube's, or the tip to the
+    goal), tip_pos (m), tip_speed (m/s), step, reward_terms (summing to the reward), angles
+    (rad), joint_limit_hits (controlled joints at or past a limit during the step) and target
+    (xyz m); the tube adds target_x and avg_delta, the point task goal (xyz m). For a curriculum
+    and held-out evaluation: set_difficulty(level) and evaluation_placements(n, seed), whose
+    dicts reset(options=...) takes as they are."""
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 10}
 

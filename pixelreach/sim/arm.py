@@ -35,7 +35,9 @@ BASE_LIMIT = 0.75  # the URDF's base joint range is ±0.75 rad
 LINK1, LINK2 = 0.71, 0.795  # joint1 to joint2 and joint2 to the tip, metres
 PIVOT_Z = 0.30  # joint1's pivot height, metres (x = 0)
 JOINT_RANGE = (-0.75, 2.0)  # the URDF's joint1 and joint2 limits, radians
-LIMIT_TOL = 1e-9  # rad: a joint this close to a limit counts as at it (clamps land exactly on it)
+# rad: a joint this close to a limit counts as at it (clamps land exactly on it; pybullet's soft
+# limit holds a joint pushed into it a hair past)
+LIMIT_TOL = 1e-6
 
 
 class Arm:
@@ -126,16 +128,17 @@ class Arm:
         q = self.angles if angles is None else angles
         return int(np.count_nonzero((q <= self.lower + LIMIT_TOL) | (q >= self.upper - LIMIT_TOL)))
 
-    def hold_limits(self) -> np.ndarray:
-        """Make the limits hard under torque control; returns which joints are at a limit.
+    def check_limits(self, hard: bool = False) -> np.ndarray:
+        """Which controlled joints are at or past a limit now (torque control, after a physics
+        step); ``hard`` first puts a joint found past one back on it.
 
-        pybullet turns the URDF's <limit> into a joint-limit constraint that also acts with the
-        motors off, but it is soft: at 20 N·m a joint overshoots 2.0 rad by ~0.04 rad and
-        springs back, at 1000 N·m by ~0.17 rad. So a joint found past a limit after a physics
-        step is put back on it, its outward velocity dropped (an inelastic end stop)."""
+        pybullet turns the URDF's <limit> into a joint-limit constraint that acts with the
+        motors off too, but softly: driven at full torque from 1 rad, joint2 overshoots 2.0 rad
+        by ~0.04 rad at 20 N·m (~0.17 rad at 1000 N·m) and is pushed back. A hard stop moves
+        the joint onto the limit and drops its outward velocity (an inelastic end stop)."""
         q, v = self.read_angles()
-        over, under = q > self.upper, q < self.lower
-        if over.any() or under.any():
+        if hard:
+            over, under = q > self.upper, q < self.lower
             for i in np.flatnonzero(over | under):
                 limit = self.upper[i] if over[i] else self.lower[i]
                 outward = v[i] > 0 if over[i] else v[i] < 0

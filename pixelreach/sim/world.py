@@ -92,12 +92,18 @@ class World:
         self.sim.no_collision(self.ground, self.arm.body, -1, self.arm.link_index["base"])
 
     def drive(
-        self, torques, steps: int, stop_links: frozenset[str], compensate: bool = True
+        self,
+        torques,
+        steps: int,
+        stop_links: frozenset[str],
+        compensate: bool = True,
+        hard_limits: bool = False,
     ) -> Touch:
         """``steps`` physics steps with ``torques`` (N·m) on the joints, plus the nominal arm's
         gravity compensation when ``compensate``; pybullet clears torques after each step, so
         they are applied every time. Stops at the first contact, checked after each step. The
-        joint limits are hard end stops (Arm.hold_limits)."""
+        joint limits are pybullet's soft ones, or hard end stops with ``hard_limits``
+        (Arm.check_limits); joints at a limit after any step count in Touch.limits."""
         arm, sim = self.arm, self.sim
         torques = np.asarray(torques, dtype=np.float64)
         touch = Touch(frozenset(), False)
@@ -106,7 +112,7 @@ class World:
         for _ in range(steps):
             sim.apply_torques(arm.body, arm.joints, torques + hold if compensate else torques)
             sim.step()
-            limited |= arm.hold_limits()
+            limited |= arm.check_limits(hard_limits)
             hold, frame = arm.dynamics_state()
             touch = self.touch(frame)
             if touch.grounded or touch.links & stop_links:

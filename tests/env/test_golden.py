@@ -1,5 +1,6 @@
 """Golden rollouts: the default env's frames, rewards, flags and infos are bit-identical to those
-recorded before the point-reach task, the moving/annulus tube and the second camera were added."""
+recorded before the point-reach task, the moving/annulus tube and the second camera were added.
+(The torque digest was added later, computed by this file on the code before those changes.)"""
 
 import hashlib
 
@@ -13,12 +14,20 @@ GOLDEN = {
     "default": "f9bf6a5dd9df02775bb8bfd8dc74d4eb87047d359f043a0b2aa0c4479c7dc6ac",
     "randomized": "6ac189c6c24642d46805425fae97ce80695b72039fd657faa0cc4b2406b46a41",
     "velocity_dof3": "e8cd85c9280d559a05e6eab24dfc38f2cffdcb4fb926514c1980bc98e1b5f879",
+    "torque_state": "949345f22918c1e86d2ba0d20ef986e752c63a1661ad7bf8a27e9c31c995f45f",
 }
 CONFIGS = {
     "default": {},
     "randomized": {"target_randomize": True},
     "velocity_dof3": {"control": "velocity", "dof": 3},
+    "torque_state": {"control": "torque", "obs": "state"},
 }
+
+
+def random_action(env, rng):
+    if env.cfg.control == "torque":
+        return rng.uniform(-1.0, 1.0, env.action_space.shape).astype(np.float32)
+    return int(rng.integers(env.action_space.n))
 
 
 def digest(env: PixelReachEnv, seed: int = 7, steps: int = 200) -> str:
@@ -33,7 +42,7 @@ def digest(env: PixelReachEnv, seed: int = 7, steps: int = 200) -> str:
 
     record(*env.reset(seed=seed))
     for _ in range(steps):
-        obs, reward, terminated, truncated, info = env.step(int(rng.integers(env.action_space.n)))
+        obs, reward, terminated, truncated, info = env.step(random_action(env, rng))
         record(obs, info)
         h.update(np.array([reward], np.float64).tobytes() + bytes([terminated, truncated]))
         if terminated or truncated:

@@ -148,14 +148,17 @@ def test_widened_base_turns_past_the_urdf_limit_and_touches_the_tube(make_env):
     assert info["joint_limit_hits"] == 1
 
 
-def test_widened_base_is_the_torque_arms_end_stop(make_env):
-    env = make_env(control="torque", obs="state", dof=3, base_limit=2.0)
+@pytest.mark.parametrize("hard", [False, True])
+def test_widened_base_is_the_torque_arms_end_stop(make_env, hard):
+    env = make_env(control="torque", obs="state", dof=3, base_limit=2.0, hard_joint_limits=hard)
     env.reset(seed=0)
     top = 0.0
     for _ in range(40):
         obs, *_, info = env.step(np.array([1.0, 0.0, 0.0], np.float32))
         top = max(top, env.arm.read_angles()[0][0])
-    assert top == pytest.approx(2.0, abs=1e-9)  # past the URDF's 0.75, never past 2.0
+    # past the URDF's 0.75 (pybullet's constraint was moved too), and stopped at 2.0
+    assert top == pytest.approx(2.0, abs=1e-9 if hard else 0.05)
+    assert info["angles"][0] == pytest.approx(2.0, abs=1e-5)  # pressed on it
     assert info["joint_limit_hits"] == 1
 
 

@@ -190,19 +190,24 @@ def test_joint_limit_hits_in_position_control(make_env):
 
 
 @pytest.mark.parametrize("max_torque", [20.0, 200.0])
-def test_torque_arm_stops_hard_at_its_limits(make_env, max_torque):
-    env = make_env(control="torque", obs="state", max_torque=max_torque)
+@pytest.mark.parametrize("hard", [False, True])
+def test_torque_arm_meets_its_limits(make_env, max_torque, hard):
+    env = make_env(control="torque", obs="state", max_torque=max_torque, hard_joint_limits=hard)
     env.reset(seed=0, options={"angles": np.array([0.0, 1.0])})
-    hits = []
+    hits, top = [], 0.0
     for _ in range(15):
         _, _, terminated, _, info = env.step(np.array([0.0, 1.0], np.float32))
-        assert env.arm.read_angles()[0][1] <= 2.0 + 1e-12  # never past the end stop
+        top = max(top, env.arm.read_angles()[0][1])
         hits.append(info["joint_limit_hits"])
         assert not terminated
-    assert info["angles"][1] == pytest.approx(2.0, abs=1e-9)
+    if hard:
+        assert top <= 2.0 + 1e-12  # never past the end stop
+    else:  # pybullet's own limit constraint: it holds, after a small overshoot
+        assert 2.0 < top < 2.06
+    assert info["angles"][1] == pytest.approx(2.0, abs=1e-6)
     # joint1, swung by the reaction, may have met its own stop too: hits count what is there
     lower, upper = np.array(JOINT_RANGE)
-    at = np.isclose(info["angles"], lower, atol=1e-9) | np.isclose(info["angles"], upper, atol=1e-9)
+    at = np.isclose(info["angles"], lower, atol=1e-6) | np.isclose(info["angles"], upper, atol=1e-6)
     assert hits[0] == 0 and hits[-1] == at.sum() >= 1
     env.reset(seed=0, options={"angles": np.array([0.0, 1.9])})
     _, _, _, _, info = env.step(np.array([0.0, -1.0], np.float32))  # pulled away from it
