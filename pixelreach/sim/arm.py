@@ -65,6 +65,9 @@ class Arm:
             sim.set_joint_limits(self.body, joints["base"][0], -base_limit, base_limit)
             if "base" in self.joint_names:
                 self.lower[0], self.upper[0] = -base_limit, base_limit
+        # a joint within LIMIT_TOL of a limit is at it
+        bands = zip(self.lower.tolist(), self.upper.tolist(), strict=True)
+        self._bands = [(lo + LIMIT_TOL, hi - LIMIT_TOL) for lo, hi in bands]
         self.sweep_radius = np.array([SWEEP_RADIUS[n] for n in self.joint_names])
         self._all_joints = [joints[n][0] for n in ("base", "joint1", "joint2")]
         self._middle = self.link_index["gripper_middle"]
@@ -125,8 +128,10 @@ class Arm:
 
     def limit_hits(self, angles=None) -> int:
         """How many controlled joints are at (or past) a limit."""
-        q = self.angles if angles is None else angles
-        return int(np.count_nonzero((q <= self.lower + LIMIT_TOL) | (q >= self.upper - LIMIT_TOL)))
+        q = (self.angles if angles is None else np.asarray(angles)).tolist()
+        # plain floats: numpy costs ~6 us on three joints, on every kinematic step
+        bands = zip(q, self._bands, strict=True)
+        return sum(1 for a, (low, high) in bands if a <= low or a >= high)
 
     def check_limits(self, hard: bool = False) -> np.ndarray:
         """Which controlled joints are at or past a limit now (torque control, after a physics
