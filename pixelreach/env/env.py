@@ -121,9 +121,11 @@ class PixelReachEnv(gym.Env):
         return self.actuator.gap
 
     # -- placements and curriculum (the task's; here for wrappers' env.call) ---------------------
-    def evaluation_placements(self, n: int, seed: int = 0) -> list[dict[str, Any]]:
+    def evaluation_placements(
+        self, n: int, seed: int = 0, level: float = 1.0
+    ) -> list[dict[str, Any]]:
         """``n`` reset-options dicts spanning the task's range (Task.evaluation_placements)."""
-        return self.task.evaluation_placements(n, seed)
+        return self.task.evaluation_placements(n, seed, level)
 
     def set_difficulty(self, level: float) -> None:
         """Scale the drawn placement ranges to ``level`` in [0, 1] from the next reset on."""

@@ -44,19 +44,19 @@ def draw(spans, rng: np.random.Generator, options: dict, level: float) -> dict[s
     return out
 
 
-def grid(spans, n: int) -> list[dict[str, float]]:
-    """``n`` placements spanning the full ranges, edges included: evenly spaced for one span; for
-    a radius and an angle, rings x angles (about sqrt(n) rings, evenly spaced radii, each ring's
-    angles evenly spaced from end to end)."""
+def grid(spans, n: int, level: float = 1.0) -> list[dict[str, float]]:
+    """``n`` placements spanning the ranges (shrunk to ``level``), edges included: evenly spaced
+    for one span; for a radius and an angle, rings x angles (about sqrt(n) rings, evenly spaced
+    radii, each ring's angles evenly spaced from end to end)."""
     if len(spans) == 1:
-        return [{spans[0].key: float(v)} for v in np.linspace(spans[0].low, spans[0].high, n)]
+        return [{spans[0].key: float(v)} for v in np.linspace(*spans[0].scaled(level), n)]
     radius, angle = spans
     rings = max(1, min(n, round(np.sqrt(n))))
     per_ring = [n // rings + (i < n % rings) for i in range(rings)]
-    radii = _spaced(radius.low, radius.high, rings)
+    radii = _spaced(*radius.scaled(level), rings)
     out = []
     for r, k in zip(radii, per_ring, strict=True):
-        out += [{radius.key: r, angle.key: a} for a in _spaced(angle.low, angle.high, k)]
+        out += [{radius.key: r, angle.key: a} for a in _spaced(*angle.scaled(level), k)]
     return out
 
 

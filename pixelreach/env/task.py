@@ -49,17 +49,21 @@ class Task:
         checks.within("difficulty", level, 0.0, 1.0)
         self.level = float(level)
 
-    def evaluation_placements(self, n: int, seed: int = 0) -> list[dict[str, Any]]:
-        """``n`` reset-options dicts spanning the task's full range, its edges included (see
+    def evaluation_placements(
+        self, n: int, seed: int = 0, level: float = 1.0
+    ) -> list[dict[str, Any]]:
+        """``n`` reset-options dicts spanning the task's range (``level`` of it about its centre,
+        as set_difficulty shrinks it; 1 = the full range), its edges included (see
         placement.grid), in an order shuffled by their own RNG from ``seed`` so that any prefix
         is spread out; the env's np_random is never touched."""
         checks.integer("n", n, 1)
-        options = self._grid(n)
+        checks.within("level", level, 0.0, 1.0)
+        options = self._grid(n, level)
         order = np.random.default_rng(seed).permutation(n)
         return [dict(options[i]) for i in order]
 
-    def _grid(self, n: int) -> list[dict[str, Any]]:
-        return placement.grid(self.spans, n)
+    def _grid(self, n: int, level: float) -> list[dict[str, Any]]:
+        return placement.grid(self.spans, n, level)
 
     def advance(self) -> None:
         """Move the target through one agent step (before the arm moves); still by default."""
@@ -140,10 +144,10 @@ class TubeTouch(Task):
             )
             self.world.place_tube(x)
 
-    def _grid(self, n: int) -> list[dict[str, Any]]:
+    def _grid(self, n: int, level: float) -> list[dict[str, Any]]:
         if not self.spans:
             return [{"target_x": self.cfg.target_x} for _ in range(n)]
-        options = super()._grid(n)
+        options = super()._grid(n, level)
         if self.travel > 0:  # both directions, alternating along the line
             for i, o in enumerate(options):
                 o["target_direction"] = 1 if i % 2 == 0 else -1

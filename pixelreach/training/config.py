@@ -40,6 +40,22 @@ class TrainConfig:
     """torch intra-op threads; 0 = 1 (fastest for this small net, and safe in parallel sweeps)."""
     progress: bool = True
     """Show a progress bar."""
+    eval_every: int = 0
+    """Held-out evaluation period (episodes; 0 = none): greedy episodes on a fixed set of target
+    placements spanning the task's range, logged as eval/reach_rate and in results.json."""
+    eval_episodes: int = 20
+    """Placements in the held-out set (greedy episodes per evaluation)."""
+    eval_seed: int = 2026
+    """Seed of the held-out set's order, apart from the training seeds."""
+    curriculum: bool = False
+    """Start the training targets in curriculum_start of their range and widen it by
+    curriculum_step each time an evaluation on that range reaches curriculum_threshold."""
+    curriculum_start: float = 0.25
+    """First fraction of the target range trained on (fraction, in (0, 1])."""
+    curriculum_step: float = 0.25
+    """Widening per passed evaluation (fraction of the range)."""
+    curriculum_threshold: float = 0.8
+    """Reach rate on the current range that widens it (fraction)."""
     original_accuracy: bool = False
     """Score runs as the original's printout did: cumulative accuracy, a win being a final
     reward >= REWARD_WIN (env.reward_k); results.json always has both (accuracy_original)."""
@@ -53,6 +69,18 @@ class TrainConfig:
         checks.integer(f"{prefix}video_episodes", self.video_episodes, 0, 100)
         checks.integer(f"{prefix}torch_threads", self.torch_threads, 0, 1024)
         checks.integer(f"{prefix}repeats", self.repeats, 1, 1000)
+        checks.integer(f"{prefix}eval_every", self.eval_every, 0)
+        checks.integer(f"{prefix}eval_episodes", self.eval_episodes, 1, 10_000)
+        checks.integer(f"{prefix}eval_seed", self.eval_seed, 0)
+        checks.positive(f"{prefix}curriculum_start", self.curriculum_start, 1.0)
+        checks.positive(f"{prefix}curriculum_step", self.curriculum_step, 1.0)
+        checks.within(f"{prefix}curriculum_threshold", self.curriculum_threshold, 0.0, 1.0)
+        checks.require(
+            f"{prefix}curriculum",
+            self.curriculum,
+            not self.curriculum or self.eval_every > 0,
+            "needs train.eval_every > 0 (its pace is set by the evaluations)",
+        )
         return self
 
 

@@ -7,6 +7,7 @@ eval_clean.json or eval_<preset>.json.
 
 from __future__ import annotations
 
+import json
 import sys
 import time
 from collections import Counter
@@ -21,7 +22,7 @@ from omegaconf import MISSING, DictConfig, OmegaConf
 
 from pixelreach.camera import write_mp4
 from pixelreach.dqn import DQNAgent
-from pixelreach.env import STEP_SECONDS, PixelReachEnv, simgap
+from pixelreach.env import PixelReachEnv, simgap
 from pixelreach.env.rewards import OUTCOMES
 from pixelreach.training import checkpoint as ckpt
 from pixelreach.training.config import Config, env_kwargs
@@ -41,6 +42,9 @@ class EvalConfig:
     """Greedy episodes to run."""
     seed: int = 0
     """Env seed of the first episode; episode k is reset with seed + k."""
+    placements: str = "none"
+    """"none" (episode k reset with seed + k), "heldout" (the run's held-out set: its
+    train.eval_episodes placements, episodes ignored) or a JSON file of reset-options dicts."""
     sim_gap: Any = False
     """false (clean arm) | true (the default preset) | a preset: none, mild, default, harsh."""
     video: bool = False
@@ -120,15 +124,21 @@ def evaluate(args: EvalConfig) -> dict:
         )
         agent.load_state_dict(bundle["agent"])
         torch.set_num_threads(1)  # one 64x64 frame at a time: more threads only cost
-        episodes, frames = run_episodes(env, agent, args, VIDEO_EPISODES if args.video else 0)
+        placements = placements_of(args, env, cfg)
+        episodes, frames = run_episodes(
+            env, agent, args, VIDEO_EPISODES if args.video else 0, placements
+        )
     finally:
         env.close()
     tag = gap or "clean"
+    if args.placements != "none":  # eval_clean_heldout.json, eval_mild_<file>.json, ...
+        tag += "_" + ("heldout" if args.placements == "heldout" else Path(args.placements).stem)
     results = summarize(episodes) | {
         "sim_gap": gap or "none",
         "sim_gap_values": simgap.PRESETS[gap or "none"].to_dict(),
         "checkpoint": str(run_dir / ckpt.FILENAME),
-        "episodes": args.episodes,
+        "episodes": len(episodes),
+        "placements": args.placements,
         "seed": args.seed,
         "trained_episodes": bundle["progress"]["episode"],
         "trained_with": {
@@ -144,14 +154,32 @@ def evaluate(args: EvalConfig) -> dict:
     return results
 
 
+def placements_of(args: EvalConfig, env: PixelReachEnv, cfg: Config) -> list[dict | None]:
+    """Reset options per episode: None (seeded resets), the held-out set, or a file's."""
+    if args.placements == "none":
+        return [None] * args.episodes
+    if args.placements == "heldout":
+        return env.evaluation_placements(cfg.train.eval_episodes, cfg.train.eval_seed)
+    try:
+        chosen = json.loads(Path(args.placements).read_text())
+    except (OSError, ValueError) as err:
+        raise EvalError(f"placements={args.placements}: {err}") from None
+    if not isinstance(chosen, list) or not chosen or not all(isinstance(p, dict) for p in chosen):
+        raise EvalError(f"placements={args.placements}: must hold a list of reset-options dicts")
+    return chosen
+
+
 def run_episodes(
-    env: PixelReachEnv, agent: DQNAgent, args: EvalConfig, record: int
+    env: PixelReachEnv, agent: DQNAgent, args: EvalConfig, record: int, placements: list
 ) -> tuple[list[dict], list[tuple[list[np.ndarray], str]]]:
     """Per-episode figures, and the frames of the first ``record`` episodes."""
     episodes, frames = [], []
-    for k in range(args.episodes):
-        realtime = STEP_SECONDS if args.render == "human" else 0.0
-        played = play_greedy(env, agent, seed=args.seed + k, frames=k < record, realtime=realtime)
+    realtime = env.cfg.step_seconds if args.render == "human" else 0.0
+    for k, options in enumerate(placements):
+        seed = args.seed + k if options is None else None
+        played = play_greedy(
+            env, agent, seed=seed, options=options, frames=k < record, realtime=realtime
+        )
         episodes.append(played.figures())
         if k < record:
             frames.append((played.frames, played.outcome))

@@ -21,6 +21,7 @@ from pixelreach.training import checkpoint
 from pixelreach.training.config import Config, env_kwargs
 from pixelreach.training.episodes import play_greedy
 from pixelreach.training.files import atomic_path, write_csv, write_json
+from pixelreach.training.heldout import HeldOut
 from pixelreach.training.metrics import Tally
 from pixelreach.training.progress import Episode, Progress
 from pixelreach.training.runlog import RunLog
@@ -94,6 +95,9 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
         env.observation_space, env.action_space, cfg.agent, device=device, seed=cfg.seed
     )
     prog = Progress(tally=Tally(win_reward=cfg.env.reward_k))
+    heldout = HeldOut(env_kwargs(cfg), env, cfg.train) if cfg.train.eval_every else None
+    if cfg.train.curriculum:
+        env.set_difficulty(cfg.train.curriculum_start)  # a resume restores its own level
     if bundle is not None:
         agent.load_state_dict(bundle["agent"])
         prog = Progress.from_dict(bundle["progress"])
@@ -141,6 +145,10 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
                     )
                 if terminated or truncated:
                     end_episode(prog, prog.end_episode(info, reward, agent.epsilon), log, bar)
+                    if heldout is not None and heldout.due(prog.episode):
+                        log.evaluation(
+                            prog.episode, heldout.evaluate(agent, prog.episode, prog.evals)
+                        )
                     if prog.episode % cfg.train.checkpoint_every == 0:
                         save()
                 if stop.raised:
@@ -154,6 +162,8 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
         bar.close()
         log.close()
         env.close()
+        if heldout is not None:
+            heldout.close()
 
 
 def end_episode(prog: Progress, stats: dict, log: RunLog, bar: tqdm) -> None:
@@ -173,6 +183,7 @@ def finish(cfg: Config, run_dir: Path, prog: Progress, agent: DQNAgent, log: Run
         "wall_seconds": round(prog.wall_seconds, 3),
         "steps_per_second": round(prog.steps / max(prog.wall_seconds, 1e-9), 1),
         **prog.tally.summary(),
+        **prog.evals.summary(),
         "outcomes": dict(prog.tally.counts()),
         **{
             f"{k}_last100": float(np.mean([h[k] for h in prog.history[-100:]]))

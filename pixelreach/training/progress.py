@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from pixelreach.training.heldout import EvalRecord
 from pixelreach.training.metrics import Tally
 
 HISTORY_KEYS = ("return", "length", "epsilon", "final_distance", "max_tip_speed")
@@ -54,6 +55,7 @@ class Progress:
     current: Episode = field(default_factory=Episode)
     tally: Tally = field(default_factory=Tally)
     history: list[dict] = field(default_factory=list)  # one row per finished episode
+    evals: EvalRecord = field(default_factory=EvalRecord)  # held-out evaluations
 
     def end_episode(self, info: dict, reward: float, epsilon: float) -> dict:
         """Close the running episode that ended with ``reward``; returns its figures."""
@@ -71,7 +73,8 @@ class Progress:
     @classmethod
     def from_dict(cls, saved: dict[str, Any]) -> Progress:
         return cls(
-            **{k: v for k, v in saved.items() if k not in ("current", "tally")},
+            **{k: v for k, v in saved.items() if k not in ("current", "tally", "evals")},
             current=Episode(**saved["current"]),
             tally=Tally(**saved["tally"]),
+            evals=EvalRecord(**saved["evals"]),
         )

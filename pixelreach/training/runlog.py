@@ -47,6 +47,11 @@ class RunLog:
             if stats.get(key) is not None:
                 w.add_scalar(tag, stats[key], n)
 
+    def evaluation(self, n: int, figures: dict[str, float]) -> None:
+        """A held-out evaluation after episode ``n``: eval/reach_rate, eval/level, ..."""
+        for key, value in figures.items():
+            self.writer.add_scalar(f"eval/{key}", value, n)
+
     def frames(self, tag: str, strip: np.ndarray, step: int) -> None:
         self.writer.add_image(tag, strip, step, dataformats="HWC")
 

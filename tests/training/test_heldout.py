@@ -1,0 +1,69 @@
+"""Held-out evaluation during training, the curriculum it paces, and evaluate.py's placements."""
+
+import json
+from dataclasses import replace
+
+import pytest
+from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+from pixelreach.env import PixelReachEnv
+from pixelreach.training.evaluate import EvalConfig, EvalError, evaluate
+from pixelreach.training.heldout import EvalRecord
+from pixelreach.training.loop import train
+
+from .test_train import small_cfg
+
+
+def line_cfg(**train_kw):
+    cfg = small_cfg(**train_kw)
+    env = replace(cfg.env, target_randomize=True)
+    return replace(cfg, env=env)
+
+
+def strip(results: dict) -> dict:
+    drop = {"wall_seconds", "steps_per_second", "config"}
+    return {k: v for k, v in results.items() if k not in drop and not k.startswith("eval")}
+
+
+def test_evaluating_changes_nothing_in_training(tmp_path):
+    plain = train(line_cfg(), tmp_path / "plain")
+    evaluated = train(line_cfg(eval_every=2, eval_episodes=3), tmp_path / "eval")
+    assert strip(plain) == strip(evaluated)
+    assert (tmp_path / "plain" / "episodes.csv").read_text() == (
+        tmp_path / "eval" / "episodes.csv"
+    ).read_text()
+    history = evaluated["eval_history"]
+    assert [h[0] for h in history] == [2, 4] and evaluated["eval_reach_rate"] == history[-1][1]
+    events = EventAccumulator(str(tmp_path / "eval")).Reload()
+    assert [e.step for e in events.Scalars("eval/reach_rate")] == [2, 4]
+
+
+def test_the_curriculum_widens_the_range_as_evaluations_pass(tmp_path):
+    cfg = line_cfg(eval_every=1, eval_episodes=2, curriculum=True, curriculum_threshold=0.0)
+    results = train(replace(cfg, train=replace(cfg.train, episodes=4)), tmp_path)
+    assert [h[2] for h in results["eval_history"]] == [0.25, 0.5, 0.75, 1.0]
+
+
+def test_first_at_reads_the_eval_history():
+    record = EvalRecord([10, 20, 30], [0.5, 0.92, 0.97], [1.0] * 3)
+    assert record.first_at(0.9) == 20 and record.first_at(0.95) == 30 and record.first_at(1) is None
+
+
+def test_evaluate_plays_the_runs_heldout_set_or_a_file(tmp_path):
+    run = tmp_path / "run"
+    cfg = line_cfg(eval_every=2, eval_episodes=3)
+    train(cfg, run)
+    heldout = evaluate(EvalConfig(checkpoint=str(run), placements="heldout"))
+    assert heldout["episodes"] == 3 and (run / "eval_clean_heldout.json").is_file()
+    env = PixelReachEnv(target_randomize=True)
+    try:
+        xs = sorted(p["target_x"] for p in env.evaluation_placements(3, cfg.train.eval_seed))
+    finally:
+        env.close()
+    assert xs == pytest.approx([0.9, 1.1, 1.3])  # the range, its edges included
+    chosen = tmp_path / "two.json"
+    chosen.write_text(json.dumps([{"target_x": 1.0}, {"target_x": 1.2}]))
+    assert evaluate(EvalConfig(checkpoint=str(run), placements=str(chosen)))["episodes"] == 2
+    (tmp_path / "bad.json").write_text("[1, 2]")
+    with pytest.raises(EvalError, match="list of reset-options dicts"):
+        evaluate(EvalConfig(checkpoint=str(run), placements=str(tmp_path / "bad.json")))
