@@ -1,14 +1,15 @@
 # pixelreach: `python train.py` with these defaults; any key is an override (see README).
 # Groups later in the list override earlier ones; +experiment=... comes last of all.
+# The agent group comes before _self_: it sets its own default lr, and _self_ ties agent.lr to it.
 defaults:
   - schema
+  - agent: dqn  # dqn | sac | td3 (conf/agent)
   - _self_
   - objective: arm
   - reward: report
   - override hydra/launcher: cores  # joblib, one job per core; or submitit_slurm, ray, ...
 
 seed: 0
-lr: 0.01
 device: auto
 
 agent:

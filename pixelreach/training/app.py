@@ -7,10 +7,12 @@ evaluate.py. The configs live inside the package, so an installed wheel runs fro
 
 from __future__ import annotations
 
+import sys
+
 import hydra
 from omegaconf import DictConfig
 
-from pixelreach.training import config, evaluate, launch
+from pixelreach.training import agents, config, evaluate, launch
 
 CONFIGS = "pkg://pixelreach.conf"
 
@@ -27,6 +29,10 @@ def _evaluate(cfg: DictConfig) -> None:
 
 def train() -> None:
     """``pixelreach-train [overrides]``: train (``-m`` sweeps), the report's values by default."""
+    bad = agents.bad_agent_choice(sys.argv[1:])
+    if bad:  # Hydra's own message for an unknown group option spans several lines
+        print(f"error: bad config: {bad}", file=sys.stderr)
+        sys.exit(2)
     config.register()
     _train()
 

@@ -4,7 +4,8 @@ checks ranges.
 The app composes conf/config.yaml onto ``Config``; an unknown key or a value of the wrong type is
 refused by Hydra before anything runs, and ``validate`` refuses out-of-range values with one line
 naming the key and its bound. The env's fields are ``EnvConfig``'s (pixelreach.env.config) and
-the agent's ``AgentConfig``'s: each parameter is declared once, there.
+the agent's those of its dataclass (pixelreach.dqn / pixelreach.sac), picked by the ``agent``
+group (training/agents.py): each parameter is declared once, there.
 """
 
 from __future__ import annotations
@@ -15,12 +16,12 @@ from typing import Any
 
 import torch
 from hydra.core.config_store import ConfigStore
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import MISSING, DictConfig, OmegaConf
 
 from pixelreach import checks
-from pixelreach.dqn import AgentConfig
 from pixelreach.dqn.replay import available_memory_bytes, slots_for
 from pixelreach.env.config import EnvConfig
+from pixelreach.training import agents
 
 MIN_FRAME = 29  # pixels: three 5x5 stride-2 convolutions need at least this much
 SEED_MAX = 2**32 - 1  # numpy's legacy seeding takes 32-bit seeds
@@ -58,14 +59,18 @@ class Config:
     seed: int = 0
     """Seeds torch, numpy, the env and the agent."""
     lr: float = 0.01
-    """Learning rate (LEARNING_RATE); agent.lr follows it (set lr, not agent.lr)."""
+    """Learning rate (per optimizer step); agent.lr follows it (set lr, not agent.lr). Each agent
+    group sets its own default: dqn 0.01 (the report's LEARNING_RATE), sac and td3 3e-4."""
     device: str = "auto"
     """"auto" (cuda when available), "cpu" or "cuda"."""
     env: EnvConfig = field(default_factory=EnvConfig)
-    agent: AgentConfig = field(default_factory=AgentConfig)
+    # Any, not one dataclass: the agent group merges in the typed node of its agent (agents.py);
+    # a typed default here would refuse the others. Config() in Python gets the DQN.
+    agent: Any = MISSING
     train: TrainConfig = field(default_factory=TrainConfig)
 
     def __post_init__(self):
+        self.agent = agents.as_schema(self.agent)
         self.validate()
 
     def validate(self) -> Config:
@@ -79,10 +84,15 @@ class Config:
             "needs a CUDA device, and torch sees none",
         )
         self.env.validate("env.")
+        kind = agents.kind_of(self.agent)
+        checks.require(
+            "agent.kind", self.agent.kind, self.agent.kind == kind, f"is set by agent={kind}"
+        )
         try:
             self.agent.validate()
-        except ValueError as err:
-            raise checks.ConfigError(str(err).replace("AgentConfig.", "agent.")) from None
+        except ValueError as err:  # the DQN's messages say AgentConfig.<key>, SAC's just <key>
+            msg = str(err).replace("AgentConfig.", "agent.")
+            raise checks.ConfigError(msg if msg.startswith("agent.") else f"agent.{msg}") from None
         self.train.validate()
         # One key each: agent.lr follows lr, and the potential's discount follows agent.gamma.
         checks.require(
@@ -102,17 +112,18 @@ class Config:
 
     def _check_agent_fits_env(self) -> None:
         env, agent = self.env, self.agent
-        # The DQN needs discrete actions and image observations; torque/state are the lesson's.
-        for key, value, ok in (
-            ("control", env.control, ("position", "velocity")),
-            ("obs", env.obs, ("pixels",)),
-        ):
-            checks.require(
-                f"env.{key}",
-                value,
-                value in ok,
-                f"is for python -m pixelreach.lesson; the DQN takes {' or '.join(ok)}",
-            )
+        kind = agents.kind_of(agent)
+        for key, ok in agents.FITS[kind].items():
+            value = getattr(env, key)
+            if kind == "dqn":
+                why = f"is for agent=sac|td3; the DQN takes {' or '.join(ok)}"
+            elif key == "control":
+                why = f"is discrete; agent={kind} outputs joint torques: set env.control=torque"
+            else:  # no image encoder yet: the actor and critics are MLPs on a state vector
+                why = f"is an image; agent={kind} takes env.obs=state until SAC from pixels exists"
+            checks.require(f"env.{key}", value, value in ok, why)
+        if kind != "dqn":
+            return
         cam = env.camera
         for key in ("width", "height"):
             checks.require(
@@ -139,8 +150,11 @@ class Config:
 
     @staticmethod
     def from_dict(saved: dict) -> Config:
-        """Rebuild (and re-check) a config saved with dataclasses.asdict."""
-        return OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(Config), saved))
+        """Rebuild (and re-check) a config saved with dataclasses.asdict; ``agent.kind`` picks
+        the agent's dataclass (configs saved before the group are the DQN's)."""
+        base = OmegaConf.structured(Config)
+        base.agent = OmegaConf.structured(agents.schema_for(saved.get("agent", {})))
+        return OmegaConf.to_object(OmegaConf.merge(base, saved))
 
 
 def run_dir_of(resume: str | None, fresh: str) -> str:
@@ -153,6 +167,7 @@ def run_dir_of(resume: str | None, fresh: str) -> str:
 
 def register() -> None:
     ConfigStore.instance().store(name="schema", node=Config)
+    agents.register()
     if not OmegaConf.has_resolver("run_dir"):
         OmegaConf.register_new_resolver("run_dir", run_dir_of)
 

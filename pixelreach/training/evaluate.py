@@ -20,10 +20,10 @@ from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, OmegaConf
 
 from pixelreach.camera import write_mp4
-from pixelreach.dqn import DQNAgent
 from pixelreach.env import STEP_SECONDS, PixelReachEnv, simgap
 from pixelreach.env.rewards import OUTCOMES
 from pixelreach.training import checkpoint as ckpt
+from pixelreach.training.agents import make_agent
 from pixelreach.training.config import Config, env_kwargs
 from pixelreach.training.episodes import play_greedy
 from pixelreach.training.files import atomic_path, write_json
@@ -109,15 +109,15 @@ def evaluate(args: EvalConfig) -> dict:
         raise EvalError(str(err)) from None
     run_dir, bundle, cfg = load(args.checkpoint)
     kwargs = env_kwargs(cfg) | {"sim_gap": gap, "domain_randomization": False}
+    # A state observation is no picture: its videos show the env's rendered view instead.
+    mode = "rgb_array" if args.video and cfg.env.obs == "state" else None
     try:
-        env = PixelReachEnv(**kwargs, render_mode="human" if args.render == "human" else None)
+        env = PixelReachEnv(**kwargs, render_mode="human" if args.render == "human" else mode)
     except RuntimeError as err:  # the GUI without a display
         raise EvalError(f"render={args.render}: {err}") from None
     t0 = time.perf_counter()
     try:
-        agent = DQNAgent(
-            env.observation_space, env.action_space, cfg.agent, device=device, seed=cfg.seed
-        )
+        agent = make_agent(cfg.agent, env, device, cfg.seed)
         agent.load_state_dict(bundle["agent"])
         torch.set_num_threads(1)  # one 64x64 frame at a time: more threads only cost
         episodes, frames = run_episodes(env, agent, args, VIDEO_EPISODES if args.video else 0)
@@ -145,16 +145,26 @@ def evaluate(args: EvalConfig) -> dict:
 
 
 def run_episodes(
-    env: PixelReachEnv, agent: DQNAgent, args: EvalConfig, record: int
+    env: PixelReachEnv, agent, args: EvalConfig, record: int
 ) -> tuple[list[dict], list[tuple[list[np.ndarray], str]]]:
-    """Per-episode figures, and the frames of the first ``record`` episodes."""
+    """Per-episode figures, and the frames (or, for state observations, views) of the first
+    ``record`` episodes."""
     episodes, frames = [], []
+    views = env.render_mode == "rgb_array"
     for k in range(args.episodes):
         realtime = STEP_SECONDS if args.render == "human" else 0.0
-        played = play_greedy(env, agent, seed=args.seed + k, frames=k < record, realtime=realtime)
+        keep = k < record
+        played = play_greedy(
+            env,
+            agent,
+            seed=args.seed + k,
+            frames=keep and not views,
+            views=keep and views,
+            realtime=realtime,
+        )
         episodes.append(played.figures())
-        if k < record:
-            frames.append((played.frames, played.outcome))
+        if keep:
+            frames.append((played.views if views else played.frames, played.outcome))
     return episodes, frames
 
 
@@ -184,7 +194,7 @@ def write_videos(frames, run_dir: Path, tag: str, results: dict, step: int) -> l
         for k, (seen, outcome) in enumerate(frames):
             path = out / f"{tag}_{k}_{outcome}.mp4"
             with atomic_path(path) as tmp:
-                write_mp4(seen, tmp)
+                write_mp4(seen, tmp, scale=max(1, 256 // seen[0].shape[0]))
             paths.append(str(path))
             writer.add_images(
                 f"eval_{tag}/episode_{k}_{outcome}", np.stack(seen), step, dataformats="NHWC"

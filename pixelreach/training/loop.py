@@ -1,4 +1,5 @@
-"""The training loop: one env, one agent, one optimisation step per agent step."""
+"""The training loop: one env, one agent (DQN, SAC or TD3, training/agents.py), its learn() after
+every agent step."""
 
 from __future__ import annotations
 
@@ -15,9 +16,9 @@ import torch
 from tqdm import tqdm
 
 from pixelreach.camera import frame_strip, write_mp4
-from pixelreach.dqn import DQNAgent
 from pixelreach.env import PixelReachEnv
 from pixelreach.training import checkpoint
+from pixelreach.training.agents import exploration, make_agent
 from pixelreach.training.config import Config, env_kwargs
 from pixelreach.training.episodes import play_greedy
 from pixelreach.training.files import atomic_path, write_csv, write_json
@@ -89,9 +90,7 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
     np.random.seed(cfg.seed)
     torch.manual_seed(cfg.seed)
     env = PixelReachEnv(**env_kwargs(cfg))
-    agent = DQNAgent(
-        env.observation_space, env.action_space, cfg.agent, device=device, seed=cfg.seed
-    )
+    agent = make_agent(cfg.agent, env, device, cfg.seed)
     prog = Progress()
     if bundle is not None:
         agent.load_state_dict(bundle["agent"])
@@ -139,7 +138,10 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
                         f"({update}); checkpoint saved to {save()}; try a lower lr"
                     )
                 if terminated or truncated:
-                    end_episode(prog, prog.end_episode(info, agent.epsilon), log, bar)
+                    stats = prog.end_episode(info, exploration(agent))
+                    if hasattr(agent, "epsilon"):  # the DQN's exploration keeps its own tag
+                        stats["epsilon"] = agent.epsilon
+                    end_episode(prog, stats, log, bar)
                     if prog.episode % cfg.train.checkpoint_every == 0:
                         save()
                 if stop.raised:
@@ -160,11 +162,13 @@ def end_episode(prog: Progress, stats: dict, log: RunLog, bar: tqdm) -> None:
     log.episode(prog.episode, summary, prog.tally.counts(), stats)
     bar.update(1)
     bar.set_postfix(
-        acc100=f"{summary['accuracy_last100']:.2f}", eps=f"{stats['epsilon']:.3f}", refresh=False
+        acc100=f"{summary['accuracy_last100']:.2f}",
+        expl=f"{stats['exploration']:.3f}",
+        refresh=False,
     )
 
 
-def finish(cfg: Config, run_dir: Path, prog: Progress, agent: DQNAgent, log: RunLog) -> dict:
+def finish(cfg: Config, run_dir: Path, prog: Progress, agent, log: RunLog) -> dict:
     """results.json, episodes.csv and a few greedy episodes as video and frame strips."""
     results = {
         "episodes": prog.episode,
@@ -187,14 +191,16 @@ def finish(cfg: Config, run_dir: Path, prog: Progress, agent: DQNAgent, log: Run
     return results
 
 
-def record_greedy(cfg: Config, agent: DQNAgent, log: RunLog, run_dir: Path, step: int) -> None:
+def record_greedy(cfg: Config, agent, log: RunLog, run_dir: Path, step: int) -> None:
     env = PixelReachEnv(**env_kwargs(cfg), render_mode="rgb_array")
+    pixels = cfg.env.obs == "pixels"  # a state observation is no picture: strip the views
     try:
         for k in range(cfg.train.video_episodes):
-            played = play_greedy(env, agent, seed=cfg.seed + 1000 + k, frames=True, views=True)
+            played = play_greedy(env, agent, seed=cfg.seed + 1000 + k, frames=pixels, views=True)
             with atomic_path(run_dir / f"greedy_{k}_{played.outcome}.mp4") as tmp:
                 write_mp4(played.views, tmp, scale=1)
-            log.frames(f"greedy/episode_{k}_{played.outcome}", frame_strip(played.frames), step)
+            strip = frame_strip(played.frames if pixels else played.views)
+            log.frames(f"greedy/episode_{k}_{played.outcome}", strip, step)
     finally:
         env.close()
 

@@ -11,6 +11,7 @@ import numpy as np
 from pixelreach.training.metrics import Tally
 
 HISTORY_KEYS = ("return", "length", "final_distance", "max_tip_speed")
+LEARN_KEYS = ("loss", "q_mean")  # every agent's learn() returns these; others go to extras
 
 
 @dataclass
@@ -22,6 +23,7 @@ class Episode:
     losses: list[float] = field(default_factory=list)
     qs: list[float] = field(default_factory=list)
     max_tip_speed: float = 0.0
+    extras: dict[str, list[float]] = field(default_factory=dict)  # actor_loss, alpha, entropy
 
     def add(self, reward: float, info: dict, update: dict | None) -> None:
         self.ret += reward
@@ -30,16 +32,20 @@ class Episode:
         if update is not None:
             self.losses.append(update["loss"])
             self.qs.append(update["q_mean"])
+            for key, value in update.items():
+                if key not in LEARN_KEYS:
+                    self.extras.setdefault(key, []).append(value)
 
-    def stats(self, info: dict, epsilon: float) -> dict:
+    def stats(self, info: dict, exploration: float) -> dict:
         return {
             "return": self.ret,
             "length": self.length,
-            "epsilon": epsilon,
+            "exploration": exploration,
             "final_distance": info["distance"],
             "max_tip_speed": self.max_tip_speed,
             "loss": float(np.mean(self.losses)) if self.losses else None,
             "q_mean": float(np.mean(self.qs)) if self.qs else None,
+            "extras": {k: float(np.mean(v)) for k, v in self.extras.items() if v},
         }
 
 
@@ -55,12 +61,13 @@ class Progress:
     tally: Tally = field(default_factory=Tally)
     history: list[dict] = field(default_factory=list)  # one row per finished episode
 
-    def end_episode(self, info: dict, epsilon: float) -> dict:
-        """Close the running episode; returns its figures."""
+    def end_episode(self, info: dict, exploration: float) -> dict:
+        """Close the running episode; returns its figures (exploration: the agent's epsilon,
+        alpha or noise std)."""
         self.in_episode = False
         self.episode += 1
         self.tally.add(info["outcome"])
-        stats = self.current.stats(info, epsilon)
+        stats = self.current.stats(info, exploration)
         row = {k: stats[k] for k in HISTORY_KEYS}
         self.history.append({"episode": self.episode, "outcome": info["outcome"], **row})
         return stats

@@ -39,11 +39,14 @@ class RunLog:
             ("episode/final_distance", "final_distance"),
             ("episode/max_tip_speed", "max_tip_speed"),
             ("train/epsilon", "epsilon"),
+            ("train/exploration", "exploration"),
             ("train/loss", "loss"),
             ("train/q_mean", "q_mean"),
         ):
             if stats.get(key) is not None:
                 w.add_scalar(tag, stats[key], n)
+        for key, value in stats.get("extras", {}).items():  # actor_loss, alpha, entropy
+            w.add_scalar(f"train/{key}", value, n)
 
     def frames(self, tag: str, strip: np.ndarray, step: int) -> None:
         self.writer.add_image(tag, strip, step, dataformats="HWC")
