@@ -29,15 +29,24 @@ def td_target(
 
 def polyak_update(target: nn.Module, source: nn.Module, tau: float) -> None:
     """target <- (1 - tau) target + tau source, for every parameter."""
-    with torch.no_grad():
-        for t, s in zip(target.parameters(), source.parameters(), strict=True):
-            t.lerp_(s, tau)
+    with torch.no_grad():  # one foreach call instead of a Python loop over the tensors
+        torch._foreach_lerp_(list(target.parameters()), list(source.parameters()), tau)
 
 
 def optimizer_step(optimizer: torch.optim.Optimizer, loss: torch.Tensor) -> None:
+    """Minimise ``loss`` over this optimizer's parameters only: backward(inputs=...) leaves the
+    gradients of every other network (a critic the actor's loss runs through) uncomputed."""
     optimizer.zero_grad(set_to_none=True)
-    loss.backward()
+    loss.backward(inputs=[p for group in optimizer.param_groups for p in group["params"]])
     optimizer.step()
+
+
+def adam(params, lr: float) -> torch.optim.Adam:
+    """Adam with the fused kernel (one call per step for all tensors) where torch has it."""
+    try:
+        return torch.optim.Adam(params, lr=lr, fused=True)
+    except (RuntimeError, TypeError):  # an older torch without a fused Adam for this device
+        return torch.optim.Adam(params, lr=lr, foreach=True)
 
 
 def _check_spaces(name: str, obs_space: gym.Space, action_space: gym.Space) -> None:
@@ -144,13 +153,13 @@ class OffPolicyAgent:
         steps, then the policy with exploration noise. greedy=True: the noise-free policy,
         no random draws, steps unchanged."""
         if greedy:
-            with torch.no_grad():
+            with torch.inference_mode():
                 return self._to_action(self._greedy_action(self._obs_tensor(obs)))
         random_phase = self.steps < self.cfg.learning_starts
         self.steps += 1
         if random_phase:
             return self.rng.uniform(-1.0, 1.0, self.action_shape).astype(np.float32)
-        with torch.no_grad():
+        with torch.inference_mode():  # no autograd bookkeeping at all when acting
             return self._explore_action(self._obs_tensor(obs))
 
     def observe(

@@ -72,7 +72,9 @@ class SquashedGaussianActor(nn.Module):
         mean, log_std = self(obs)
         noise = torch.randn(mean.shape, generator=generator, device=mean.device, dtype=mean.dtype)
         u = mean + log_std.exp() * noise
-        return torch.tanh(u), squashed_gaussian_log_prob(u, mean, log_std)
+        # squashed_gaussian_log_prob with its standardised z = (u - mean) / std known: the noise
+        gaussian = -0.5 * noise.square() - log_std - _LOG_SQRT_2PI
+        return torch.tanh(u), (gaussian - tanh_log_abs_det(u)).sum(dim=-1)
 
     def deterministic(self, obs: torch.Tensor) -> torch.Tensor:
         """tanh of the mean: the evaluation action."""
@@ -91,18 +93,45 @@ class DeterministicActor(nn.Module):
 
 
 class TwinQ(nn.Module):
-    """Two independent Q(s, a) MLPs on the concatenated observation and action."""
+    """Two independent Q(s, a) MLPs on the concatenated observation and action, evaluated in one
+    batched forward: layer i of both critics is one (2, in, out) weight and a (2, 1, out) bias,
+    so each layer is one baddbmm instead of two linears (half the small ops, forward and
+    backward). Initialised exactly as two nn.Linear MLPs built q1 first, then q2."""
 
     def __init__(self, obs_dim: int, act_dim: int, hidden: Sequence[int]) -> None:
         super().__init__()
-        self.q1 = mlp(obs_dim + act_dim, hidden, 1)
-        self.q2 = mlp(obs_dim + act_dim, hidden, 1)
+        twins = [mlp(obs_dim + act_dim, hidden, 1) for _ in range(2)]
+        layers = [[m for m in net if isinstance(m, nn.Linear)] for net in twins]
+        self.weights = nn.ParameterList(
+            nn.Parameter(torch.stack([a.weight.detach().T, b.weight.detach().T]))
+            for a, b in zip(*layers, strict=True)
+        )
+        self.biases = nn.ParameterList(
+            nn.Parameter(torch.stack([a.bias.detach(), b.bias.detach()]).unsqueeze(1))
+            for a, b in zip(*layers, strict=True)
+        )
+
+    @property
+    def widths(self) -> list[int]:
+        """Output width of each layer (units), the last one 1."""
+        return [int(w.shape[-1]) for w in self.weights]
+
+    def _stacked(self, obs: torch.Tensor, action: torch.Tensor, k: int) -> torch.Tensor:
+        """The first ``k`` critics' Q values, (k, N)."""
+        x = torch.cat([obs, action], dim=-1)
+        h = x.unsqueeze(0).expand(k, *x.shape)
+        last = len(self.weights) - 1
+        for i, (w, b) in enumerate(zip(self.weights, self.biases, strict=True)):
+            h = torch.baddbmm(b[:k], h, w[:k])
+            if i < last:
+                h = torch.relu(h)
+        return h.squeeze(-1)
 
     def forward(self, obs: torch.Tensor, action: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """(Q1, Q2), each (N,)."""
-        x = torch.cat([obs, action], dim=-1)
-        return self.q1(x).squeeze(-1), self.q2(x).squeeze(-1)
+        q = self._stacked(obs, action, 2)
+        return q[0], q[1]
 
     def first(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         """Q1 alone (N,): TD3's actor ascends only the first critic."""
-        return self.q1(torch.cat([obs, action], dim=-1)).squeeze(-1)
+        return self._stacked(obs, action, 1)[0]

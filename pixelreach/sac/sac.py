@@ -9,7 +9,14 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from pixelreach.sac.base import Batch, OffPolicyAgent, optimizer_step, polyak_update, td_target
+from pixelreach.sac.base import (
+    Batch,
+    OffPolicyAgent,
+    adam,
+    optimizer_step,
+    polyak_update,
+    td_target,
+)
 from pixelreach.sac.config import SACConfig
 from pixelreach.sac.networks import SquashedGaussianActor, TwinQ
 
@@ -41,10 +48,9 @@ class SACAgent(OffPolicyAgent):
         self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
         self.log_alpha = torch.tensor(math.log(c.alpha_init), device=dev, requires_grad=True)
         self.target_entropy = -float(act_dim) if c.target_entropy is None else c.target_entropy
-        adam = torch.optim.Adam
-        self.actor_optimizer = adam(self.actor.parameters(), lr=c.lr, foreach=True)
-        self.critic_optimizer = adam(self.critic.parameters(), lr=c.lr, foreach=True)
-        self.alpha_optimizer = adam([self.log_alpha], lr=c.lr, foreach=True)
+        self.actor_optimizer = adam(self.actor.parameters(), c.lr)
+        self.critic_optimizer = adam(self.critic.parameters(), c.lr)
+        self.alpha_optimizer = adam([self.log_alpha], c.lr)
 
     @property
     def alpha(self) -> float:
@@ -75,23 +81,25 @@ class SACAgent(OffPolicyAgent):
         critic_loss = 0.5 * (F.mse_loss(q1, target) + F.mse_loss(q2, target))
         optimizer_step(self.critic_optimizer, critic_loss)
 
-        # The critic is fixed while the actor climbs it: frozen, it gets no parameter gradients.
-        self.critic.requires_grad_(False)
+        # The critic is fixed while the actor climbs it: optimizer_step computes no gradient
+        # for the critic's parameters.
         action, log_prob = self.actor.sample(b["obs"], self.generator)
         q_pi = torch.min(*self.critic(b["obs"], action))
         actor_loss = (alpha * log_prob - q_pi).mean()
         optimizer_step(self.actor_optimizer, actor_loss)
-        self.critic.requires_grad_(True)
 
         if c.autotune:
             optimizer_step(
                 self.alpha_optimizer, alpha_loss(self.log_alpha, log_prob, self.target_entropy)
             )
         polyak_update(self.critic_target, self.critic, c.tau)
-        return {
-            "loss": critic_loss.item(),
-            "q_mean": 0.5 * (q1.detach().mean() + q2.detach().mean()).item(),
-            "actor_loss": actor_loss.item(),
-            "alpha": alpha.item(),
-            "entropy": -log_prob.detach().mean().item(),
-        }
+        figures = torch.stack(  # one copy out instead of five .item() calls
+            [
+                critic_loss.detach(),
+                0.5 * (q1.detach().mean() + q2.detach().mean()),
+                actor_loss.detach(),
+                alpha,
+                -log_prob.detach().mean(),
+            ]
+        ).tolist()
+        return dict(zip(("loss", "q_mean", "actor_loss", "alpha", "entropy"), figures, strict=True))

@@ -8,7 +8,14 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from pixelreach.sac.base import Batch, OffPolicyAgent, optimizer_step, polyak_update, td_target
+from pixelreach.sac.base import (
+    Batch,
+    OffPolicyAgent,
+    adam,
+    optimizer_step,
+    polyak_update,
+    td_target,
+)
 from pixelreach.sac.config import TD3Config
 from pixelreach.sac.networks import DeterministicActor, TwinQ
 
@@ -40,9 +47,8 @@ class TD3Agent(OffPolicyAgent):
         self.actor_target = copy.deepcopy(self.actor).requires_grad_(False)
         self.critic = TwinQ(obs_dim, act_dim, c.hidden_sizes).to(dev)
         self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
-        adam = torch.optim.Adam
-        self.actor_optimizer = adam(self.actor.parameters(), lr=c.lr, foreach=True)
-        self.critic_optimizer = adam(self.critic.parameters(), lr=c.lr, foreach=True)
+        self.actor_optimizer = adam(self.actor.parameters(), c.lr)
+        self.critic_optimizer = adam(self.critic.parameters(), c.lr)
 
     @property
     def exploration(self) -> float:
@@ -74,10 +80,9 @@ class TD3Agent(OffPolicyAgent):
             "q_mean": 0.5 * (q1.detach().mean() + q2.detach().mean()).item(),
         }
         if self.updates % c.policy_delay == 0:  # delayed: the critic settles between steps
-            self.critic.requires_grad_(False)
+            # optimizer_step leaves the critic's parameters without gradients
             actor_loss = -self.critic.first(b["obs"], self.actor(b["obs"])).mean()
             optimizer_step(self.actor_optimizer, actor_loss)
-            self.critic.requires_grad_(True)
             polyak_update(self.actor_target, self.actor, c.tau)
             polyak_update(self.critic_target, self.critic, c.tau)
             metrics["actor_loss"] = actor_loss.item()

@@ -2,6 +2,7 @@
 
     pixelreach-bench env [--steps N] [--repeats R] [--out PATH]
     pixelreach-bench learn [--seeds ...] [--jobs 2] [-- train.py overrides]
+    pixelreach-bench sac [--seeds ...] [--episodes 300] [-- train.py overrides]
 
 ``env`` times ``env.step`` of the default PixelReach-v0 (64x64 TinyRenderer camera, random
 actions, resets included) against the bare ``getCameraImage`` call the env makes for each frame,
@@ -207,6 +208,18 @@ def cmd_learn(args: argparse.Namespace) -> int:
     return 0 if all("error" not in r for r in report["runs"]) else 1
 
 
+def cmd_sac(args: argparse.Namespace) -> int:
+    from pixelreach.tools.bench_sac import bench_sac, print_sac
+
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    report = bench_sac(args.seeds, args.episodes, args.overrides, out)
+    report = {**report, "when": _now(), "machine": machine_info()}
+    print_sac(report)
+    print(f"  wrote {write_json(report, out)}")
+    return 0
+
+
 # -- command line ---------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
@@ -232,6 +245,15 @@ def build_parser() -> argparse.ArgumentParser:
     learn.add_argument("--out", default="outputs/bench/learn.json", help="JSON file to write")
     learn.add_argument("overrides", nargs="*", help="extra train.py overrides, after --")
     learn.set_defaults(func=cmd_learn)
+
+    sac = sub.add_parser("sac", help="our SAC beside Stable-Baselines3's (pip install .[sb3])")
+    sac.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    sac.add_argument(
+        "--episodes", type=int, default=300, help="our episodes; SB3 gets as many steps"
+    )
+    sac.add_argument("--out", default="outputs/bench/sac.json", help="JSON file to write")
+    sac.add_argument("overrides", nargs="*", help="train.py overrides after +experiment=reach_sac")
+    sac.set_defaults(func=cmd_sac)
     return parser
 
 

@@ -36,7 +36,7 @@ def test_rejects_the_other_algorithms_config_and_bad_values():
 def test_defaults_build_the_papers_networks():
     env = PointGoalEnv()
     agent = SACAgent(env.observation_space, env.action_space)
-    widths = [m.out_features for m in agent.critic.q1 if isinstance(m, torch.nn.Linear)]
+    widths = agent.critic.widths  # each of the twin critics: they are stacked layer by layer
     assert widths == [256, 256, 1] and agent.target_entropy == -2.0
     assert agent.exploration == pytest.approx(1.0)
 

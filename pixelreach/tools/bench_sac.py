@@ -1,0 +1,197 @@
+"""Our SAC beside Stable-Baselines3's, on the same env, seeds, step budget and settings.
+
+    pixelreach-bench sac [--seeds 0 1 2] [--episodes 300] [--out outputs/bench/sac.json]
+                         [-- train.py overrides, e.g. env.task=point reward=shaped]
+
+Ours runs through the training loop with ``+experiment=reach_sac`` (and the overrides) for
+``--episodes`` episodes; SB3's ``SAC`` then trains on an env built from the same config for the
+same number of agent steps, with the same batch, network widths, update rate, learning rate,
+gamma, tau, replay size, random-action phase and entropy tuning, through its public API. Each
+side: training steps/s (env and learning, wall clock, 1 torch thread) and the reach rate of the
+last 100 episodes finished within the budget. Runs alternate ours/SB3 per seed so a change in the
+machine's load hits both. Needs ``pip install -e .[sb3]``.
+"""
+
+from __future__ import annotations
+
+import statistics
+import tempfile
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import gymnasium as gym
+
+from pixelreach.training.config import Config, env_kwargs
+
+WINDOW = 100  # episodes in the reach rate
+TARGET_SPEEDUP = 2.0  # ours over SB3 in training steps/s
+
+
+class Outcomes(gym.Wrapper):
+    """Records each finished episode's outcome (SB3 sees a plain env)."""
+
+    def __init__(self, env: gym.Env):
+        super().__init__(env)
+        self.outcomes: list[str] = []
+
+    def step(self, action):
+        out = self.env.step(action)
+        if out[2] or out[3]:
+            self.outcomes.append(out[4]["outcome"])
+        return out
+
+
+def reach_rate(outcomes: list[str]) -> float | None:
+    last = outcomes[-WINDOW:]
+    return sum(o == "win" for o in last) / len(last) if last else None
+
+
+def compose(overrides: list[str]) -> Config:
+    from hydra import compose as hydra_compose
+    from hydra import initialize_config_module
+
+    from pixelreach.training.config import register, validate
+
+    register()
+    with initialize_config_module(config_module="pixelreach.conf", version_base="1.3"):
+        return validate(hydra_compose("config", overrides=["+experiment=reach_sac", *overrides]))
+
+
+def run_ours(cfg: Config, out: Path) -> dict:
+    from pixelreach.training.loop import train
+
+    results = train(cfg, out)
+    outcomes = [row["outcome"] for row in _rows(out)]
+    return {
+        "steps": results["steps"],
+        "episodes": results["episodes"],
+        "wall_seconds": results["wall_seconds"],
+        "steps_per_second": results["steps"] / results["wall_seconds"],
+        "reach_rate_last100": reach_rate(outcomes),
+    }
+
+
+def _rows(run_dir: Path) -> list[dict]:
+    import csv
+
+    with open(run_dir / "episodes.csv") as f:
+        return list(csv.DictReader(f))
+
+
+def run_sb3(cfg: Config, steps: int) -> dict:
+    import torch
+    from stable_baselines3 import SAC
+
+    from pixelreach.env import PixelReachEnv
+
+    torch.set_num_threads(1)
+    a = cfg.agent
+    env = Outcomes(PixelReachEnv(**env_kwargs(cfg)))
+    model = SAC(
+        "MlpPolicy",
+        env,
+        learning_rate=a.lr,
+        buffer_size=a.replay_size,
+        learning_starts=a.learning_starts,
+        batch_size=a.batch_size,
+        tau=a.tau,
+        gamma=a.gamma,
+        train_freq=1,
+        gradient_steps=a.updates_per_step,
+        ent_coef="auto" if a.autotune else a.alpha_init,  # auto starts at 1.0, as ours
+        target_entropy="auto" if a.target_entropy is None else a.target_entropy,
+        policy_kwargs={"net_arch": list(a.hidden_sizes)},
+        seed=cfg.seed,
+        device="cpu",
+        verbose=0,
+    )
+    t0 = time.perf_counter()
+    model.learn(total_timesteps=steps, progress_bar=False)
+    wall = time.perf_counter() - t0
+    env.close()
+    return {
+        "steps": steps,
+        "episodes": len(env.outcomes),
+        "wall_seconds": wall,
+        "steps_per_second": steps / wall,
+        "reach_rate_last100": reach_rate(env.outcomes),
+    }
+
+
+def bench_sac(seeds: list[int], episodes: int, overrides: list[str], out: Path) -> dict:
+    base = compose(overrides)
+    runs = []
+    started = time.perf_counter()
+    for seed in seeds:
+        train_cfg = replace(
+            base.train,
+            episodes=episodes,
+            checkpoint_every=episodes,
+            video_episodes=0,
+            progress=False,
+            torch_threads=1,
+        )
+        cfg = replace(base, seed=seed, train=train_cfg)
+        with tempfile.TemporaryDirectory(dir=out.parent if out.parent.exists() else None) as tmp:
+            ours = run_ours(cfg, Path(tmp))
+        sb3 = run_sb3(cfg, ours["steps"])
+        runs.append({"seed": seed, "ours": ours, "sb3": sb3})
+        print(
+            f"  seed {seed}: ours {ours['steps_per_second']:.0f} steps/s reach "
+            f"{ours['reach_rate_last100']}, SB3 {sb3['steps_per_second']:.0f} steps/s reach "
+            f"{sb3['reach_rate_last100']} ({ours['steps']} steps)",
+            flush=True,
+        )
+
+    def median(side: str, key: str):
+        values = [r[side][key] for r in runs if r[side][key] is not None]
+        return statistics.median(values) if values else None
+
+    summary = {
+        side: {k: median(side, k) for k in ("steps_per_second", "reach_rate_last100")}
+        for side in ("ours", "sb3")
+    }
+    speedups = [r["ours"]["steps_per_second"] / r["sb3"]["steps_per_second"] for r in runs]
+    summary["speedup_median"] = statistics.median(speedups)
+    summary["speedups"] = speedups
+    reach = summary["ours"]["reach_rate_last100"], summary["sb3"]["reach_rate_last100"]
+    summary["pass"] = {
+        f"speedup >= {TARGET_SPEEDUP}": summary["speedup_median"] >= TARGET_SPEEDUP,
+        "reach rate >= SB3's": None if None in reach else reach[0] >= reach[1],
+    }
+    a = base.agent
+    return {
+        "benchmark": "sac",
+        "settings": {
+            "overrides": ["+experiment=reach_sac", *overrides],
+            "episodes_ours": episodes,
+            "seeds": seeds,
+            "batch_size": a.batch_size,
+            "hidden_sizes": list(a.hidden_sizes),
+            "updates_per_step": a.updates_per_step,
+            "learning_starts": a.learning_starts,
+            "lr": a.lr,
+            "gamma": a.gamma,
+            "tau": a.tau,
+            "torch_threads": 1,
+            "env": env_kwargs(base) | {"sim_gap": str(base.env.sim_gap)},
+        },
+        "total_wall_seconds": round(time.perf_counter() - started, 1),
+        "summary": summary,
+        "runs": runs,
+    }
+
+
+def print_sac(report: dict) -> None:
+    s = report["summary"]
+    print(
+        f"SAC side by side ({report['total_wall_seconds']} s, seeds {report['settings']['seeds']})"
+    )
+    for side, name in (("ours", "pixelreach"), ("sb3", "Stable-Baselines3")):
+        r = s[side]
+        print(
+            f"  {name:<18} {r['steps_per_second']:.0f} steps/s (median), reach rate last 100 "
+            f"{r['reach_rate_last100']}"
+        )
+    print(f"  speedup {s['speedup_median']:.2f}x (target >= {TARGET_SPEEDUP}x); {s['pass']}")
