@@ -21,6 +21,7 @@ class Played:
     ret: float  # undiscounted return
     frames: list[np.ndarray] = field(default_factory=list)  # the agent's observations
     views: list[np.ndarray] = field(default_factory=list)  # env.render() images
+    trace: list[dict] = field(default_factory=list)  # the kept info keys, reset and every step
 
     def figures(self) -> dict[str, Any]:
         return {
@@ -40,15 +41,18 @@ def play_greedy(
     frames: bool = False,
     views: bool = False,
     realtime: float = 0.0,
+    trace: tuple[str, ...] = (),
 ) -> Played:
     """Reset ``env`` (with ``seed``/``options``) and run ``agent``'s greedy policy to the end.
 
-    ``frames`` keeps the observations, ``views`` the env's render() images; ``realtime`` sleeps
-    that many seconds per step (the pybullet GUI at real speed)."""
+    ``frames`` keeps the observations, ``views`` the env's render() images, ``trace`` those info
+    keys (the ones present) after the reset and each step; ``realtime`` sleeps that many seconds
+    per step (the pybullet GUI at real speed)."""
     obs, info = env.reset(seed=seed, options=options)
     agent.reset_hidden()
     seen = [obs] if frames else []
     shown = [env.render()] if views else []
+    kept = [{k: info[k] for k in trace if k in info}] if trace else []
     ret, top_speed, done = 0.0, 0.0, False
     while not done:
         obs, reward, terminated, truncated, info = env.step(agent.act(obs, greedy=True))
@@ -59,6 +63,10 @@ def play_greedy(
             seen.append(obs)
         if views:
             shown.append(env.render())
+        if trace:
+            kept.append({k: info[k] for k in trace if k in info})
         if realtime:
             time.sleep(realtime)
-    return Played(info["outcome"], info["distance"], top_speed, info["step"], ret, seen, shown)
+    return Played(
+        info["outcome"], info["distance"], top_speed, info["step"], ret, seen, shown, kept
+    )
