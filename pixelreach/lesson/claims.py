@@ -18,8 +18,9 @@ of the page's five claims then gets a verdict with its numbers.
 Overshoot (metres), per greedy episode: t* is the first step with distance <= goal_tolerance, or
 the step of closest approach if the tip never gets that close; overshoot = the max distance at or
 after t* minus the episode's closest distance. A tip that stops on the goal scores ~0 (its
-wobble inside the tolerance); one that flies through scores how far past it went. Joint-limit hits: info["joint_limit_hits"] summed over the
-episode's steps (a per-step count, as the point task reports it).
+wobble inside the tolerance); one that flies through scores how far past it went.
+Joint-limit hits: info["joint_limit_hits"] summed over the episode's steps (a per-step count, as
+the point task reports it).
 
 Needs the point-reach env (EnvConfig fields task, goal_tolerance, reach_ends_episode,
 action_penalty); without them it stops with one line.
