@@ -73,7 +73,7 @@ def read_runs(sweep: Path) -> list[Run]:
         with open(job / "episodes.csv") as f:
             rows = list(csv.DictReader(f))
         wins = np.array([r["outcome"] == "win" for r in rows])
-        epsilon = np.array([float(r["epsilon"]) for r in rows])
+        epsilon = np.array([float(r["exploration"]) for r in rows])
         runs.append(Run(overrides, json.loads((job / "results.json").read_text()), wins, epsilon))
     return runs
 
