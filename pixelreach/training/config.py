@@ -169,7 +169,8 @@ class Config:
             agent.seq_len <= env.max_steps,
             f"must be <= env.max_steps={env.max_steps} (a sequence lies within an episode)",
         )
-        need = slots_for(agent.replay_memory) * cam.width * cam.height * 3
+        channels = 3 * (1 if env.camera2 is None else 2)  # a second camera stacks 3 more
+        need = slots_for(agent.replay_memory) * cam.width * cam.height * channels
         have = available_memory_bytes()
         checks.require(
             "agent.replay_memory",

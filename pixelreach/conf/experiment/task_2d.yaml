@@ -1,0 +1,19 @@
+# @package _global_
+# The report's "2D field" with 3 DoF: the tube anywhere in an annulus around the base (radius
+# 0.9-1.3 m, +-1.0 rad about +x), the base joint unlocked and widened to +-1.2 rad, a top-down
+# camera stacked with the side one (6 channels), objective gripper:
+#   python train.py +experiment=task_2d +components=all     (side camera only: env.camera2=null)
+defaults:
+  - override /objective: gripper
+
+env:
+  dof: 3
+  target_placement: annulus
+  target_radius_range: [0.9, 1.3]
+  target_angle_range: [-1.0, 1.0]
+  base_limit: 1.2
+  camera2: {}
+train:
+  episodes: 1500
+  eval_every: 50
+  eval_episodes: 25
