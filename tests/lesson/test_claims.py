@@ -1,17 +1,15 @@
-"""The claims command's parts that do not need the point-reach env: the overshoot definition,
-the table, the verdicts and the figures from synthetic runs, the guard, the greedy trace."""
+"""The claims command's parts that need no training: the overshoot definition, the table, the
+verdicts and the figures from synthetic runs, the greedy trace."""
 
 from __future__ import annotations
 
 import csv
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from pixelreach.lesson import claims
+from pixelreach.lesson import claims, claims_report
 from pixelreach.sac import SACAgent, SACConfig
 from pixelreach.training.episodes import play_greedy
 from tests.sac.point_env import PointGoalEnv
@@ -66,7 +64,7 @@ def synthetic(misshaped_overshoot: float) -> list[dict]:
 
 def test_report_writes_table_figures_and_verdicts(tmp_path):
     meta = {"seeds": 3, "episodes": 120, "jobs": 2, "overrides": [], "total_wall_seconds": 1.0}
-    done = claims.report(synthetic(0.2), meta, tmp_path)
+    done = claims_report.report(synthetic(0.2), meta, tmp_path)
     verdict = {c["claim"]: c["verdict"] for c in done["claims"]}
     assert list(verdict.values()) == ["held"] * 5
     with open(tmp_path / "claims.csv") as f:
@@ -81,22 +79,12 @@ def test_report_writes_table_figures_and_verdicts(tmp_path):
 
 
 def test_a_claim_that_fails_says_why(tmp_path):
-    table = claims.summarise(synthetic(0.015))
-    text = {c["claim"]: c for c in claims.verdicts(table)}
+    table = claims_report.summarise(synthetic(0.015))
+    text = {c["claim"]: c for c in claims_report.verdicts(table)}
     miss = text["mis-shaped flies at the target and overshoots"]
     assert miss["verdict"] == "did not hold"
     assert "0.015 m (mis-shaped) vs 0.010 m (shaped)" in miss["text"] and "brake" in miss["text"]
     assert table["sparse"]["episodes_to_95"] == float("inf")  # never got there
-
-
-def test_without_the_point_task_it_stops_in_one_line(monkeypatch):
-    if not claims.missing_env_fields():
-        pytest.skip("the point-reach env is here")
-    proc = subprocess.run(
-        [sys.executable, "-m", "pixelreach.lesson", "claims"], capture_output=True, text=True
-    )
-    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
-    assert proc.stderr.startswith("error: claims needs the point-reach env")
 
 
 class Reporting(PointGoalEnv):
