@@ -18,10 +18,16 @@ env:
 
 hydra:
   run:
-    # a resumed run (train.resume=...) continues in its own directory
-    dir: ${run_dir:${train.resume},outputs/runs/${now:%Y-%m-%d_%H-%M-%S}}
+    # a resumed run (train.resume=...) continues in its own directory; a new one gets a
+    # directory of its own (time to the microsecond and the process id)
+    dir: ${run_dir:${train.resume},outputs/runs/${stamp:}}
+  # a resume keeps the run's .hydra/ as it started (each resume is appended to .hydra/resumes.log)
+  output_subdir: ${output_subdir:${train.resume}}
+  callbacks:
+    sweep:  # a failed or stopped job makes the sweep's exit status non-zero, with one line
+      _target_: pixelreach.training.sweep.SweepEnd
   sweep:
-    dir: outputs/multirun/${now:%Y-%m-%d_%H-%M-%S}
+    dir: outputs/multirun/${stamp:}
     subdir: ${hydra.job.num}_${hydra.job.override_dirname}
   job:
     name: train  # the log file is train.log whichever entry point started the app

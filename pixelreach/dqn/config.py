@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from pixelreach import checks
+
 OPTIMIZERS = ("RMSprop", "Adam")
 GRAD_CLIPS = ("value", "norm", "none")
 
@@ -88,43 +90,32 @@ class AgentConfig:
     per_eps: float = 1e-6
     """Added to |TD error| so no priority is zero (Q units); used with prioritized."""
 
-    def validate(self) -> AgentConfig:
-        """Raise ValueError naming the first bad field; return self for chaining."""
-        positive = {
-            "lr": self.lr,
-            "replay_memory": self.replay_memory,
-            "batch_size": self.batch_size,
-            "eps_decay": self.eps_decay,
-            "lstm_size": self.lstm_size,
-            "seq_len": self.seq_len,
-            "frame_stack": self.frame_stack,
-            "n_step": self.n_step,
-            "per_beta_steps": self.per_beta_steps,
-            "per_eps": self.per_eps,
-        }
-        for name, value in positive.items():
-            if not value > 0:  # also rejects NaN
-                raise ValueError(f"AgentConfig.{name} must be > 0, got {value!r}")
+    def validate(self, prefix: str = "") -> AgentConfig:
+        """Raise ConfigError ``<prefix><key>=<value> <bound>`` for the first bad field (NaN and
+        inf included); return self for chaining."""
+        p = prefix
+        for name in ("lr", "eps_decay", "per_eps"):
+            checks.positive(f"{p}{name}", getattr(self, name))
+        for name in (
+            "replay_memory",
+            "batch_size",
+            "lstm_size",
+            "seq_len",
+            "frame_stack",
+            "n_step",
+            "per_beta_steps",
+        ):
+            checks.integer(f"{p}{name}", getattr(self, name), 1)
         for name in ("gamma", "eps_start", "eps_end", "per_alpha", "per_beta"):
-            value = getattr(self, name)
-            if not 0.0 <= value <= 1.0:
-                raise ValueError(f"AgentConfig.{name} must be in [0, 1], got {value!r}")
-        if self.optimizer not in OPTIMIZERS:
-            raise ValueError(
-                f"AgentConfig.optimizer must be one of {OPTIMIZERS}, got {self.optimizer!r}"
-            )
-        if self.grad_clip not in GRAD_CLIPS:
-            raise ValueError(
-                f"AgentConfig.grad_clip must be one of {GRAD_CLIPS}, got {self.grad_clip!r}"
-            )
-        if self.grad_clip != "none" and not self.grad_clip_value > 0:
-            raise ValueError(
-                f"AgentConfig.grad_clip_value must be > 0, got {self.grad_clip_value!r}"
-            )
+            checks.within(f"{p}{name}", getattr(self, name), 0.0, 1.0)
+        checks.choice(f"{p}optimizer", self.optimizer, OPTIMIZERS)
+        checks.choice(f"{p}grad_clip", self.grad_clip, GRAD_CLIPS)
+        if self.grad_clip != "none":
+            checks.positive(f"{p}grad_clip_value", self.grad_clip_value)
+        else:
+            checks.finite(f"{p}grad_clip_value", self.grad_clip_value)
         for name in ("target_update", "learning_starts", "augment_shift"):
-            value = getattr(self, name)
-            if value < 0:
-                raise ValueError(f"AgentConfig.{name} must be >= 0, got {value!r}")
+            checks.integer(f"{p}{name}", getattr(self, name), 0)
         if self.use_lstm:  # these assume single transitions; sequences would need their own
             refused = {
                 "frame_stack": self.frame_stack != 1,
@@ -133,12 +124,13 @@ class AgentConfig:
                 "prioritized": self.prioritized,
             }
             for name, on in refused.items():
-                if on:
-                    raise ValueError(f"AgentConfig.{name} is not supported with use_lstm")
+                checks.require(
+                    f"{p}{name}", getattr(self, name), not on, "is not supported with use_lstm"
+                )
         for name in QUIRKS:
             value = getattr(self, name)
-            if not isinstance(value, bool):  # a string "false" would switch the quirk on
-                raise ValueError(f"AgentConfig.{name} must be a bool, got {value!r}")
+            # a string "false" would switch the quirk on
+            checks.require(f"{p}{name}", value, isinstance(value, bool), "must be a bool")
         # The quirks reproduce the original agent, which had none of the later components.
         components = {
             "frame_stack": self.frame_stack != 1,
@@ -149,15 +141,18 @@ class AgentConfig:
         }
         quirk = next((name for name in QUIRKS if getattr(self, name)), None)
         component = next((name for name, on in components.items() if on), None)
-        if quirk and component:
-            raise ValueError(
-                f"AgentConfig.{quirk} (an original quirk) is not combined with {component}"
-            )
-        if self.batch_size > self.replay_memory:
-            raise ValueError(
-                f"AgentConfig.batch_size ({self.batch_size}) must not exceed "
-                f"replay_memory ({self.replay_memory})"
-            )
+        checks.require(
+            f"{p}{quirk}",
+            True,
+            not (quirk and component),
+            f"(an original quirk) is not combined with {p}{component}",
+        )
+        checks.require(
+            f"{p}batch_size",
+            self.batch_size,
+            self.batch_size <= self.replay_memory,
+            f"must not exceed {p}replay_memory={self.replay_memory}",
+        )
         return self
 
 

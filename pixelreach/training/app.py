@@ -7,10 +7,13 @@ evaluate.py. The configs live inside the package, so an installed wheel runs fro
 
 from __future__ import annotations
 
+import signal
+import sys
+
 import hydra
 from omegaconf import DictConfig
 
-from pixelreach.training import config, evaluate, launch
+from pixelreach.training import config, evaluate, launch, preflight
 
 CONFIGS = "pkg://pixelreach.conf"
 
@@ -25,10 +28,23 @@ def _evaluate(cfg: DictConfig) -> None:
     evaluate.cli(cfg)
 
 
+def _as_interrupt(signum, frame):
+    raise KeyboardInterrupt(signal.Signals(signum).name)
+
+
 def train() -> None:
     """``pixelreach-train [overrides]``: train (``-m`` sweeps), the report's values by default."""
-    config.register()
-    _train()
+    # SIGTERM stops like Ctrl-C (the loop's own handler takes over while it trains).
+    signal.signal(signal.SIGTERM, _as_interrupt)
+    try:
+        config.register()
+        sys.argv[1:] = preflight.prepare(sys.argv[1:])
+        _train()
+    except preflight.Refused as err:
+        preflight.refuse(err)
+    except KeyboardInterrupt as err:  # while starting up or shutting down: nothing to resume
+        print(f"error: interrupted ({err or 'SIGINT'}) before training started", file=sys.stderr)
+        sys.exit(130)
 
 
 def evaluate_main() -> None:

@@ -90,3 +90,24 @@ def load(location: str | Path) -> dict[str, Any]:
     if missing:
         raise CheckpointError(f"is a checkpoint without {', '.join(missing)}")
     return bundle
+
+
+def non_finite(tree: Any, path: str = "") -> list[str]:
+    """Paths of the floating-point tensors in ``tree`` that hold NaN or inf (a run stopped on a
+    non-finite loss saves such weights; played greedily they would look like a policy)."""
+    if isinstance(tree, torch.Tensor):
+        bad = tree.is_floating_point() and not bool(torch.isfinite(tree).all())
+        return [path or "tensor"] if bad else []
+    if isinstance(tree, dict):
+        items = tree.items()
+    elif isinstance(tree, (list, tuple)):
+        items = enumerate(tree)
+    else:
+        return []
+    return [p for k, v in items for p in non_finite(v, f"{path}.{k}" if path else str(k))]
+
+
+def weights(bundle: dict[str, Any]) -> dict[str, Any]:
+    """The networks' parameters in a bundle (the replay and optimizer aside)."""
+    agent = bundle.get("agent") or {}
+    return {k: agent[k] for k in ("online", "target") if isinstance(agent, dict) and k in agent}

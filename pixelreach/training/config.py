@@ -9,7 +9,9 @@ the agent's ``AgentConfig``'s: each parameter is declared once, there.
 
 from __future__ import annotations
 
+import os
 from dataclasses import asdict, dataclass, field
+from datetime import datetime
 from pathlib import Path
 from typing import Any
 
@@ -79,10 +81,7 @@ class Config:
             "needs a CUDA device, and torch sees none",
         )
         self.env.validate("env.")
-        try:
-            self.agent.validate()
-        except ValueError as err:
-            raise checks.ConfigError(str(err).replace("AgentConfig.", "agent.")) from None
+        self.agent.validate("agent.")
         self.train.validate()
         # One key each: agent.lr follows lr, and the potential's discount follows agent.gamma.
         checks.require(
@@ -151,15 +150,59 @@ def run_dir_of(resume: str | None, fresh: str) -> str:
     return str(path.parent if path.suffix == ".pt" else path)
 
 
+def output_subdir_of(resume: str | None) -> str | None:
+    """Hydra's record of a run (.hydra/): written when it starts, kept as it was on resumes."""
+    return None if resume else ".hydra"
+
+
+def stamp() -> str:
+    """A run or sweep directory name: the time to the microsecond and the process id, so two
+    runs started in the same second never share a directory."""
+    return f"{datetime.now():%Y-%m-%d_%H-%M-%S_%f}_{os.getpid()}"
+
+
 def register() -> None:
     ConfigStore.instance().store(name="schema", node=Config)
-    if not OmegaConf.has_resolver("run_dir"):
-        OmegaConf.register_new_resolver("run_dir", run_dir_of)
+    for name, fn in (("run_dir", run_dir_of), ("output_subdir", output_subdir_of)):
+        if not OmegaConf.has_resolver(name):
+            OmegaConf.register_new_resolver(name, fn)
+    if not OmegaConf.has_resolver("stamp"):  # cached: every reader of one config sees one name
+        OmegaConf.register_new_resolver("stamp", stamp, use_cache=True)
 
 
 def validate(cfg: DictConfig) -> Config:
     """The typed, range-checked config; raises ValueError naming the offending key."""
+    schema = OmegaConf.structured(Config)
+    for key in leaf_keys(cfg):
+        # `+agent.gama=0.5` adds a key past the schema's struct flag; refuse it, not ignore it
+        checks.require(key, OmegaConf.select(cfg, key), known_key(schema, key), UNKNOWN)
     return OmegaConf.to_object(cfg)
+
+
+UNKNOWN = "is not a key of the config (python train.py --cfg job lists them)"
+
+
+def known_key(schema: DictConfig, key: str) -> bool:
+    node = schema
+    for part in key.split("."):
+        if not isinstance(node, DictConfig) or part not in node:
+            return False
+        node = node._get_node(part)
+    return True
+
+
+def leaf_keys(cfg: DictConfig, prefix: str = "") -> list[str]:
+    """Dotted keys of ``cfg``'s values, Hydra's own node aside."""
+    keys = []
+    for key in cfg:
+        if not prefix and key == "hydra":
+            continue
+        node = cfg._get_node(key)
+        if isinstance(node, DictConfig) and not node._is_none():
+            keys += leaf_keys(node, f"{prefix}{key}.")
+        else:
+            keys.append(f"{prefix}{key}")
+    return keys
 
 
 def env_kwargs(cfg: Config) -> dict[str, Any]:

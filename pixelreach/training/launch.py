@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import json
 import logging
 import shutil
+import signal
 import sys
 import traceback
 from dataclasses import replace
@@ -12,8 +14,10 @@ from pathlib import Path
 import numpy as np
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
-from omegaconf import DictConfig
+from hydra.utils import to_absolute_path
+from omegaconf import DictConfig, OmegaConf
 
+from pixelreach.training import checkpoint, lock, resume, sweep
 from pixelreach.training.checkpoint import CheckpointError
 from pixelreach.training.config import Config, validate
 from pixelreach.training.files import write_json
@@ -27,24 +31,66 @@ def run_job(cfg: DictConfig) -> float:
     hydra_cfg = HydraConfig.get()
     in_sweep = hydra_cfg.mode == RunMode.MULTIRUN
     run_dir = Path(hydra_cfg.runtime.output_dir)
+    if not in_sweep:
+        return _run(cfg, run_dir, None)
+    sweep_dir = Path(to_absolute_path(str(hydra_cfg.sweep.dir)))
+    if sweep.JOB.sweep_dir is None:
+        sweep.JOB.install(sweep_dir)
+    if sweep.stopped(sweep_dir):
+        return sweep.mark_not_started(run_dir)
+    sweep.JOB.start()
+    try:
+        return _run(cfg, run_dir, sweep_dir)
+    finally:
+        sweep.JOB.end()
+
+
+def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
+    in_sweep = sweep_dir is not None
+    # A refused new run leaves no directory behind; a resumed one's directory is the user's.
+    new = not OmegaConf.select(cfg, "train.resume")
     try:
         typed = validate(cfg)
     except ValueError as err:
-        return _fail(run_dir, f"bad config: {err}", in_sweep, code=2, keep=False)
+        return _fail(run_dir, f"bad config: {err}", in_sweep, code=2, keep=not new)
+    if typed.train.resume:  # against where the command ran, whatever hydra.job.chdir did
+        typed = replace(
+            typed, train=replace(typed.train, resume=to_absolute_path(typed.train.resume))
+        )
     try:
+        lock.hold(run_dir)
+        if typed.train.resume:
+            resume.record(run_dir)
         results = train_repeats(typed, run_dir, in_sweep)
+    except lock.LockedError as err:
+        return _fail(run_dir, str(err), in_sweep, code=2)
     except Interrupted as err:
+        if in_sweep:
+            sweep.stop(sweep_dir, signal.SIGINT)
         return _fail(run_dir, str(err), in_sweep, code=130)
+    except KeyboardInterrupt as err:  # before the loop's handler was up, or after it
+        resumable = (run_dir / checkpoint.FILENAME).exists()
+        return _fail(
+            run_dir,
+            f"interrupted ({err or 'SIGINT'}) "
+            + (f"; resume with train.resume={run_dir}" if resumable else "before training started"),
+            in_sweep,
+            code=130,
+        )
     except NonFiniteError as err:
         return _fail(run_dir, str(err), in_sweep, code=1)
     except (FileNotFoundError, CheckpointError) as err:  # train.resume: none, or not one of ours
-        return _fail(run_dir, str(err), in_sweep, code=2, keep=False)
+        return _fail(run_dir, str(err), in_sweep, code=2, keep=not new)
+    except OSError as err:  # a full disk, a read-only directory: the last checkpoint stays
+        where = f" {err.filename}" if err.filename else ""
+        return _fail(run_dir, f"cannot write{where}: {err.strerror or err}", in_sweep, code=1)
     except Exception as err:  # a sweep job logs its own failure and lets the others run
         if not in_sweep:
             raise
         return _fail(
             run_dir, f"{type(err).__name__}: {err}", in_sweep, code=1, detail=traceback.format_exc()
         )
+    (run_dir / "failed.json").unlink(missing_ok=True)  # an earlier failure, resumed since
     log.info(
         "accuracy last100 %.3f after %d episodes (%s)",
         results["accuracy_last100"],
@@ -55,14 +101,28 @@ def run_job(cfg: DictConfig) -> float:
 
 
 def train_repeats(cfg: Config, run_dir: Path, in_sweep: bool) -> dict:
-    """One run, or ``train.repeats`` seeds in seed_<n>/ subdirectories, scored by their mean."""
-    if cfg.train.repeats == 1:
+    """One run, or ``train.repeats`` seeds in seed_<n>/ subdirectories, scored by their mean.
+
+    Resuming the parent directory continues them all: finished seeds are read back, the
+    interrupted one resumes, the ones not yet begun start."""
+    parent = resume.repeats_parent(cfg.train.resume) if cfg.train.resume else None
+    if cfg.train.repeats == 1 and parent is None:
         return train(cfg, run_dir, in_sweep=in_sweep)
+    base = parent or cfg  # a resumed run keeps its own env/agent/seeds
     runs = []
-    for seed in range(cfg.seed, cfg.seed + cfg.train.repeats):
+    for seed in range(base.seed, base.seed + base.train.repeats):
         sub = run_dir / f"seed_{seed}"
         sub.mkdir(exist_ok=True)
-        runs.append(train(replace(cfg, seed=seed), sub, in_sweep=in_sweep))
+        one = resume.seed_config(base, cfg, seed, sub) if parent else replace(cfg, seed=seed)
+        done = _finished(sub, one.train.episodes)
+        if done is not None:
+            runs.append(done)
+            continue
+        try:
+            runs.append(train(one, sub, in_sweep=in_sweep))
+        except Interrupted as err:  # resume the whole run, not this seed inside it
+            hint = str(err).replace(f"train.resume={sub}", f"train.resume={run_dir}")
+            raise Interrupted(f"seed_{seed}: {hint}") from None
     results = {
         "episodes": runs[0]["episodes"],
         "seeds": [r["config"]["seed"] for r in runs],
@@ -71,6 +131,14 @@ def train_repeats(cfg: Config, run_dir: Path, in_sweep: bool) -> dict:
     }
     write_json(results, run_dir / "results.json")
     return results
+
+
+def _finished(run_dir: Path, episodes: int) -> dict | None:
+    path = run_dir / "results.json"
+    if not path.is_file():
+        return None
+    results = json.loads(path.read_text())
+    return results if results.get("episodes", 0) >= episodes else None
 
 
 def _fail(
@@ -89,4 +157,6 @@ def _fail(
 
 
 def _only_hydra_files(run_dir: Path) -> bool:
-    return run_dir.is_dir() and all(p.name in (".hydra", "train.log") for p in run_dir.iterdir())
+    return run_dir.is_dir() and all(
+        p.name in (".hydra", "train.log", lock.FILENAME) for p in run_dir.iterdir()
+    )

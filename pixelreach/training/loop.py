@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import json
 import math
 import random
 import signal
@@ -17,7 +18,7 @@ from tqdm import tqdm
 from pixelreach.camera import frame_strip, write_mp4
 from pixelreach.dqn import DQNAgent
 from pixelreach.env import PixelReachEnv
-from pixelreach.training import checkpoint
+from pixelreach.training import checkpoint, diverged
 from pixelreach.training.config import Config, env_kwargs
 from pixelreach.training.episodes import play_greedy
 from pixelreach.training.files import atomic_path, write_csv, write_json
@@ -99,7 +100,11 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
         obs = env.set_state(bundle["env"])
         checkpoint.restore_rng(bundle["rng"])
     clock = Clock(prog.wall_seconds)
-    log = RunLog(run_dir, purge_step=prog.episode + 1 if bundle else None)
+    log = RunLog(
+        run_dir,
+        purge_step=prog.episode + 1 if bundle else None,
+        purge_agent_step=prog.steps + 1 if bundle else None,
+    )
     log.hyperparameters(flat_config(cfg))
     bar = tqdm(
         total=cfg.train.episodes,
@@ -136,7 +141,7 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
                 if update and not all(map(math.isfinite, update.values())):
                     raise NonFiniteError(
                         f"non-finite loss or Q value at agent step {prog.steps} "
-                        f"({update}); checkpoint saved to {save()}; try a lower lr"
+                        f"({update}); checkpoint saved to {save()}; {diverged.advice(cfg, reward)}"
                     )
                 if terminated or truncated:
                     end_episode(prog, prog.end_episode(info, agent.epsilon), log, bar)
@@ -148,7 +153,8 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
                         f"resume with train.resume={save().parent}"
                     )
         save()
-        return finish(cfg, run_dir, prog, agent, log)
+        with StopFlag() as stop:
+            return finish(cfg, run_dir, prog, agent, log, stop)
     finally:
         bar.close()
         log.close()
@@ -157,15 +163,18 @@ def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
 
 def end_episode(prog: Progress, stats: dict, log: RunLog, bar: tqdm) -> None:
     summary = prog.tally.summary()
-    log.episode(prog.episode, summary, prog.tally.counts(), stats)
+    log.episode(prog.episode, summary, prog.tally.counts(), stats, prog.steps)
     bar.update(1)
     bar.set_postfix(
         acc100=f"{summary['accuracy_last100']:.2f}", eps=f"{stats['epsilon']:.3f}", refresh=False
     )
 
 
-def finish(cfg: Config, run_dir: Path, prog: Progress, agent: DQNAgent, log: RunLog) -> dict:
-    """results.json, episodes.csv and a few greedy episodes as video and frame strips."""
+def finish(
+    cfg: Config, run_dir: Path, prog: Progress, agent: DQNAgent, log: RunLog, stop: StopFlag
+) -> dict:
+    """episodes.csv, a few greedy episodes as video and frame strips, then results.json: a run
+    with results.json is complete, and finishing it again (a resume) records nothing twice."""
     results = {
         "episodes": prog.episode,
         "steps": prog.steps,
@@ -179,24 +188,53 @@ def finish(cfg: Config, run_dir: Path, prog: Progress, agent: DQNAgent, log: Run
         },
         "config": asdict(cfg),
     }
-    write_json(results, run_dir / "results.json")
     if prog.history:
         write_csv(prog.history, run_dir / "episodes.csv")
-    if cfg.train.video_episodes:
-        record_greedy(cfg, agent, log, run_dir, prog.episode)
+    results["greedy_videos"] = recorded_greedy(run_dir, prog.episode, cfg.train.video_episodes)
+    if results["greedy_videos"] is None:
+        results["greedy_videos"] = record_greedy(cfg, agent, log, run_dir, prog.episode, stop)
+    write_json(results, run_dir / "results.json")
     return results
 
 
-def record_greedy(cfg: Config, agent: DQNAgent, log: RunLog, run_dir: Path, step: int) -> None:
+def recorded_greedy(run_dir: Path, episode: int, wanted: int) -> list[str] | None:
+    """The videos an earlier finish of this very run already recorded, None if it did not."""
+    path = run_dir / "results.json"
+    if not path.is_file():
+        return None
+    done = json.loads(path.read_text())
+    videos = done.get("greedy_videos")
+    if done.get("episodes") != episode or videos is None or len(videos) != wanted:
+        return None
+    return videos if all((run_dir / v).is_file() for v in videos) else None
+
+
+def record_greedy(
+    cfg: Config, agent: DQNAgent, log: RunLog, run_dir: Path, step: int, stop: StopFlag
+) -> list[str]:
+    """mp4s first, then every frame strip at once: an interrupt in between leaves whole files
+    only and no image in TensorBoard, so the resume that records them again adds each once."""
+    names, strips = [], []
     env = PixelReachEnv(**env_kwargs(cfg), render_mode="rgb_array")
     try:
         for k in range(cfg.train.video_episodes):
             played = play_greedy(env, agent, seed=cfg.seed + 1000 + k, frames=True, views=True)
-            with atomic_path(run_dir / f"greedy_{k}_{played.outcome}.mp4") as tmp:
+            name = f"greedy_{k}_{played.outcome}.mp4"
+            with atomic_path(run_dir / name) as tmp:
                 write_mp4(played.views, tmp, scale=1)
-            log.frames(f"greedy/episode_{k}_{played.outcome}", frame_strip(played.frames), step)
+            names.append(name)
+            strips.append(frame_strip(played.frames))
+            if stop.raised:
+                raise Interrupted(
+                    f"interrupted while recording the greedy videos; the run is trained: "
+                    f"train.resume={run_dir} records them"
+                )
     finally:
         env.close()
+    for k, strip in enumerate(strips):
+        log.frames(f"greedy/episode_{k}", strip, step)  # the outcome is in the mp4's name
+    log.writer.flush()
+    return names
 
 
 def flat_config(cfg: Config) -> dict:

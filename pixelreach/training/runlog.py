@@ -11,28 +11,47 @@ from torch.utils.tensorboard.summary import hparams
 from pixelreach.env.rewards import OUTCOMES
 
 METRICS = ("accuracy/last100", "accuracy/cumulative", "accuracy/ma50")
+# Every curve is logged against the episode (its own tag) and against the global agent step
+# (the same tag under by_step/), the x axis of step-based libraries such as Stable-Baselines3.
+# The step curves have their own event file (<run dir>/by_step/): a resume purges what a killed
+# run wrote after its checkpoint by step number, and episodes and agent steps count apart.
+BY_STEP = "by_step/"
 
 
 class RunLog:
-    def __init__(self, run_dir: Path, purge_step: int | None = None):
-        # purge_step drops events a killed run wrote after its last checkpoint.
+    def __init__(
+        self, run_dir: Path, purge_step: int | None = None, purge_agent_step: int | None = None
+    ):
+        # The purge steps (episode, agent step) drop events a killed run wrote after its last
+        # checkpoint.
         self.writer = SummaryWriter(str(run_dir), purge_step=purge_step)
+        self.steps = SummaryWriter(str(run_dir / "by_step"), purge_step=purge_agent_step)
 
     def hyperparameters(self, flat: dict) -> None:
-        """Through the hparams plugin, attached to this run's own scalars (no extra sub-run)."""
+        """Through the hparams plugin, attached to this run's own scalars (no extra sub-run).
+
+        Numbers, strings and booleans keep their type; a list is shown as its text; a null
+        (the plugin has no such value) is left out, so it never reads as the string 'None'."""
         clean = {
-            k: v if isinstance(v, (int, float, str, bool)) else str(v) for k, v in flat.items()
+            k: v if isinstance(v, (int, float, str, bool)) else str(v)
+            for k, v in flat.items()
+            if v is not None
         }
         for summary in hparams(clean, {m: 0.0 for m in METRICS}):
             self.writer.file_writer.add_summary(summary)
 
-    def episode(self, n: int, summary: dict, counts: dict, stats: dict) -> None:
-        w = self.writer
-        w.add_scalar("accuracy/last100", summary["accuracy_last100"], n)
-        w.add_scalar("accuracy/cumulative", summary["accuracy_cumulative"], n)
-        w.add_scalar("accuracy/ma50", summary["accuracy_ma50"], n)
+    def episode(self, n: int, summary: dict, counts: dict, stats: dict, step: int) -> None:
+        """Episode ``n``'s figures, ending at agent step ``step``."""
+
+        def scalar(tag: str, value) -> None:
+            self.writer.add_scalar(tag, value, n)
+            self.steps.add_scalar(BY_STEP + tag, value, step)
+
+        scalar("accuracy/last100", summary["accuracy_last100"])
+        scalar("accuracy/cumulative", summary["accuracy_cumulative"])
+        scalar("accuracy/ma50", summary["accuracy_ma50"])
         for name in OUTCOMES:
-            w.add_scalar(f"episode/outcome_{name}", counts.get(name, 0), n)
+            scalar(f"episode/outcome_{name}", counts.get(name, 0))
         for tag, key in (
             ("episode/return", "return"),
             ("episode/length", "length"),
@@ -43,11 +62,12 @@ class RunLog:
             ("train/q_mean", "q_mean"),
         ):
             if stats.get(key) is not None:
-                w.add_scalar(tag, stats[key], n)
+                scalar(tag, stats[key])
 
     def frames(self, tag: str, strip: np.ndarray, step: int) -> None:
         self.writer.add_image(tag, strip, step, dataformats="HWC")
 
     def close(self) -> None:
-        self.writer.flush()
-        self.writer.close()
+        for writer in (self.writer, self.steps):
+            writer.flush()
+            writer.close()

@@ -316,7 +316,7 @@ def test_validate_rejects_bad_component_values(field, value):
 
 @pytest.mark.parametrize("field", ["frame_stack", "n_step", "augment_shift", "prioritized"])
 def test_components_that_need_single_transitions_refuse_lstm(field):
-    with pytest.raises(ValueError, match=f"{field} is not supported with use_lstm"):
+    with pytest.raises(ValueError, match=f"{field}=.* is not supported with use_lstm"):
         AgentConfig(use_lstm=True, **{field: ALL_ON[field]}).validate()
     AgentConfig(use_lstm=True, dueling=True).validate()
 

@@ -64,3 +64,26 @@ def test_epsilon_decays_monotonically_to_end():
     values = [epsilon_at(s, 0.9, 0.05, 200) for s in range(0, 5000, 50)]
     assert all(a > b for a, b in zip(values[:-1], values[1:], strict=True))
     assert values[-1] == pytest.approx(0.05, abs=1e-9)
+
+
+@pytest.mark.parametrize(
+    "field, value, message",
+    [
+        ("lr", -1e-3, "agent.lr=-0.001 must be > 0"),
+        ("lr", float("inf"), "agent.lr=inf must be a finite number"),
+        ("gamma", float("nan"), "agent.gamma=nan must be a finite number"),
+        ("eps_decay", float("inf"), "agent.eps_decay=inf must be a finite number"),
+        ("batch_size", 0, "agent.batch_size=0 must be a whole number >= 1"),
+        ("optimizer", "SGD", "agent.optimizer='SGD' must be one of RMSprop, Adam"),
+        ("grad_clip_value", float("nan"), "agent.grad_clip_value=nan must be a finite number"),
+    ],
+)
+def test_messages_are_the_one_format_with_the_callers_prefix(field, value, message):
+    with pytest.raises(ValueError) as err:
+        AgentConfig(**{field: value}).validate("agent.")
+    assert str(err.value) == message
+
+
+def test_nan_is_refused_even_where_clipping_is_off():
+    with pytest.raises(ValueError, match="grad_clip_value=nan"):
+        AgentConfig(grad_clip="none", grad_clip_value=float("nan")).validate()

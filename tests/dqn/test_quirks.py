@@ -63,7 +63,7 @@ def test_quirks_are_off_by_default_and_must_be_bools():
     cfg = AgentConfig()
     assert not any(getattr(cfg, name) for name in QUIRKS)
     for name in QUIRKS:
-        with pytest.raises(ValueError, match=f"AgentConfig.{name} must be a bool"):
+        with pytest.raises(ValueError, match=f"{name}='false' must be a bool"):
             AgentConfig(**{name: "false"}).validate()
 
 

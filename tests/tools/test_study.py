@@ -48,7 +48,7 @@ def test_sweep_with_a_failing_point_is_summarised(tmp_path, capsys):
     for row in rows[:2]:
         assert 0.0 <= float(row["mean_accuracy"]) <= 1.0
     md = (sweep / "study.md").read_text()
-    assert "failed" in md and "agent.lr must be > 0" in md
+    assert "failed" in md and "agent.lr=-1.0 must be > 0" in md
     for png in ("accuracy_last100.png", "success_ma50.png"):
         assert (sweep / png).stat().st_size > 1000
     assert "| lr |" in capsys.readouterr().out

@@ -1,0 +1,127 @@
+"""Checks made on train.py's command line before Hydra runs, because Hydra creates the run
+directory, .hydra/ and train.log before the task function starts: a refused command must leave
+nothing behind, not even an empty directory, and must not touch the directory it named.
+
+For one run (no ``-m``) the config is composed and validated here, the run directory and any
+``train.resume`` target are checked, the directory is created and locked, and its path is pinned
+on the command line so Hydra uses exactly that one. Every refusal is one line and exit 2.
+"""
+
+from __future__ import annotations
+
+import sys
+from importlib import resources
+from pathlib import Path
+
+from hydra import compose, initialize_config_module
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.errors import HydraException
+from omegaconf import DictConfig, OmegaConf, open_dict
+
+from pixelreach import checks
+from pixelreach.training import lock, resume
+from pixelreach.training.checkpoint import CheckpointError
+from pixelreach.training.config import UNKNOWN, Config, known_key, validate
+
+MULTIRUN = ("-m", "--multirun")
+
+
+class Refused(Exception):
+    """The command cannot run; the message is the one line to print."""
+
+
+def prepare(argv: list[str]) -> list[str]:
+    """``argv`` to hand to Hydra (with the run directory pinned), or Refused."""
+    if any(a.startswith("-") and a not in MULTIRUN for a in argv):
+        return argv  # --cfg, --help, --config-name ...: Hydra's own options, its own checks
+    overrides = [a for a in argv if a not in MULTIRUN]
+    try:
+        parsed = OverridesParser.create().parse_overrides(overrides)
+    except HydraException:
+        return argv  # Hydra explains its grammar better than a summary would
+    try:
+        refuse_unknown_keys(parsed)
+    except checks.ConfigError as err:
+        raise Refused(f"bad config: {err}") from None
+    if len(overrides) < len(argv):
+        return argv  # a sweep: each job validates itself and the sweep reports the failures
+    cfg = composed(overrides)
+    run_dir = Path(str(cfg.hydra.run.dir)).expanduser()
+    with open_dict(cfg):
+        del cfg["hydra"]
+    try:
+        typed = validate(cfg)
+    except ValueError as err:
+        raise Refused(f"bad config: {err}") from None
+    check_run_dir(run_dir, typed)
+    return [*argv, f"hydra.run.dir={quote(str(run_dir.resolve()))}"]
+
+
+def refuse_unknown_keys(parsed) -> None:
+    """A key the schema lacks, however it is spelled (``agent.gama=``, ``+agent.gama=``)."""
+    groups = {p.name for p in resources.files("pixelreach.conf").iterdir() if p.is_dir()}
+    schema = OmegaConf.structured(Config)
+    for o in parsed:
+        key = o.key_or_group
+        if key.split(".")[0].split("/")[0] in groups or "/" in key or key == "hydra":
+            continue
+        if not known_key(schema, key):
+            checks.require(key, o.value(), False, UNKNOWN)
+
+
+def composed(overrides: list[str]) -> DictConfig:
+    try:
+        with initialize_config_module("pixelreach.conf", version_base="1.3"):
+            return compose("config", overrides=overrides, return_hydra_config=True)
+    except HydraException as err:
+        raise Refused(f"bad config: {one_line(err)}") from None
+
+
+def one_line(err: BaseException) -> str:
+    """Hydra's message and its cause, without the search path and the indented details."""
+    lines = []
+    for part in (err, err.__cause__):
+        for line in str(part or "").splitlines():
+            if line.startswith("Config search path"):
+                break
+            if line.strip() and not line.startswith("    ") and "To append" not in line:
+                lines.append(line.strip())
+    return " ".join(lines)
+
+
+def check_run_dir(run_dir: Path, cfg: Config) -> None:
+    here = Path.cwd().resolve()
+    if str(run_dir) in ("", ".") or run_dir.resolve() == here:
+        raise Refused(
+            f"hydra.run.dir={str(run_dir)!r} is the current directory: a run needs a directory "
+            "of its own (leave hydra.run.dir out for outputs/runs/<time>)"
+        )
+    if run_dir.exists() and not run_dir.is_dir():
+        raise Refused(f"hydra.run.dir={run_dir} is a file, not a directory")
+    if lock.is_held_elsewhere(run_dir):
+        raise Refused(f"{run_dir} is in use by another pixelreach process (a run still going)")
+    if cfg.train.resume:
+        try:
+            resume.check(cfg.train.resume, "cpu")
+        except (FileNotFoundError, CheckpointError) as err:
+            raise Refused(str(err)) from None
+    elif run_dir.is_dir() and any(run_dir.iterdir()):
+        raise Refused(
+            f"hydra.run.dir={run_dir} is not empty: a new run needs a new or empty directory "
+            f"(to continue a run there, train.resume={run_dir})"
+        )
+    run_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        lock.hold(run_dir)
+    except lock.LockedError as err:
+        raise Refused(str(err)) from None
+
+
+def quote(path: str) -> str:
+    """A path as one Hydra override value, whatever ``=``, ``,`` or quotes it holds."""
+    return "'" + path.replace("\\", "\\\\").replace("'", "\\'") + "'"
+
+
+def refuse(err: Refused) -> None:
+    print(f"error: {err}", file=sys.stderr)
+    sys.exit(2)

@@ -1,0 +1,107 @@
+"""What ``train.resume=<run dir or checkpoint.pt>`` may point at, checked before anything is
+written: a run's own checkpoint that this version reads back whole (config, weights, replay,
+env state), or a ``train.repeats`` run's parent directory (its seed_<n>/ runs)."""
+
+from __future__ import annotations
+
+import shlex
+import sys
+from dataclasses import replace
+from datetime import datetime
+from pathlib import Path
+
+from omegaconf import OmegaConf
+
+from pixelreach.dqn import DQNAgent
+from pixelreach.env import PixelReachEnv
+from pixelreach.training import checkpoint
+from pixelreach.training.checkpoint import CheckpointError
+from pixelreach.training.config import Config, env_kwargs
+from pixelreach.training.files import write_text
+from pixelreach.training.progress import Progress
+
+LOG = Path(".hydra") / "resumes.log"
+
+
+def run_config(run_dir: Path) -> Config | None:
+    """The config a run started with (its .hydra/config.yaml), None if it has none."""
+    path = run_dir / ".hydra" / "config.yaml"
+    if not path.is_file():
+        return None
+    saved = OmegaConf.to_container(OmegaConf.load(path), resolve=False)
+    saved.pop("hydra", None)
+    return Config.from_dict(saved)
+
+
+def repeats_parent(location: str | Path) -> Config | None:
+    """The parent of a ``train.repeats`` run (no checkpoint of its own, seed_<n>/ runs in it):
+    the config it started with; None for anything else."""
+    path = Path(location)
+    if not path.is_dir() or (path / checkpoint.FILENAME).exists():
+        return None
+    try:
+        cfg = run_config(path)
+    except Exception:
+        return None
+    return cfg if cfg is not None and cfg.train.repeats > 1 else None
+
+
+def check(location: str | Path, device: str = "cpu") -> None:
+    """Refuse, with CheckpointError or FileNotFoundError in one line, anything but a run this
+    version resumes; read every part back as the loop will, so a bad one fails now."""
+    parent = repeats_parent(location)
+    if parent is not None:
+        for seed in range(parent.seed, parent.seed + parent.train.repeats):
+            sub = Path(location) / f"seed_{seed}"
+            if (sub / checkpoint.FILENAME).exists():
+                check(sub, device)
+        return
+    try:
+        bundle = checkpoint.load(location)
+    except CheckpointError as err:
+        raise CheckpointError(f"train.resume={location}: {err}") from None
+    try:
+        cfg = Config.from_dict(bundle["config"])
+    except Exception as err:
+        why = str(err).splitlines()[0] if str(err) else type(err).__name__
+        raise CheckpointError(
+            f"train.resume={location}: its config no longer validates ({why})"
+        ) from None
+    bad = checkpoint.non_finite(checkpoint.weights(bundle))
+    if bad:
+        raise CheckpointError(
+            f"train.resume={location}: its weights hold NaN or inf ({bad[0]}), "
+            "nothing to continue from"
+        )
+    env = PixelReachEnv(**env_kwargs(cfg))
+    try:
+        agent = DQNAgent(
+            env.observation_space, env.action_space, cfg.agent, device=device, seed=cfg.seed
+        )
+        agent.load_state_dict(bundle["agent"])
+        env.set_state(bundle["env"])
+        Progress.from_dict(bundle["progress"])
+    except Exception as err:  # a network or camera of another shape, a part missing
+        why = str(err).strip().splitlines()[0][:200] if str(err).strip() else ""
+        raise CheckpointError(
+            f"train.resume={location}: does not fit its own config "
+            f"({type(err).__name__}{': ' + why if why else ''})"
+        ) from None
+    finally:
+        env.close()
+
+
+def seed_config(parent: Config, caller: Config, seed: int, sub: Path) -> Config:
+    """One seed of a repeats run: the run's env/agent, the caller's train.* and device."""
+    train = replace(caller.train, repeats=parent.train.repeats, resume=None)
+    if (sub / checkpoint.FILENAME).exists():
+        train = replace(train, resume=str(sub))
+    return replace(parent, seed=seed, train=train, device=caller.device)
+
+
+def record(run_dir: Path) -> None:
+    """Append this resume's time and command line to the run's .hydra/resumes.log."""
+    path = run_dir / LOG
+    old = path.read_text() if path.is_file() else ""
+    line = f"{datetime.now().isoformat(timespec='seconds')} {shlex.join(sys.argv)}\n"
+    write_text(old + line, path)

@@ -1,0 +1,132 @@
+"""Stopping a sweep as a whole, and its exit status.
+
+Ctrl-C reaches every process of the sweep; a SIGTERM reaches only the multirun parent, which
+passes it on to its job processes as SIGINT. Whoever sees the signal first writes the stop flag
+(<sweep dir>/stopped): a running job checkpoints and stops (failed.json, resumable), a job that
+has not started yet writes not_started.json instead of training, and the parent, once the
+launcher has gone through every job, ends with one line and a non-zero exit, as it does when
+any job failed.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import signal
+import sys
+from pathlib import Path
+from typing import Any
+
+from hydra.experimental.callback import Callback
+from omegaconf import DictConfig
+
+from pixelreach.training.files import write_json, write_text
+
+FLAG = "stopped"
+NOT_STARTED = "not_started.json"
+SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
+def stop(sweep_dir: Path, signum: int) -> None:
+    if not (sweep_dir / FLAG).exists():
+        write_text(f"{signal.Signals(signum).name}\n", sweep_dir / FLAG)
+
+
+def stopped(sweep_dir: Path) -> bool:
+    return (sweep_dir / FLAG).exists()
+
+
+def mark_not_started(job_dir: Path) -> float:
+    write_json({"reason": "the sweep was stopped before this job started"}, job_dir / NOT_STARTED)
+    return float("nan")
+
+
+class JobSignals:
+    """In a job process (reused for several jobs): a signal stops the sweep; during a job's
+    start-up it also interrupts it (once), between jobs it never kills the process, which would
+    break the launcher's pool. The training loop's own handler takes over while it runs."""
+
+    def __init__(self):
+        self.sweep_dir: Path | None = None
+        self.in_job = False
+        self.raised = False
+
+    def install(self, sweep_dir: Path) -> None:
+        self.sweep_dir = sweep_dir
+        for sig in SIGNALS:
+            signal.signal(sig, self._on_signal)
+
+    def start(self) -> None:
+        self.in_job, self.raised = True, False
+
+    def end(self) -> None:
+        self.in_job = False
+
+    def _on_signal(self, signum, frame):
+        stop(self.sweep_dir, signum)
+        if self.in_job and not self.raised:
+            self.raised = True
+            raise KeyboardInterrupt(signal.Signals(signum).name)
+
+
+JOB = JobSignals()
+
+
+def children() -> list[int]:
+    """This process's child processes (the launcher's job processes), from /proc."""
+    me, found = os.getpid(), []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            ppid = int(stat.read_text().rsplit(")", 1)[1].split()[1])
+        except (OSError, IndexError, ValueError):
+            continue
+        if ppid == me:
+            found.append(int(stat.parent.name))
+    return found
+
+
+def summary(sweep_dir: Path) -> str | None:
+    """``N of M jobs failed: ...`` when a job failed or did not start, else None."""
+    jobs = sorted(p for p in sweep_dir.iterdir() if (p / ".hydra").is_dir())
+    problems = []
+    for job in jobs:
+        if (job / NOT_STARTED).is_file():
+            problems.append(f"{job.name} (not started)")
+        elif (job / "failed.json").is_file():
+            error = json.loads((job / "failed.json").read_text()).get("error", "failed")
+            problems.append(f"{job.name} ({error})")
+    if not problems:
+        return None
+    return f"{len(problems)} of {len(jobs)} jobs failed: " + "; ".join(problems)
+
+
+class SweepEnd(Callback):
+    """Registered in conf/config.yaml; runs in the multirun parent."""
+
+    def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
+        sweep_dir = Path(str(config.hydra.sweep.dir))
+
+        def on_term(signum, frame):
+            stop(sweep_dir, signum)
+            for pid in children():  # the jobs take SIGINT as their stop, as from Ctrl-C
+                with contextlib.suppress(ProcessLookupError):
+                    os.kill(pid, signal.SIGINT)
+
+        # Ctrl-C reaches the jobs themselves; here it is ignored, and so it is in job processes
+        # until their first job installs its handler (an ignored signal survives exec), so an
+        # idle job process is never killed, which would break the launcher's pool.
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, on_term)
+
+    def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
+        sweep_dir = Path(str(config.hydra.sweep.dir))
+        if not sweep_dir.is_dir():
+            return
+        line = summary(sweep_dir)
+        if stopped(sweep_dir):
+            print(f"error: sweep stopped; {line or 'no job failed'}", file=sys.stderr)
+            sys.exit(130)
+        if line:
+            print(f"error: {line}", file=sys.stderr)
+            sys.exit(1)
