@@ -1,7 +1,12 @@
-"""Episode videos and frame strips with OpenCV."""
+"""Episode videos and frame strips.
+
+Videos are H.264 in yuv420p (what browsers and TensorBoard's neighbours play) through PyAV, with
+frames padded to even sizes as yuv420p needs; without PyAV, OpenCV writes MPEG-4 Part 2 (mp4v),
+which desktop players show but most browsers do not."""
 
 from __future__ import annotations
 
+from fractions import Fraction
 from pathlib import Path
 
 import cv2
@@ -28,15 +33,35 @@ def write_mp4(
     if not frames:
         raise ValueError("write_mp4 needs at least one frame")
     path = Path(path)
+    frames = [even(upscale(f, scale)) for f in frames]
+    try:
+        import av
+    except ImportError:
+        return _write_opencv(frames, path, fps)
+    with av.open(str(path), mode="w", format="mp4") as container:
+        stream = container.add_stream("libx264", rate=Fraction(fps).limit_denominator(1000))
+        stream.height, stream.width = frames[0].shape[:2]
+        stream.pix_fmt = "yuv420p"
+        for f in frames:
+            container.mux(stream.encode(av.VideoFrame.from_ndarray(f, format="rgb24")))
+        container.mux(stream.encode())  # flush the encoder's delayed frames
+    return path
+
+
+def even(frame: np.ndarray) -> np.ndarray:
+    """Pad an odd height or width by one edge row or column (yuv420p halves both)."""
+    h, w = frame.shape[:2]
+    return np.pad(frame, ((0, h % 2), (0, w % 2), (0, 0)), mode="edge")
+
+
+def _write_opencv(frames: list[np.ndarray], path: Path, fps: float) -> Path:
     h, w = frames[0].shape[:2]
-    writer = cv2.VideoWriter(
-        str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w * scale, h * scale)
-    )
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
     if not writer.isOpened():
         raise RuntimeError(f"OpenCV could not open a video writer for {path}")
     try:
         for f in frames:
-            writer.write(cv2.cvtColor(upscale(f, scale), cv2.COLOR_RGB2BGR))
+            writer.write(cv2.cvtColor(f, cv2.COLOR_RGB2BGR))
     finally:
         writer.release()
     return path
