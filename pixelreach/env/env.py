@@ -84,6 +84,11 @@ class PixelReachEnv(gym.Env):
     def close(self):
         self.sim.close()
 
+    def set_max_steps(self, steps: int) -> None:
+        """A new timeout (gymnasium.make's max_episode_steps): outcome and win reward follow."""
+        self.cfg.max_steps = self.task.reward_fn.max_steps = steps
+        self.cfg.validate()
+
     # -- views of the parts -----------------------------------------------------------------------
     objective = property(lambda self: self.cfg.objective)
     control = property(lambda self: self.cfg.control)
