@@ -3,7 +3,12 @@
 The same app as the installed `pixelreach-train`; its configs ship in pixelreach/conf.
 """
 
-from pixelreach.training.app import train
+import sys
 
 if __name__ == "__main__":
+    try:
+        from pixelreach.training.app import train
+    except KeyboardInterrupt:  # Ctrl-C while Python loads the package: one line all the same
+        print("error: interrupted (SIGINT) before training started", file=sys.stderr)
+        sys.exit(130)
     train()

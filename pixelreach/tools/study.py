@@ -3,7 +3,8 @@
     pixelreach-study outputs/multirun/2026-12-13_20-00-00
     pixelreach-study latest            # the newest sweep under outputs/multirun
 
-Reads every job directory (results.json, the TensorBoard events, .hydra/overrides.yaml), groups
+Reads every job directory (results.json, the TensorBoard events, .hydra/overrides.yaml: the
+job's own overrides, which a resume leaves as they were), groups
 the jobs by the swept keys other than the seed, and writes study.md, study.csv,
 accuracy_last100.png and success_ma50.png into the sweep directory. Failed, unfinished and
 missing jobs are named, never fatal.
@@ -24,6 +25,7 @@ import yaml
 
 from pixelreach.training.files import atomic_path, write_csv, write_text
 from pixelreach.training.metrics import rolling_accuracy
+from pixelreach.training.sweep import NOT_STARTED
 
 REPLICATE_KEYS = ("seed",)  # swept to repeat a setting, not to compare settings
 
@@ -45,14 +47,21 @@ def read_job(path: Path) -> Job:
         for item in yaml.safe_load(overrides_file.read_text()) or []:
             key, _, value = item.partition("=")
             overrides[key.lstrip("+~")] = value
-    if (path / "failed.json").is_file():
-        err = json.loads((path / "failed.json").read_text()).get("error", "unknown error")
+    failed, results = path / "failed.json", path / "results.json"
+    if failed.is_file() and not _newer(results, failed):  # a resume may have finished it since
+        err = json.loads(failed.read_text()).get("error", "unknown error")
         return Job(path, overrides, "failed", error=err)
-    if (path / "results.json").is_file():
+    if (path / NOT_STARTED).is_file():
+        return Job(path, overrides, "not started", error="the sweep was stopped first")
+    if results.is_file():
         results = json.loads((path / "results.json").read_text())
         return Job(path, overrides, "finished", results=results, wins=episode_wins(path))
     started = any(path.glob("events.out.tfevents.*"))
     return Job(path, overrides, "unfinished" if started else "not started")
+
+
+def _newer(a: Path, b: Path) -> bool:
+    return a.is_file() and a.stat().st_mtime_ns >= b.stat().st_mtime_ns
 
 
 def episode_wins(run_dir: Path) -> list[bool]:

@@ -3,6 +3,8 @@
 Installed as console scripts (``pixelreach-train``, ``pixelreach-evaluate``), reachable as
 ``python -m pixelreach train|evaluate ...``, and wrapped by the repository's train.py and
 evaluate.py. The configs live inside the package, so an installed wheel runs from any directory.
+Torch, Hydra and the rest are imported inside the entry points, so that a Ctrl-C while they load
+is one line too.
 """
 
 from __future__ import annotations
@@ -10,22 +12,7 @@ from __future__ import annotations
 import signal
 import sys
 
-import hydra
-from omegaconf import DictConfig
-
-from pixelreach.training import config, evaluate, launch, preflight
-
 CONFIGS = "pkg://pixelreach.conf"
-
-
-@hydra.main(version_base="1.3", config_path=CONFIGS, config_name="config")
-def _train(cfg: DictConfig) -> float:
-    return launch.run_job(cfg)
-
-
-@hydra.main(version_base="1.3", config_path=CONFIGS, config_name="evaluate")
-def _evaluate(cfg: DictConfig) -> None:
-    evaluate.cli(cfg)
 
 
 def _as_interrupt(signum, frame):
@@ -37,11 +24,16 @@ def train() -> None:
     # SIGTERM stops like Ctrl-C (the loop's own handler takes over while it trains).
     signal.signal(signal.SIGTERM, _as_interrupt)
     try:
+        import hydra
+
+        from pixelreach.training import config, launch, preflight
+
         config.register()
-        sys.argv[1:] = preflight.prepare(sys.argv[1:])
-        _train()
-    except preflight.Refused as err:
-        preflight.refuse(err)
+        try:
+            sys.argv[1:] = preflight.prepare(sys.argv[1:])
+        except preflight.Refused as err:
+            preflight.refuse(err)
+        hydra.main(version_base="1.3", config_path=CONFIGS, config_name="config")(launch.run_job)()
     except KeyboardInterrupt as err:  # while starting up or shutting down: nothing to resume
         print(f"error: interrupted ({err or 'SIGINT'}) before training started", file=sys.stderr)
         sys.exit(130)
@@ -49,5 +41,9 @@ def train() -> None:
 
 def evaluate_main() -> None:
     """``pixelreach-evaluate checkpoint=<run dir> [episodes=100] [sim_gap=true]``."""
+    import hydra
+
+    from pixelreach.training import evaluate
+
     evaluate.register()
-    _evaluate()
+    hydra.main(version_base="1.3", config_path=CONFIGS, config_name="evaluate")(evaluate.cli)()

@@ -8,6 +8,7 @@ eval_clean.json or eval_<preset>.json.
 from __future__ import annotations
 
 import sys
+import tempfile
 import time
 from collections import Counter
 from dataclasses import dataclass
@@ -98,7 +99,21 @@ def load(location: str) -> tuple[Path, dict, Config]:
         raise EvalError(f"checkpoint={location}: {err}") from None
     except Exception as err:  # a config this version cannot rebuild
         raise EvalError(f"checkpoint={location}: cannot read it ({type(err).__name__})") from None
+    bad = ckpt.non_finite(ckpt.weights(bundle))
+    if bad:  # a run stopped on a NaN loss: its greedy policy would be argmax over NaN
+        raise EvalError(f"checkpoint={location}: its weights hold NaN or inf ({bad[0]})")
     return path.parent, bundle, cfg
+
+
+def check_writable(run_dir: Path) -> None:
+    """Results go beside the checkpoint: find out before playing the episodes, not after."""
+    try:
+        with tempfile.NamedTemporaryFile(dir=run_dir, prefix=".write-test-"):
+            pass
+    except OSError as err:
+        raise EvalError(
+            f"checkpoint={run_dir}: cannot write the results there ({err.strerror or err})"
+        ) from None
 
 
 def evaluate(args: EvalConfig) -> dict:
@@ -108,6 +123,7 @@ def evaluate(args: EvalConfig) -> dict:
     except ValueError as err:
         raise EvalError(str(err)) from None
     run_dir, bundle, cfg = load(args.checkpoint)
+    check_writable(run_dir)
     kwargs = env_kwargs(cfg) | {"sim_gap": gap, "domain_randomization": False}
     try:
         env = PixelReachEnv(**kwargs, render_mode="human" if args.render == "human" else None)
@@ -186,9 +202,7 @@ def write_videos(frames, run_dir: Path, tag: str, results: dict, step: int) -> l
             with atomic_path(path) as tmp:
                 write_mp4(seen, tmp)
             paths.append(str(path))
-            writer.add_images(
-                f"eval_{tag}/episode_{k}_{outcome}", np.stack(seen), step, dataformats="NHWC"
-            )
+            writer.add_images(f"eval_{tag}/episode_{k}", np.stack(seen), step, dataformats="NHWC")
         for key in ("reach_rate", "mean_final_distance", "max_tip_speed", "mean_episode_length"):
             writer.add_scalar(f"eval_{tag}/{key}", results[key], step)
     finally:

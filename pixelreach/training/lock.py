@@ -34,7 +34,7 @@ def is_held_elsewhere(run_dir: str | Path) -> bool:
     """Whether another process holds ``run_dir``, found without creating anything in it."""
     run_dir = Path(run_dir).resolve()
     path = run_dir / FILENAME
-    if run_dir in _held or not path.is_file():
+    if run_dir in _held or not run_dir.is_dir() or not path.is_file():
         return False
     fd = os.open(path, os.O_RDONLY)
     try:

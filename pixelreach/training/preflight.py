@@ -66,7 +66,8 @@ def refuse_unknown_keys(parsed) -> None:
         if key.split(".")[0].split("/")[0] in groups or "/" in key or key == "hydra":
             continue
         if not known_key(schema, key):
-            checks.require(key, o.value(), False, UNKNOWN)
+            value = o.input_line.partition("=")[2] if o.is_sweep_override() else o.value()
+            checks.require(key, value, False, UNKNOWN)
 
 
 def composed(overrides: list[str]) -> DictConfig:
@@ -96,8 +97,6 @@ def check_run_dir(run_dir: Path, cfg: Config) -> None:
             f"hydra.run.dir={str(run_dir)!r} is the current directory: a run needs a directory "
             "of its own (leave hydra.run.dir out for outputs/runs/<time>)"
         )
-    if run_dir.exists() and not run_dir.is_dir():
-        raise Refused(f"hydra.run.dir={run_dir} is a file, not a directory")
     if lock.is_held_elsewhere(run_dir):
         raise Refused(f"{run_dir} is in use by another pixelreach process (a run still going)")
     if cfg.train.resume:
@@ -105,7 +104,9 @@ def check_run_dir(run_dir: Path, cfg: Config) -> None:
             resume.check(cfg.train.resume, "cpu")
         except (FileNotFoundError, CheckpointError) as err:
             raise Refused(str(err)) from None
-    elif run_dir.is_dir() and any(run_dir.iterdir()):
+    if run_dir.exists() and not run_dir.is_dir():
+        raise Refused(f"hydra.run.dir={run_dir} is a file, not a directory")
+    if not cfg.train.resume and run_dir.is_dir() and any(run_dir.iterdir()):
         raise Refused(
             f"hydra.run.dir={run_dir} is not empty: a new run needs a new or empty directory "
             f"(to continue a run there, train.resume={run_dir})"

@@ -5,6 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from tensorboard.plugins.hparams.api_pb2 import DataType
+from tensorboard.plugins.hparams.plugin_data_pb2 import HParamsPluginData
 from torch.utils.tensorboard import SummaryWriter
 from torch.utils.tensorboard.summary import hparams
 
@@ -37,7 +39,9 @@ class RunLog:
             for k, v in flat.items()
             if v is not None
         }
-        for summary in hparams(clean, {m: 0.0 for m in METRICS}):
+        experiment, start, end = hparams(clean, {m: 0.0 for m in METRICS})
+        _booleans_as_booleans(experiment, start, clean)
+        for summary in (experiment, start, end):
             self.writer.file_writer.add_summary(summary)
 
     def episode(self, n: int, summary: dict, counts: dict, stats: dict, step: int) -> None:
@@ -71,3 +75,18 @@ class RunLog:
         for writer in (self.writer, self.steps):
             writer.flush()
             writer.close()
+
+
+def _booleans_as_booleans(experiment, start, values: dict) -> None:
+    """torch files a bool as a number (bool is an int to isinstance); the plugin has booleans."""
+    flags = {k: v for k, v in values.items() if isinstance(v, bool)}
+    exp_meta, start_meta = experiment.value[0].metadata, start.value[0].metadata
+    data = HParamsPluginData.FromString(exp_meta.plugin_data.content)
+    for info in data.experiment.hparam_infos:
+        if info.name in flags:
+            info.type = DataType.DATA_TYPE_BOOL
+    exp_meta.plugin_data.content = data.SerializeToString()
+    data = HParamsPluginData.FromString(start_meta.plugin_data.content)
+    for key, value in flags.items():
+        data.session_start_info.hparams[key].bool_value = value
+    start_meta.plugin_data.content = data.SerializeToString()
