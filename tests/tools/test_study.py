@@ -29,7 +29,10 @@ def multirun(sweep_dir: Path, *args: str, base=TINY) -> subprocess.CompletedProc
 def test_sweep_with_a_failing_point_is_summarised(tmp_path, capsys):
     sweep = tmp_path / "sweep"
     proc = multirun(sweep, "lr=0.01,0.001,-1", "seed=0")
-    assert proc.returncode == 0, proc.stderr  # the bad point did not stop the sweep
+    # the bad point did not stop the sweep, and the sweep's exit and last line say it failed
+    assert proc.returncode == 1, proc.stderr
+    last = proc.stderr.splitlines()[-1]
+    assert last.startswith("error: 1 of 3 jobs failed: 2_") and "agent.lr=-1.0 must be > 0" in last
     jobs = sorted(p for p in sweep.iterdir() if p.is_dir())
     assert len(jobs) == 3
     assert sum((j / "results.json").is_file() for j in jobs) == 2

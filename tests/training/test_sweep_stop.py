@@ -1,0 +1,66 @@
+"""A sweep stops as a whole: Ctrl-C to its process group or SIGTERM to the multirun parent
+checkpoints every running job, marks every job not started, and exits non-zero in one line."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from pixelreach.tools.study import summarise
+
+ROOT = Path(__file__).resolve().parents[2]
+# Four jobs two at a time, each long enough to be running when the signal comes.
+LONG = ["+experiment=debug", "train.episodes=500", "train.checkpoint_every=1"]
+GRID = ["seed=0,1,2,3", "train.video_episodes=0", "hydra.launcher.n_jobs=2"]
+
+
+def start_sweep(sweep: Path) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, "train.py", "-m", *LONG, *GRID, f"hydra.sweep.dir={sweep}"],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,  # its own process group, as a terminal's job is
+    )
+
+
+@pytest.mark.parametrize(
+    "how",
+    ["ctrl-c to the group", pytest.param("sigterm to the parent", marks=pytest.mark.slow)],
+)
+def test_a_signal_stops_the_whole_sweep(how, tmp_path):
+    sweep = tmp_path / "sweep"
+    proc = start_sweep(sweep)
+    deadline = time.time() + 180
+    while len(list(sweep.glob("*/checkpoint.pt"))) < 2:
+        assert proc.poll() is None, proc.communicate()
+        assert time.time() < deadline
+        time.sleep(0.05)
+    if how == "ctrl-c to the group":
+        os.killpg(proc.pid, signal.SIGINT)
+    else:
+        proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=180)
+    assert proc.returncode == 130, err
+    lines = [line for line in err.splitlines() if line.startswith("error: ")]
+    assert lines == [lines[0]] and "4 of 4 jobs failed" in lines[0], err
+    assert "Traceback" not in err
+
+    jobs = sorted(p for p in sweep.iterdir() if p.is_dir())
+    ran = [j for j in jobs if (j / "checkpoint.pt").is_file()]
+    assert len(ran) == 2 and not any((j / "results.json").exists() for j in jobs)
+    for job in ran:  # checkpointed, resumable
+        failed = json.loads((job / "failed.json").read_text())
+        assert failed["exit_code"] == 130 and "train.resume=" in failed["error"]
+    waiting = [j for j in jobs if j not in ran]
+    assert all((j / "not_started.json").is_file() for j in waiting) and len(waiting) == 2
+    statuses = sorted(j.status for j in summarise(sweep)["jobs"])
+    assert statuses == ["failed", "failed", "not started", "not started"]
