@@ -8,8 +8,11 @@ module paths, so moving code never breaks an old run. Anything else is refused i
 
 from __future__ import annotations
 
+import errno
+import os
 import pickle
 import random
+import shutil
 import warnings
 from pathlib import Path
 from typing import Any
@@ -51,8 +54,13 @@ def restore_rng(states: dict[str, Any]) -> None:
 
 def save(bundle: dict[str, Any], path: str | Path) -> Path:
     """Write ``bundle`` (every key of KEYS but format) to ``path``, atomically."""
-    with atomic_path(path) as tmp:
-        torch.save({**bundle, "format": FORMAT}, tmp)
+    try:
+        with atomic_path(path) as tmp:
+            torch.save({**bundle, "format": FORMAT}, tmp)
+    except RuntimeError:  # torch reports a failed write (a full disk, say) as a RuntimeError
+        full = shutil.disk_usage(Path(path).parent).free < 2**20
+        code = errno.ENOSPC if full else errno.EIO
+        raise OSError(code, os.strerror(code), str(path)) from None
     return Path(path)
 
 
