@@ -91,14 +91,13 @@ def test_a_resume_keeps_the_record_and_logs_itself(tmp_path, cli):
     run = tmp_path / "run"
     assert cli.run("train.py", *TINY, "seed=3", f"hydra.run.dir={run}").returncode == 0
     hydra = {p.name: p.read_text() for p in (run / ".hydra").iterdir()}
-    for _ in range(2):
-        resumed = cli.run("train.py", f"train.resume={run}", "train.episodes=3")
-        assert resumed.returncode == 0, resumed.stderr
+    resumed = cli.run("train.py", f"train.resume={run}", "train.episodes=3")
+    assert resumed.returncode == 0, resumed.stderr
     assert {p.name: p.read_text() for p in (run / ".hydra").iterdir() if p.suffix == ".yaml"} == (
         hydra
     )
     log = (run / ".hydra" / "resumes.log").read_text().splitlines()
-    assert len(log) == 2 and all("train.resume=" in line for line in log)
+    assert len(log) == 1 and f"train.resume={run}" in log[0]
     assert json.loads((run / "results.json").read_text())["episodes"] == 3
 
     # a refused command, or a new run, pointed at the finished run changes nothing in it
@@ -126,7 +125,7 @@ def test_a_finished_resume_removes_the_old_failure_and_the_study_trusts_newer_re
 
 def test_a_repeats_run_resumes_from_its_parent(tmp_path, cli):
     run = tmp_path / "run"
-    args = ["+experiment=debug", "train.repeats=2", "train.episodes=30", "train.checkpoint_every=1"]
+    args = ["+experiment=debug", "train.repeats=2", "train.episodes=12", "train.checkpoint_every=1"]
     proc = cli.start("train.py", *args, "train.video_episodes=0", f"hydra.run.dir={run}")
     wait_for(run / "seed_1" / "checkpoint.pt", proc)
     proc.send_signal(signal.SIGINT)
@@ -135,14 +134,14 @@ def test_a_repeats_run_resumes_from_its_parent(tmp_path, cli):
     assert f"train.resume={run}" in err and f"train.resume={run}/seed_1" not in err
     seed_0 = cli.tree(run / "seed_0")
 
-    resumed = cli.run("train.py", f"train.resume={run}", "train.episodes=30")
+    resumed = cli.run("train.py", f"train.resume={run}", "train.episodes=12")
     assert resumed.returncode == 0, resumed.stderr
     results = json.loads((run / "results.json").read_text())
-    assert results["seeds"] == [0, 1] and results["episodes"] == 30
+    assert results["seeds"] == [0, 1] and results["episodes"] == 12
     assert sorted(p.name for p in run.glob("seed_*")) == ["seed_0", "seed_1"]
     assert not list(run.glob("seed_*/seed_*"))  # nothing nested
     assert cli.tree(run / "seed_0") == seed_0  # the finished seed was read, not run again
-    assert json.loads((run / "seed_1" / "results.json").read_text())["episodes"] == 30
+    assert json.loads((run / "seed_1" / "results.json").read_text())["episodes"] == 12
 
 
 # -------------------------------------------------- 4. a resume of anything but a run

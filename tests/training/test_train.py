@@ -189,7 +189,7 @@ def test_interrupt_then_resume_equals_an_unbroken_run(tmp_path):
     assert "train.resume=" in err
     assert not (broken / "results.json").exists()
 
-    resumed = cli(f"train.resume={broken}", "train.episodes=12")
+    resumed = cli(f"train.resume={broken}", "train.episodes=12", "train.video_episodes=0")
     assert resumed.returncode == 0, resumed.stderr
     a = json.loads((whole / "results.json").read_text())
     b = json.loads((broken / "results.json").read_text())
