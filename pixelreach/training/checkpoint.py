@@ -8,8 +8,11 @@ module paths, so moving code never breaks an old run. Anything else is refused i
 
 from __future__ import annotations
 
+import errno
+import os
 import pickle
 import random
+import shutil
 import warnings
 from pathlib import Path
 from typing import Any
@@ -51,8 +54,13 @@ def restore_rng(states: dict[str, Any]) -> None:
 
 def save(bundle: dict[str, Any], path: str | Path) -> Path:
     """Write ``bundle`` (every key of KEYS but format) to ``path``, atomically."""
-    with atomic_path(path) as tmp:
-        torch.save({**bundle, "format": FORMAT}, tmp)
+    try:
+        with atomic_path(path) as tmp:
+            torch.save({**bundle, "format": FORMAT}, tmp)
+    except RuntimeError:  # torch reports a failed write (a full disk, say) as a RuntimeError
+        full = shutil.disk_usage(Path(path).parent).free < 2**20
+        code = errno.ENOSPC if full else errno.EIO
+        raise OSError(code, os.strerror(code), str(path)) from None
     return Path(path)
 
 
@@ -90,3 +98,24 @@ def load(location: str | Path) -> dict[str, Any]:
     if missing:
         raise CheckpointError(f"is a checkpoint without {', '.join(missing)}")
     return bundle
+
+
+def non_finite(tree: Any, path: str = "") -> list[str]:
+    """Paths of the floating-point tensors in ``tree`` that hold NaN or inf (a run stopped on a
+    non-finite loss saves such weights; played greedily they would look like a policy)."""
+    if isinstance(tree, torch.Tensor):
+        bad = tree.is_floating_point() and not bool(torch.isfinite(tree).all())
+        return [path or "tensor"] if bad else []
+    if isinstance(tree, dict):
+        items = tree.items()
+    elif isinstance(tree, (list, tuple)):
+        items = enumerate(tree)
+    else:
+        return []
+    return [p for k, v in items for p in non_finite(v, f"{path}.{k}" if path else str(k))]
+
+
+def weights(bundle: dict[str, Any]) -> dict[str, Any]:
+    """The networks' parameters in a bundle (the replay and optimizer aside)."""
+    agent = bundle.get("agent") or {}
+    return {k: agent[k] for k in ("online", "target") if isinstance(agent, dict) and k in agent}

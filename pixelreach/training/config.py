@@ -10,7 +10,10 @@ group (training/agents.py): each parameter is declared once, there.
 
 from __future__ import annotations
 
+import dataclasses
+import os
 from dataclasses import asdict, dataclass, field
+from datetime import datetime
 from pathlib import Path
 from typing import Any
 
@@ -120,9 +123,9 @@ class Config:
             "agent.kind", self.agent.kind, self.agent.kind == kind, f"is set by agent={kind}"
         )
         try:
-            self.agent.validate()
-        except ValueError as err:  # the DQN's messages say AgentConfig.<key>, SAC's just <key>
-            msg = str(err).replace("AgentConfig.", "agent.")
+            self.agent.validate("agent.") if kind == "dqn" else self.agent.validate()
+        except ValueError as err:  # SAC's and TD3's messages name the bare field
+            msg = str(err)
             raise checks.ConfigError(msg if msg.startswith("agent.") else f"agent.{msg}") from None
         self.train.validate()
         # One key each: agent.lr follows lr, and the potential's discount follows agent.gamma.
@@ -197,16 +200,78 @@ def run_dir_of(resume: str | None, fresh: str) -> str:
     return str(path.parent if path.suffix == ".pt" else path)
 
 
+def output_subdir_of(resume: str | None) -> str | None:
+    """Hydra's record of a run (.hydra/): written when it starts, kept as it was on resumes."""
+    return None if resume else ".hydra"
+
+
+def stamp() -> str:
+    """A run or sweep directory name: the time to the microsecond and the process id, so two
+    runs started in the same second never share a directory."""
+    return f"{datetime.now():%Y-%m-%d_%H-%M-%S_%f}_{os.getpid()}"
+
+
 def register() -> None:
     ConfigStore.instance().store(name="schema", node=Config)
     agents.register()
-    if not OmegaConf.has_resolver("run_dir"):
-        OmegaConf.register_new_resolver("run_dir", run_dir_of)
+    for name, fn in (("run_dir", run_dir_of), ("output_subdir", output_subdir_of)):
+        if not OmegaConf.has_resolver(name):
+            OmegaConf.register_new_resolver(name, fn)
+    if not OmegaConf.has_resolver("stamp"):  # cached: every reader of one config sees one name
+        OmegaConf.register_new_resolver("stamp", stamp, use_cache=True)
 
 
 def validate(cfg: DictConfig) -> Config:
     """The typed, range-checked config; raises ValueError naming the offending key."""
+    node_type = OmegaConf.get_type(cfg, "agent") if "agent" in cfg else None
+    kind = next((k for k, t in agents.SCHEMAS.items() if t is node_type), "dqn")
+    for key in leaf_keys(cfg):
+        # `+agent.gama=0.5` adds a key past the schema's struct flag; refuse it, not ignore it
+        checks.require(key, OmegaConf.select(cfg, key), is_key(key, (kind,)), UNKNOWN)
     return OmegaConf.to_object(cfg)
+
+
+UNKNOWN = "is not a key of the config (python train.py --cfg job lists them)"
+
+
+def is_key(key: str, kinds: tuple[str, ...] = ("dqn",)) -> bool:
+    """Whether ``key`` (dotted) names a field: of the Config, or under agent. of any of the
+    agent ``kinds`` (a sweep may choose several)."""
+    head, _, rest = key.partition(".")
+    if head == "agent" and rest:
+        schemas = [agents.SCHEMAS[k] for k in kinds if k in agents.SCHEMAS]
+        return any(known_key(OmegaConf.structured(s), rest) for s in schemas)
+    return known_key(OmegaConf.structured(Config), key)
+
+
+def known_key(schema: DictConfig, key: str) -> bool:
+    node = schema
+    for part in key.split("."):
+        if isinstance(node, DictConfig) and node._is_none():  # an optional node, unset
+            ref = node._metadata.ref_type
+            node = OmegaConf.structured(ref) if is_structured(ref) else None
+        if not isinstance(node, DictConfig) or part not in node:
+            return False
+        node = node._get_node(part)
+    return True
+
+
+def is_structured(ref) -> bool:
+    return isinstance(ref, type) and dataclasses.is_dataclass(ref)
+
+
+def leaf_keys(cfg: DictConfig, prefix: str = "") -> list[str]:
+    """Dotted keys of ``cfg``'s values, Hydra's own node aside."""
+    keys = []
+    for key in cfg:
+        if not prefix and key == "hydra":
+            continue
+        node = cfg._get_node(key)
+        if isinstance(node, DictConfig) and not node._is_none():
+            keys += leaf_keys(node, f"{prefix}{key}.")
+        else:
+            keys.append(f"{prefix}{key}")
+    return keys
 
 
 def env_kwargs(cfg: Config) -> dict[str, Any]:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import sys
+import tempfile
 import time
 from collections import Counter
 from dataclasses import dataclass
@@ -102,7 +103,21 @@ def load(location: str) -> tuple[Path, dict, Config]:
         raise EvalError(f"checkpoint={location}: {err}") from None
     except Exception as err:  # a config this version cannot rebuild
         raise EvalError(f"checkpoint={location}: cannot read it ({type(err).__name__})") from None
+    bad = ckpt.non_finite(ckpt.weights(bundle))
+    if bad:  # a run stopped on a NaN loss: its greedy policy would be argmax over NaN
+        raise EvalError(f"checkpoint={location}: its weights hold NaN or inf ({bad[0]})")
     return path.parent, bundle, cfg
+
+
+def check_writable(run_dir: Path) -> None:
+    """Results go beside the checkpoint: find out before playing the episodes, not after."""
+    try:
+        with tempfile.NamedTemporaryFile(dir=run_dir, prefix=".write-test-"):
+            pass
+    except OSError as err:
+        raise EvalError(
+            f"checkpoint={run_dir}: cannot write the results there ({err.strerror or err})"
+        ) from None
 
 
 def evaluate(args: EvalConfig) -> dict:
@@ -112,6 +127,7 @@ def evaluate(args: EvalConfig) -> dict:
     except ValueError as err:
         raise EvalError(str(err)) from None
     run_dir, bundle, cfg = load(args.checkpoint)
+    check_writable(run_dir)
     kwargs = env_kwargs(cfg) | {"sim_gap": gap, "domain_randomization": False}
     # A state observation is no picture: its videos show the env's rendered view instead.
     mode = "rgb_array" if args.video and cfg.env.obs == "state" else None
@@ -223,9 +239,7 @@ def write_videos(frames, run_dir: Path, tag: str, results: dict, step: int) -> l
             with atomic_path(path) as tmp:
                 write_mp4(seen, tmp, scale=max(1, 256 // seen[0].shape[0]))
             paths.append(str(path))
-            writer.add_images(
-                f"eval_{tag}/episode_{k}_{outcome}", np.stack(seen), step, dataformats="NHWC"
-            )
+            writer.add_images(f"eval_{tag}/episode_{k}", np.stack(seen), step, dataformats="NHWC")
         for key in ("reach_rate", "mean_final_distance", "max_tip_speed", "mean_episode_length"):
             writer.add_scalar(f"eval_{tag}/{key}", results[key], step)
     finally:

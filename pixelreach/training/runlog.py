@@ -5,36 +5,59 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from tensorboard.plugins.hparams.api_pb2 import DataType
+from tensorboard.plugins.hparams.plugin_data_pb2 import HParamsPluginData
 from torch.utils.tensorboard import SummaryWriter
 from torch.utils.tensorboard.summary import hparams
 
 from pixelreach.env.rewards import OUTCOMES
 
 METRICS = ("accuracy/last100", "accuracy/cumulative", "accuracy/ma50")
+# Every curve is logged against the episode (its own tag) and against the global agent step
+# (the same tag under by_step/), the x axis of step-based libraries such as Stable-Baselines3.
+# The step curves have their own event file (<run dir>/by_step/): a resume purges what a killed
+# run wrote after its checkpoint by step number, and episodes and agent steps count apart.
+BY_STEP = "by_step/"
 
 
 class RunLog:
-    def __init__(self, run_dir: Path, purge_step: int | None = None):
-        # purge_step drops events a killed run wrote after its last checkpoint.
+    def __init__(
+        self, run_dir: Path, purge_step: int | None = None, purge_agent_step: int | None = None
+    ):
+        # The purge steps (episode, agent step) drop events a killed run wrote after its last
+        # checkpoint.
         self.writer = SummaryWriter(str(run_dir), purge_step=purge_step)
+        self.steps = SummaryWriter(str(run_dir / "by_step"), purge_step=purge_agent_step)
 
     def hyperparameters(self, flat: dict) -> None:
-        """Through the hparams plugin, attached to this run's own scalars (no extra sub-run)."""
+        """Through the hparams plugin, attached to this run's own scalars (no extra sub-run).
+
+        Numbers, strings and booleans keep their type; a list is shown as its text; a null
+        (the plugin has no such value) is left out, so it never reads as the string 'None'."""
         clean = {
-            k: v if isinstance(v, (int, float, str, bool)) else str(v) for k, v in flat.items()
+            k: v if isinstance(v, (int, float, str, bool)) else str(v)
+            for k, v in flat.items()
+            if v is not None
         }
-        for summary in hparams(clean, {m: 0.0 for m in METRICS}):
+        experiment, start, end = hparams(clean, {m: 0.0 for m in METRICS})
+        _booleans_as_booleans(experiment, start, clean)
+        for summary in (experiment, start, end):
             self.writer.file_writer.add_summary(summary)
 
-    def episode(self, n: int, summary: dict, counts: dict, stats: dict) -> None:
-        w = self.writer
-        w.add_scalar("accuracy/last100", summary["accuracy_last100"], n)
-        w.add_scalar("accuracy/cumulative", summary["accuracy_cumulative"], n)
-        w.add_scalar("accuracy/ma50", summary["accuracy_ma50"], n)
+    def episode(self, n: int, summary: dict, counts: dict, stats: dict, step: int) -> None:
+        """Episode ``n``'s figures, ending at agent step ``step``."""
+
+        def scalar(tag: str, value) -> None:
+            self.writer.add_scalar(tag, value, n)
+            self.steps.add_scalar(BY_STEP + tag, value, step)
+
+        scalar("accuracy/last100", summary["accuracy_last100"])
+        scalar("accuracy/cumulative", summary["accuracy_cumulative"])
+        scalar("accuracy/ma50", summary["accuracy_ma50"])
         if summary.get("accuracy_original") is not None:
-            w.add_scalar("accuracy/original", summary["accuracy_original"], n)
+            scalar("accuracy/original", summary["accuracy_original"])
         for name in OUTCOMES:
-            w.add_scalar(f"episode/outcome_{name}", counts.get(name, 0), n)
+            scalar(f"episode/outcome_{name}", counts.get(name, 0))
         for tag, key in (
             ("episode/return", "return"),
             ("episode/length", "length"),
@@ -46,18 +69,36 @@ class RunLog:
             ("train/q_mean", "q_mean"),
         ):
             if stats.get(key) is not None:
-                w.add_scalar(tag, stats[key], n)
+                scalar(tag, stats[key])
         for key, value in stats.get("extras", {}).items():  # actor_loss, alpha, entropy
-            w.add_scalar(f"train/{key}", value, n)
+            scalar(f"train/{key}", value)
 
-    def evaluation(self, n: int, figures: dict[str, float]) -> None:
-        """A held-out evaluation after episode ``n``: eval/reach_rate, eval/level, ..."""
+    def evaluation(self, n: int, figures: dict[str, float], step: int) -> None:
+        """A held-out evaluation after episode ``n`` (agent step ``step``): eval/reach_rate,
+        eval/level, ..."""
         for key, value in figures.items():
             self.writer.add_scalar(f"eval/{key}", value, n)
+            self.steps.add_scalar(f"{BY_STEP}eval/{key}", value, step)
 
     def frames(self, tag: str, strip: np.ndarray, step: int) -> None:
         self.writer.add_image(tag, strip, step, dataformats="HWC")
 
     def close(self) -> None:
-        self.writer.flush()
-        self.writer.close()
+        for writer in (self.writer, self.steps):
+            writer.flush()
+            writer.close()
+
+
+def _booleans_as_booleans(experiment, start, values: dict) -> None:
+    """torch files a bool as a number (bool is an int to isinstance); the plugin has booleans."""
+    flags = {k: v for k, v in values.items() if isinstance(v, bool)}
+    exp_meta, start_meta = experiment.value[0].metadata, start.value[0].metadata
+    data = HParamsPluginData.FromString(exp_meta.plugin_data.content)
+    for info in data.experiment.hparam_infos:
+        if info.name in flags:
+            info.type = DataType.DATA_TYPE_BOOL
+    exp_meta.plugin_data.content = data.SerializeToString()
+    data = HParamsPluginData.FromString(start_meta.plugin_data.content)
+    for key, value in flags.items():
+        data.session_start_info.hparams[key].bool_value = value
+    start_meta.plugin_data.content = data.SerializeToString()

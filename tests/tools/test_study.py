@@ -29,7 +29,10 @@ def multirun(sweep_dir: Path, *args: str, base=TINY) -> subprocess.CompletedProc
 def test_sweep_with_a_failing_point_is_summarised(tmp_path, capsys):
     sweep = tmp_path / "sweep"
     proc = multirun(sweep, "lr=0.01,0.001,-1", "seed=0")
-    assert proc.returncode == 0, proc.stderr  # the bad point did not stop the sweep
+    # the bad point did not stop the sweep, and the sweep's exit and last line say it failed
+    assert proc.returncode == 1, proc.stderr
+    last = proc.stderr.splitlines()[-1]
+    assert last.startswith("error: 1 of 3 jobs failed: 2_") and "agent.lr=-1.0 must be > 0" in last
     jobs = sorted(p for p in sweep.iterdir() if p.is_dir())
     assert len(jobs) == 3
     assert sum((j / "results.json").is_file() for j in jobs) == 2
@@ -48,7 +51,7 @@ def test_sweep_with_a_failing_point_is_summarised(tmp_path, capsys):
     for row in rows[:2]:
         assert 0.0 <= float(row["mean_accuracy"]) <= 1.0
     md = (sweep / "study.md").read_text()
-    assert "failed" in md and "agent.lr must be > 0" in md
+    assert "failed" in md and "agent.lr=-1.0 must be > 0" in md
     for png in ("accuracy_last100.png", "success_ma50.png"):
         assert (sweep / png).stat().st_size > 1000
     assert "| lr |" in capsys.readouterr().out

@@ -192,7 +192,7 @@ def test_sac_interrupted_mid_episode_resumes_exactly(tmp_path):
     os.kill(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
-    resumed = cli(f"train.resume={broken}", "train.episodes=6")
+    resumed = cli(f"train.resume={broken}", "train.episodes=6", "train.video_episodes=0")
     assert resumed.returncode == 0, resumed.stderr
     a = json.loads((whole / "results.json").read_text())
     b = json.loads((broken / "results.json").read_text())
