@@ -1,7 +1,8 @@
 """The course page's predictions about reward design, measured with SAC on the point-reach task.
 
     python -m pixelreach.lesson claims [--seeds 5] [--episodes 300] [--jobs 2]
-                                       [--eval-episodes 10] [--out outputs/claims] [-- overrides]
+                                       [--eval-episodes 10] [--out outputs/claims] [--reuse]
+                                       [-- overrides]
 
 Trains ``+experiment=reach_sac`` (the point task) through train.py for each of five reward modes
 (sparse, shaped, misshaped, potential, and shaped plus the energy penalty) x seeds, ``--jobs`` runs
@@ -75,9 +76,11 @@ def run_one(mode: str, overrides: list[str], seed: int, args: dict) -> dict:
         *args["extra"],
     ]
     started = time.perf_counter()
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    if proc.returncode != 0:
-        return {"mode": mode, "seed": seed, "error": proc.stderr.strip()[-1500:]}
+    # --reuse: a run directory with results.json has finished training; only replay it.
+    if not (args.get("reuse") and (run_dir / "results.json").exists()):
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        if proc.returncode != 0:
+            return {"mode": mode, "seed": seed, "error": proc.stderr.strip()[-1500:]}
     results = json.loads((run_dir / "results.json").read_text())
     with open(run_dir / "episodes.csv") as f:
         rows = list(csv.DictReader(f))
@@ -158,6 +161,9 @@ def main(argv: list[str] | None = None) -> int:
         "--action-penalty", type=float, default=0.1, help="energy penalty weight (shaped+energy)"
     )
     parser.add_argument("--out", default="outputs/claims", help="directory to write")
+    parser.add_argument(
+        "--reuse", action="store_true", help="keep finished runs in --out/runs, train the rest"
+    )
     parser.add_argument("extra", nargs="*", help="more train.py overrides, after --")
     args = parser.parse_args(argv)
     if args.seeds < 1 or args.episodes < 1 or args.jobs < 1 or args.eval_episodes < 1:

@@ -114,3 +114,21 @@ def test_greedy_episode_keeps_a_trace_of_info_keys():
     assert len(played.trace) == played.length + 1  # the reset, then every step
     assert all(set(step) == {"distance"} for step in played.trace)
     assert played.trace[-1]["distance"] == pytest.approx(played.final_distance)
+
+
+def test_reuse_replays_a_finished_run_without_training(tmp_path, monkeypatch):
+    run_dir = tmp_path / "runs" / "shaped_seed3"
+    run_dir.mkdir(parents=True)
+    keys = ("accuracy_last100", "episodes_to_95", "final_distance_last100")
+    results = {"episodes": 2, "steps": 60, "wall_seconds": 1.0, "max_tip_speed_last100": 0.5}
+    (run_dir / "results.json").write_text(json.dumps(results | dict.fromkeys(keys, 0.5)))
+    (run_dir / "episodes.csv").write_text("episode,outcome\n1,timeout\n2,win\n")
+
+    def no_training(*a, **kw):
+        raise AssertionError("trained again")
+
+    monkeypatch.setattr(claims.subprocess, "run", no_training)
+    monkeypatch.setattr(claims, "greedy_traces", lambda run_dir, n: {"overshoot": 0.0})
+    args = {"out": str(tmp_path), "episodes": 2, "eval_episodes": 1, "extra": [], "reuse": True}
+    got = claims.run_one("shaped", [], 3, args)
+    assert got["wins"] == [False, True] and got["steps"] == 60 and got["overshoot"] == 0.0
