@@ -4,10 +4,9 @@ randomization, each evaluated greedily on every sim-gap preset.
     python -m pixelreach.lesson simgap [--seeds 3] [--episodes 300] [--eval-episodes 50]
                                        [--jobs 2] [--out outputs/simgap_sac] [-- overrides]
 
-Training is ``+experiment=reach_sac reward=shaped`` through train.py, plus ``env.task=point``
-once the env has the point task (the tube task otherwise), plus the overrides; the randomized
-policy adds ``env.domain_randomization=true`` (a new perturbed arm each episode, within the
-default preset's deviations). Evaluation is evaluate.py's, on presets none, mild, default and
+Training is ``+experiment=reach_sac reward=shaped`` (the point task) through train.py, plus the
+overrides; the randomized policy adds ``env.domain_randomization=true`` (a new perturbed arm
+each episode, within the default preset's deviations). Evaluation is evaluate.py's, on presets none, mild, default and
 harsh. Writes simgap.md / simgap.csv / simgap.json: reach rate per policy and preset, median
 (range) over seeds.
 """
@@ -20,19 +19,12 @@ import subprocess
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import fields
 from pathlib import Path
 
 from pixelreach.env.simgap import PRESETS
 from pixelreach.training.files import write_csv, write_json, write_text
 
 POLICIES = {"clean": [], "randomized": ["env.domain_randomization=true"]}
-
-
-def task_overrides() -> list[str]:
-    from pixelreach.env.config import EnvConfig
-
-    return ["env.task=point"] if "task" in {f.name for f in fields(EnvConfig)} else []
 
 
 def run_one(policy: str, seed: int, args: dict) -> dict:
@@ -46,7 +38,6 @@ def run_one(policy: str, seed: int, args: dict) -> dict:
         "train",
         "+experiment=reach_sac",
         "reward=shaped",
-        *args["task"],
         *POLICIES[policy],
         f"seed={seed}",
         f"train.episodes={args['episodes']}",
@@ -113,7 +104,7 @@ def main(argv: list[str] | None = None) -> int:
     if min(args.seeds, args.episodes, args.eval_episodes, args.jobs) < 1:
         parser.error("--seeds, --episodes, --eval-episodes and --jobs must be >= 1")
     out = Path(args.out)
-    shared = {**vars(args), "out": str(out), "task": task_overrides()}
+    shared = {**vars(args), "out": str(out)}
     grid = [(p, s) for p in POLICIES for s in range(args.seeds)]
     started = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
@@ -123,7 +114,7 @@ def main(argv: list[str] | None = None) -> int:
         "seeds": args.seeds,
         "episodes": args.episodes,
         "eval_episodes": args.eval_episodes,
-        "overrides": ["+experiment=reach_sac", "reward=shaped", *shared["task"], *args.extra],
+        "overrides": ["+experiment=reach_sac", "reward=shaped", *args.extra],
         "total_wall_seconds": round(time.perf_counter() - started, 1),
     }
     out.mkdir(parents=True, exist_ok=True)
