@@ -10,6 +10,7 @@ Double DQN are options; the defaults reproduce the original's choices otherwise.
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import dataclasses
 from pathlib import Path
@@ -81,6 +82,8 @@ class DQNAgent:
                         lazy.requires_grad_(False)
         self._check_bn_train_acting()
         self.online.to(self.device)
+        if self.cfg.channels_last:  # the frames from _input already have this layout
+            self.online.to(memory_format=torch.channels_last)
         self.target: QNetwork | None = None
         if self.cfg.target_update > 0:
             self.target = copy.deepcopy(self.online)
@@ -89,8 +92,12 @@ class DQNAgent:
         # forward(), after the optimizer, so the head never trained (lazy_head brings that back).
         opt_cls = {"RMSprop": torch.optim.RMSprop, "Adam": torch.optim.Adam}[self.cfg.optimizer]
         trainable = [p for p in self.online.parameters() if p.requires_grad]
-        # foreach: one fused call over all tensors instead of a Python loop (CPU default is off).
-        self.optimizer = opt_cls(trainable, lr=self.cfg.lr, foreach=True)
+        # foreach: one fused call over all tensors instead of a Python loop (CPU default is off);
+        # fused: one kernel per tensor group, the same update rounded differently.
+        if self.cfg.fused_optimizer:
+            self.optimizer = opt_cls(trainable, lr=self.cfg.lr, fused=True)
+        else:
+            self.optimizer = opt_cls(trainable, lr=self.cfg.lr, foreach=True)
         self.rng = np.random.Generator(np.random.PCG64(self.seed))
         if self.cfg.prioritized:
             self.replay: ReplayMemory = PrioritizedReplay(
@@ -177,7 +184,8 @@ class DQNAgent:
         obs = np.ascontiguousarray(obs)  # torch.from_numpy rejects negative strides
         if not obs.flags.writeable:  # ...and warns on read-only arrays
             obs = obs.copy()
-        with torch.no_grad():
+        # inference_mode: no autograd bookkeeping at all (cheaper than no_grad); the same values.
+        with torch.inference_mode():
             q, self._hidden = self.online(self._input(obs[None]), self._hidden)
         if explore:  # LSTM: the state advances on random steps too (the original's did not)
             return int(self.rng.integers(self.n_actions))
@@ -235,19 +243,21 @@ class DQNAgent:
         reward = torch.from_numpy(batch["reward"]).to(dev)
         terminated = self._terminated(batch)
         discount = batch.get("discount")  # n-step etc.: γ^m, 0 where terminated
-        q, _ = self.online(self._input(batch["obs"]))  # LSTM: hidden None, a zero state
-        q_sa = q.gather(1, action[:, None]).squeeze(1)  # (B,), like the target: no B×B broadcast
+        with self._autocast():
+            q, _ = self.online(self._input(batch["obs"]))  # LSTM: hidden None, a zero state
+        q_sa = q.float().gather(1, action[:, None]).squeeze(1)  # (B,): no B×B broadcast
         # s' in separate no-grad passes: cheaper than one grad pass over [s; s'], whose backward
         # would cover 2B frames.
         with torch.no_grad():
             next_x = self._input(batch["next_obs"])
-            if self.target is None:
-                online_next = None  # Double DQN without a target net is plain DQN
-                target_next = self.online(next_x)[0]
-            else:
-                online_next = self.online(next_x)[0] if self.cfg.double_dqn else None
-                target_next = self.target(next_x)[0]
-            next_v = self._next_values(online_next, target_next)
+            with self._autocast():
+                if self.target is None:
+                    online_next = None  # Double DQN without a target net is plain DQN
+                    target_next = self.online(next_x)[0]
+                else:
+                    online_next = self.online(next_x)[0] if self.cfg.double_dqn else None
+                    target_next = self.target(next_x)[0]
+            next_v = self._next_values(online_next, target_next).float()
             if discount is None:
                 target = td_target(reward, terminated, next_v, self.cfg.gamma)
             else:
@@ -263,27 +273,43 @@ class DQNAgent:
     ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         # One online pass over the L+1 frames: positions 0..L-1 give Q(s_t, a_t), positions
         # 1..L (detached) are the same net's values of s_{t+1} with the same hidden history.
+        # With burn_in b, positions 0..b-1 only build the LSTM state, without gradient (their
+        # backward is most of the saving), and the loss covers steps b..L-1.
         dev = self.device
+        b = self.cfg.burn_in
         frames = self._input(batch["frames"])  # (B, L+1, C, H, W)
         mask = torch.from_numpy(batch["mask"]).to(dev)
-        action = torch.from_numpy(batch["action"]).to(dev)
-        reward = torch.from_numpy(batch["reward"]).to(dev)
-        terminated = self._terminated(batch)
+        action = torch.from_numpy(batch["action"][:, b:]).to(dev)
+        reward = torch.from_numpy(batch["reward"][:, b:]).to(dev)
+        terminated = self._terminated(batch)[:, b:]
         keep = torch.cat([mask, mask.new_ones(mask.shape[0], 1)], dim=1).float()
-        q_all = self.online.sequence_q(frames, keep)
-        q_sa = q_all[:, :-1].gather(2, action[..., None]).squeeze(2)  # (B, L)
+        with self._autocast():
+            hidden = None
+            if b:
+                with torch.no_grad():
+                    hidden = self.online.sequence_state(frames[:, :b], keep[:, :b])
+            q_all = self.online.sequence_q(frames[:, b:], keep[:, b:], hidden).float()
+        q_sa = q_all[:, :-1].gather(2, action[..., None]).squeeze(2)  # (B, L - b)
         with torch.no_grad():
             online_next = q_all[:, 1:].detach()
             if self.target is None:
                 next_v = self._next_values(None, online_next)
             else:
-                target_next = self.target.sequence_q(frames, keep)[:, 1:]
+                with self._autocast():  # the target net burns in over the same frames
+                    target_next = self.target.sequence_q(frames, keep)[:, b + 1 :].float()
                 next_v = self._next_values(online_next, target_next)
             target = td_target(reward, terminated, next_v, self.cfg.gamma)
+        mask = mask[:, b:]
         weight = mask.float()
         per_step = F.smooth_l1_loss(q_sa, target, reduction="none")
         loss = (per_step * weight).sum() / weight.sum()
         return loss, q_sa[mask], target[mask]
+
+    def _autocast(self) -> contextlib.AbstractContextManager:
+        """bfloat16 autocast for forward passes with cfg.bf16; otherwise nothing at all."""
+        if not self.cfg.bf16:
+            return contextlib.nullcontext()
+        return torch.autocast(self.device.type, dtype=torch.bfloat16)
 
     def _clip_gradients(self) -> None:
         c = self.cfg

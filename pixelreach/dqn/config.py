@@ -87,6 +87,19 @@ class AgentConfig:
     """Agent steps over which beta anneals linearly to 1 (agent steps); used with prioritized."""
     per_eps: float = 1e-6
     """Added to |TD error| so no priority is zero (Q units); used with prioritized."""
+    # Speed switches. Off by default: each changes the floating-point arithmetic of the update,
+    # so the default agent's seeded results stay exactly the report's.
+    channels_last: bool = False
+    """Conv weights in channels_last memory format (a layout, no unit); the frames already are,
+    so the convolutions skip a weight reorder per call."""
+    fused_optimizer: bool = False
+    """Adam's fused CPU/GPU kernel instead of the foreach one (a switch, no unit); Adam only."""
+    bf16: bool = False
+    """Run the update's forward passes under bfloat16 autocast (a switch, no unit); losses,
+    targets and weights stay float32. Fast on CPUs with AMX and on recent GPUs."""
+    burn_in: int = 0
+    """With use_lstm: the first burn_in steps of each training sequence only warm up the LSTM
+    state, under no_grad and outside the loss (agent steps); 0 = off, must be < seq_len."""
 
     def validate(self) -> AgentConfig:
         """Raise ValueError naming the first bad field; return self for chaining."""
@@ -121,7 +134,7 @@ class AgentConfig:
             raise ValueError(
                 f"AgentConfig.grad_clip_value must be > 0, got {self.grad_clip_value!r}"
             )
-        for name in ("target_update", "learning_starts", "augment_shift"):
+        for name in ("target_update", "learning_starts", "augment_shift", "burn_in"):
             value = getattr(self, name)
             if value < 0:
                 raise ValueError(f"AgentConfig.{name} must be >= 0, got {value!r}")
@@ -135,10 +148,20 @@ class AgentConfig:
             for name, on in refused.items():
                 if on:
                     raise ValueError(f"AgentConfig.{name} is not supported with use_lstm")
-        for name in QUIRKS:
+        for name in (*QUIRKS, *SPEED_SWITCHES):
             value = getattr(self, name)
-            if not isinstance(value, bool):  # a string "false" would switch the quirk on
+            if not isinstance(value, bool):  # a string "false" would switch it on
                 raise ValueError(f"AgentConfig.{name} must be a bool, got {value!r}")
+        if self.burn_in >= self.seq_len:
+            raise ValueError(
+                f"AgentConfig.burn_in ({self.burn_in}) must be less than seq_len ({self.seq_len})"
+            )
+        if self.burn_in and not self.use_lstm:
+            raise ValueError("AgentConfig.burn_in needs use_lstm")
+        if self.fused_optimizer and self.optimizer != "Adam":
+            raise ValueError(
+                f"AgentConfig.fused_optimizer needs optimizer Adam, got {self.optimizer!r}"
+            )
         # The quirks reproduce the original agent, which had none of the later components.
         components = {
             "frame_stack": self.frame_stack != 1,
@@ -169,3 +192,6 @@ QUIRKS = (
     "bn_train_acting",
     "lstm_greedy_only",
 )
+
+# Switches that make the update cheaper without changing what it computes (up to rounding).
+SPEED_SWITCHES = ("channels_last", "fused_optimizer", "bf16")

@@ -97,8 +97,11 @@ class QNetwork(nn.Module):
         h, c = self.lstm(features, hidden)
         return self._q(h), (h, c)
 
-    def sequence_q(self, x: torch.Tensor, keep: torch.Tensor) -> torch.Tensor:
-        """Q-values (B, T, n_actions) over sequences x (B, T, C, H, W), zero state at t = 0.
+    def sequence_q(
+        self, x: torch.Tensor, keep: torch.Tensor, hidden: Hidden | None = None
+    ) -> torch.Tensor:
+        """Q-values (B, T, n_actions) over sequences x (B, T, C, H, W), from the LSTM state
+        ``hidden`` at t = 0 (None: zero).
 
         ``keep`` (B, T) is 1 where a frame belongs to the sequence and 0 on left padding: the
         LSTM state is zeroed after every padded step, so the first real frame starts from a zero
@@ -108,12 +111,31 @@ class QNetwork(nn.Module):
         features = self.trunk(x.flatten(0, 1)).view(b, t, -1)
         if self.lstm is None:
             return self._q(features)
-        h = features.new_zeros(b, self.lstm.hidden_size)
-        c = torch.zeros_like(h)
+        outputs, _ = self._unroll(features, keep, hidden)
+        return self._q(outputs)
+
+    def sequence_state(self, x: torch.Tensor, keep: torch.Tensor) -> Hidden:
+        """The LSTM state after sequences x (B, T, C, H, W) from a zero state, masked by
+        ``keep`` as in sequence_q: a burn-in's warm-up, without the head."""
+        if self.lstm is None:
+            raise ValueError("sequence_state needs the LSTM")
+        b, t = x.shape[:2]
+        features = self.trunk(x.flatten(0, 1)).view(b, t, -1)
+        return self._unroll(features, keep, None)[1]
+
+    def _unroll(
+        self, features: torch.Tensor, keep: torch.Tensor, hidden: Hidden | None
+    ) -> tuple[torch.Tensor, Hidden]:
+        assert self.lstm is not None
+        if hidden is None:
+            h = features.new_zeros(features.shape[0], self.lstm.hidden_size)
+            c = torch.zeros_like(h)
+        else:
+            h, c = hidden
         outputs = []
-        for step in range(t):
+        for step in range(features.shape[1]):
             h, c = self.lstm(features[:, step], (h, c))
             k = keep[:, step, None]
             h, c = h * k, c * k
             outputs.append(h)
-        return self._q(torch.stack(outputs, dim=1))
+        return torch.stack(outputs, dim=1), (h, c)
