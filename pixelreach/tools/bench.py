@@ -2,6 +2,7 @@
 
     pixelreach-bench env [--steps N] [--repeats R] [--out PATH]
     pixelreach-bench learn [--seeds ...] [--jobs 2] [-- train.py overrides]
+    pixelreach-bench learner [--repeats 5] [--no-sb3] [--no-lstm]   (see bench_learner.py)
 
 ``env`` times ``env.step`` of the default PixelReach-v0 (64x64 TinyRenderer camera, random
 actions, resets included) against the bare ``getCameraImage`` call the env makes for each frame,
@@ -232,6 +233,10 @@ def build_parser() -> argparse.ArgumentParser:
     learn.add_argument("--out", default="outputs/bench/learn.json", help="JSON file to write")
     learn.add_argument("overrides", nargs="*", help="extra train.py overrides, after --")
     learn.set_defaults(func=cmd_learn)
+
+    from pixelreach.tools import bench_learner
+
+    bench_learner.add_parser(sub)
     return parser
 
 

@@ -1,0 +1,455 @@
+"""The learner benchmark: what one DQN update costs, and what that does to agent steps/s.
+
+    pixelreach-bench learner [--repeats 5] [--no-sb3] [--no-lstm] [--out PATH]
+
+Everything is timed side by side in one process, interleaved (variant A's block, then B's, ...,
+repeated), and reported as medians over the repeats, so a drift in the load of a shared machine
+hits every variant alike:
+
+* ``update``: ms per learn() at the report's batch 8, one thread, for the default agent, each
+  speed switch (channels_last, fused Adam against foreach Adam, bf16 autocast) and their mix;
+* ``act``: ms per greedy act() at batch 1, and the bare forward under no_grad vs inference_mode;
+* ``train``: agent steps/s of short real training runs (``training.loop.train``) at the
+  defaults and with the speed switches;
+* ``sb3``: pixelreach against Stable-Baselines3's DQN at SB3's settings (CnnPolicy, batch 32,
+  Adam, a target network, train_freq 1, gradient_steps 1, same learning_starts and buffer size),
+  2 threads each, on ``gymnasium.make("PixelReach-v0")``, the same env steps each. "SB3 default
+  CnnPolicy" is SB3's NatureCNN (a bigger net); "SB3 + pixelreach net" swaps in this project's
+  trunk as the features extractor with a linear head, the like-for-like comparison;
+* ``lstm``: the LSTM agent's steps/s on the arm at its defaults and with burn-in.
+"""
+
+from __future__ import annotations
+
+import statistics
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from pixelreach.dqn import AgentConfig, DQNAgent
+
+FRAME = (64, 64, 3)
+N_ACTIONS = 6  # only sizes the head; the update's cost is the trunk's
+
+# SB3's DQN defaults where they shape the cost, and what pixelreach needs to match them.
+SB3_COMMON = {"batch_size": 32, "buffer_size": 10_000, "learning_starts": 200, "gamma": 0.99}
+SB3_EPS = 0.05  # fixed ε on both sides: a random step skips the forward pass in both
+LSTM_FAST = {"use_lstm": True, "seq_len": 8, "burn_in": 4, "batch_size": 4}
+
+
+def _median_ms(times: list[float]) -> float:
+    return round(statistics.median(times) * 1e3, 3)
+
+
+def interleave(blocks: dict[str, Callable[[], float]], repeats: int) -> dict[str, list[float]]:
+    """Run each block once per repeat, in turn; each returns its own per-item seconds."""
+    out: dict[str, list[float]] = {name: [] for name in blocks}
+    for _ in range(repeats):
+        for name, block in blocks.items():
+            out[name].append(block())
+    return out
+
+
+# -- update and act at batch 8 --------------------------------------------------------------------
+def filled_agent(cfg: AgentConfig, transitions: int = 400, seed: int = 0) -> DQNAgent:
+    """An agent whose replay holds ``transitions`` smooth random frames in 40-step episodes,
+    past learning_starts, so that learn() updates at once."""
+    space = _spaces()
+    agent = DQNAgent(*space, cfg, seed=seed)
+    rng = np.random.default_rng(seed)
+    base = np.kron(rng.integers(0, 256, (8, 8, 3)), np.ones((8, 8, 1))).astype(np.uint8)
+
+    def frame() -> np.ndarray:  # render-like: flat patches plus a little noise
+        return base + rng.integers(0, 8, FRAME, dtype=np.uint8)
+
+    agent.replay.add_first(frame())
+    for i in range(transitions):
+        end = i % 40 == 39
+        agent.replay.add(int(rng.integers(N_ACTIONS)), float(rng.random()), frame(), end, False)
+        if end:
+            agent.replay.add_first(frame())
+    agent.steps = max(agent.steps, cfg.learning_starts)
+    return agent
+
+
+def _spaces():
+    import gymnasium as gym
+
+    return gym.spaces.Box(0, 255, FRAME, np.uint8), gym.spaces.Discrete(N_ACTIONS)
+
+
+UPDATE_VARIANTS = {
+    "fp32 (default)": {},
+    "channels_last": {"channels_last": True},
+    "bf16": {"bf16": True},
+    "channels_last + bf16": {"channels_last": True, "bf16": True},
+    "Adam foreach": {"optimizer": "Adam"},
+    "Adam fused": {"optimizer": "Adam", "fused_optimizer": True},
+}
+
+
+def bench_update(repeats: int, updates: int = 30, batch: int = 8) -> dict[str, Any]:
+    agents = {
+        name: filled_agent(AgentConfig(batch_size=batch, **kw))
+        for name, kw in UPDATE_VARIANTS.items()
+    }
+
+    def block(agent: DQNAgent) -> Callable[[], float]:
+        def run() -> float:
+            t0 = time.perf_counter()
+            for _ in range(updates):
+                agent.learn()
+            return (time.perf_counter() - t0) / updates
+
+        return run
+
+    for agent in agents.values():  # warm-up: allocator, oneDNN primitive caches
+        block(agent)()
+    times = interleave({n: block(a) for n, a in agents.items()}, repeats)
+    base = times["fp32 (default)"]
+    ratio = {  # paired per repeat, then the median: steadier than a ratio of medians
+        n: round(statistics.median(b / t for b, t in zip(base, ts, strict=True)), 3)
+        for n, ts in times.items()
+    }
+    ratio["Adam fused"] = round(
+        statistics.median(
+            b / t for b, t in zip(times["Adam foreach"], times["Adam fused"], strict=True)
+        ),
+        3,
+    )
+    return {
+        "batch": batch,
+        "ms": {n: _median_ms(ts) for n, ts in times.items()},
+        "speedup": ratio,
+        "speedup_note": "vs fp32 (default); Adam fused vs Adam foreach",
+    }
+
+
+def bench_act(repeats: int, calls: int = 300) -> dict[str, Any]:
+    agent = filled_agent(AgentConfig())
+    obs = agent.replay.frames[0]
+    x = agent._input(obs[None])
+    agent.online.eval()
+
+    def act() -> float:
+        t0 = time.perf_counter()
+        for _ in range(calls):
+            agent.act(obs, greedy=True)
+        return (time.perf_counter() - t0) / calls
+
+    def forward(mode: Callable[[], Any]) -> Callable[[], float]:
+        def run() -> float:
+            t0 = time.perf_counter()
+            for _ in range(calls):
+                with mode():
+                    agent.online(x)
+            return (time.perf_counter() - t0) / calls
+
+        return run
+
+    times = interleave(
+        {
+            "act (greedy)": act,
+            "forward no_grad": forward(torch.no_grad),
+            "forward inference_mode": forward(torch.inference_mode),
+        },
+        repeats,
+    )
+    return {"ms": {n: _median_ms(ts) for n, ts in times.items()}}
+
+
+# -- real training runs ---------------------------------------------------------------------------
+def train_steps_per_s(agent_overrides: dict[str, Any], episodes: int, seed: int = 0) -> float:
+    """Agent steps/s of a real ``training.loop.train`` run (no videos, one final checkpoint)."""
+    from pixelreach.training.config import Config, TrainConfig
+    from pixelreach.training.loop import train
+
+    cfg = Config(
+        seed=seed,
+        device="cpu",
+        agent=AgentConfig(**agent_overrides),
+        train=TrainConfig(
+            episodes=episodes, progress=False, video_episodes=0, checkpoint_every=episodes
+        ),
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        results = train(cfg, Path(tmp), in_sweep=True)
+    return results["steps"] / results["wall_seconds"]
+
+
+def bench_train(repeats: int, episodes: int) -> dict[str, Any]:
+    variants = {"defaults": {}, "channels_last + bf16": {"channels_last": True, "bf16": True}}
+    rates = interleave(
+        {n: (lambda kw=kw: train_steps_per_s(kw, episodes)) for n, kw in variants.items()},
+        repeats,
+    )
+    return {
+        "episodes_per_run": episodes,
+        "steps_per_s": {n: round(statistics.median(r), 1) for n, r in rates.items()},
+        "runs_steps_per_s": {n: [round(x, 1) for x in r] for n, r in rates.items()},
+    }
+
+
+class EnvLoop:
+    """pixelreach's training loop around one agent and one env, advanced in blocks of steps."""
+
+    def __init__(self, agent: DQNAgent, env) -> None:
+        self.agent, self.env = agent, env
+        obs, _ = env.reset(seed=0)
+        agent.begin_episode(obs)
+        self.obs = obs
+
+    def steps(self, n: int) -> float:
+        """Run n agent steps; seconds per step."""
+        agent, env = self.agent, self.env
+        t0 = time.perf_counter()
+        for _ in range(n):
+            action = agent.act(self.obs)
+            self.obs, reward, terminated, truncated, _ = env.step(action)
+            agent.observe(action, reward, self.obs, terminated, truncated)
+            agent.learn()
+            if terminated or truncated:
+                self.obs, _ = env.reset()
+                agent.begin_episode(self.obs)
+        return (time.perf_counter() - t0) / n
+
+
+def _make_env():
+    import gymnasium as gym
+
+    import pixelreach  # noqa: F401  (registers PixelReach-v0)
+
+    return gym.make("PixelReach-v0")
+
+
+def sb3_like_agent(env, **speed: Any) -> DQNAgent:
+    """pixelreach's agent at SB3 DQN's settings (fixed ε as in the SB3 runs here)."""
+    cfg = AgentConfig(
+        optimizer="Adam",
+        lr=1e-4,
+        batch_size=SB3_COMMON["batch_size"],
+        replay_memory=SB3_COMMON["buffer_size"],
+        learning_starts=SB3_COMMON["learning_starts"],
+        gamma=SB3_COMMON["gamma"],
+        target_update=10_000,  # SB3's target_update_interval (one update per step here)
+        grad_clip="norm",
+        grad_clip_value=10.0,  # SB3's max_grad_norm
+        eps_start=SB3_EPS,
+        eps_end=SB3_EPS,
+        **speed,
+    )
+    return DQNAgent(env.observation_space, env.action_space, cfg, device="cpu", seed=0)
+
+
+def sb3_model(env, like_for_like: bool):
+    from stable_baselines3 import DQN
+    from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
+
+    from pixelreach.dqn.network import QNetwork
+
+    class PixelReachTrunk(BaseFeaturesExtractor):
+        """pixelreach's conv trunk (3 conv+BN+ReLU blocks, 800 features at 64x64)."""
+
+        def __init__(self, observation_space, features_dim: int = 800) -> None:
+            c, h, w = observation_space.shape
+            trunk = QNetwork((c, h, w), 1).trunk
+            super().__init__(observation_space, QNetwork((c, h, w), 1).feature_size)
+            self.trunk = trunk
+
+        def forward(self, x: torch.Tensor) -> torch.Tensor:
+            return self.trunk(x)
+
+    policy_kwargs = (
+        {"features_extractor_class": PixelReachTrunk, "net_arch": []} if like_for_like else None
+    )
+    return DQN(
+        "CnnPolicy",
+        env,
+        learning_rate=1e-4,
+        buffer_size=SB3_COMMON["buffer_size"],
+        learning_starts=SB3_COMMON["learning_starts"],
+        batch_size=SB3_COMMON["batch_size"],
+        gamma=SB3_COMMON["gamma"],
+        train_freq=1,
+        gradient_steps=1,
+        target_update_interval=10_000,
+        exploration_initial_eps=SB3_EPS,
+        exploration_final_eps=SB3_EPS,
+        policy_kwargs=policy_kwargs,
+        device="cpu",
+        seed=0,
+        verbose=0,
+    )
+
+
+class SB3Loop:
+    """SB3's own learn() loop, advanced in blocks of env steps."""
+
+    def __init__(self, model) -> None:
+        self.model = model
+        self.first = True
+
+    def steps(self, n: int) -> float:
+        t0 = time.perf_counter()
+        self.model.learn(n, reset_num_timesteps=self.first)
+        self.first = False
+        return (time.perf_counter() - t0) / n
+
+
+def bench_sb3(repeats: int, block_steps: int, threads: int = 2) -> dict[str, Any]:
+    torch.set_num_threads(threads)
+    loops: dict[str, Any] = {}
+    env_pr = [_make_env() for _ in range(2)]
+    loops["pixelreach fp32"] = EnvLoop(sb3_like_agent(env_pr[0]), env_pr[0])
+    loops["pixelreach channels_last + bf16"] = EnvLoop(
+        sb3_like_agent(env_pr[1], channels_last=True, bf16=True), env_pr[1]
+    )
+    try:
+        loops["SB3 default CnnPolicy (NatureCNN)"] = SB3Loop(sb3_model(_make_env(), False))
+        loops["SB3 + pixelreach net"] = SB3Loop(sb3_model(_make_env(), True))
+        sb3 = True
+    except ImportError:  # stable-baselines3 is the optional extra `sb3`
+        sb3 = False
+    warm = SB3_COMMON["learning_starts"] + 20  # past learning_starts: every step updates
+    for loop in loops.values():
+        loop.steps(warm)
+    times = interleave(
+        {n: (lambda lp=loop: lp.steps(block_steps)) for n, loop in loops.items()}, repeats
+    )
+    rates = {n: round(1.0 / statistics.median(ts), 1) for n, ts in times.items()}
+    out: dict[str, Any] = {
+        "threads": threads,
+        "env_steps_each": warm + repeats * block_steps,
+        "timed_steps_each": repeats * block_steps,
+        "steps_per_s": rates,
+        "settings": {
+            **SB3_COMMON,
+            "optimizer": "Adam",
+            "train_freq": 1,
+            "gradient_steps": 1,
+            "target_update_interval": 10_000,
+            "epsilon": SB3_EPS,
+        },
+    }
+    if sb3:
+        ref = times["SB3 default CnnPolicy (NatureCNN)"]
+        like = times["SB3 + pixelreach net"]
+        out["speedup_vs_sb3_default"] = {
+            n: round(statistics.median(r / t for r, t in zip(ref, ts, strict=True)), 2)
+            for n, ts in times.items()
+        }
+        out["speedup_vs_sb3_like_for_like"] = {
+            n: round(statistics.median(r / t for r, t in zip(like, ts, strict=True)), 2)
+            for n, ts in times.items()
+        }
+    else:
+        out["sb3"] = "not installed: pip install -e '.[sb3]'"
+    for env in env_pr:
+        env.close()
+    return out
+
+
+def bench_lstm(repeats: int, block_steps: int, threads: int = 1) -> dict[str, Any]:
+    torch.set_num_threads(threads)
+    variants = {
+        "lstm defaults (seq_len 8, batch 8)": {"use_lstm": True},
+        "lstm seq_len 8, burn_in 4, batch 4": LSTM_FAST,
+        "lstm seq_len 8, burn_in 4, batch 4, bf16": {**LSTM_FAST, "bf16": True},
+    }
+    loops = {}
+    envs = []
+    for name, kw in variants.items():
+        env = _make_env()
+        envs.append(env)
+        loops[name] = EnvLoop(
+            DQNAgent(env.observation_space, env.action_space, AgentConfig(**kw), seed=0), env
+        )
+    for loop in loops.values():
+        loop.steps(20)
+    times = interleave(
+        {n: (lambda lp=loop: lp.steps(block_steps)) for n, loop in loops.items()}, repeats
+    )
+    for env in envs:
+        env.close()
+    return {
+        "threads": threads,
+        "configs": variants,
+        "steps_per_s": {n: round(1.0 / statistics.median(ts), 1) for n, ts in times.items()},
+    }
+
+
+# -- command line ---------------------------------------------------------------------------------
+def run_all(args) -> dict[str, Any]:
+    from pixelreach.tools.bench import _now, machine_info
+
+    before = torch.get_num_threads()
+    report: dict[str, Any] = {"benchmark": "learner", "when": _now(), "machine": machine_info()}
+    try:
+        torch.set_num_threads(1)  # the report's setting (train.torch_threads=0 means 1)
+        report["update"] = bench_update(args.repeats, args.updates)
+        report["act"] = bench_act(args.repeats)
+        if args.train_episodes:
+            report["train"] = bench_train(max(1, args.repeats // 2), args.train_episodes)
+        if not args.no_sb3:
+            report["sb3"] = bench_sb3(args.repeats, args.block_steps)
+        if not args.no_lstm:
+            report["lstm"] = bench_lstm(args.repeats, max(10, args.block_steps // 3))
+    finally:
+        torch.set_num_threads(before)
+    report["note"] = "medians of interleaved repeats; ratios are medians of per-repeat ratios"
+    return report
+
+
+def print_learner(report: dict[str, Any]) -> None:
+    u = report["update"]
+    print(f"pixelreach learner benchmark ({report['machine']['cpu_count']} cpus; {report['note']})")
+    print(f"  update at batch {u['batch']}, 1 thread:")
+    for name, ms in u["ms"].items():
+        print(f"    {name:<34}{ms:>9.2f} ms  x{u['speedup'][name]:.2f}")
+    print("  act, batch 1:")
+    for name, ms in report["act"]["ms"].items():
+        print(f"    {name:<34}{ms:>9.3f} ms")
+    sections = [("train", "real training runs, 1 thread"), ("lstm", "LSTM agent on the arm")]
+    if "sb3" in report:
+        sb3 = report["sb3"]
+        title = f"vs SB3 DQN, batch 32, Adam, target net, {sb3['threads']} threads"
+        print(f"  {title}, {sb3['env_steps_each']} env steps each:")
+        for name, rate in sb3["steps_per_s"].items():
+            ratios = ""
+            if "speedup_vs_sb3_default" in sb3:
+                ratios = (
+                    f"  x{sb3['speedup_vs_sb3_default'][name]:.2f} vs SB3 default, "
+                    f"x{sb3['speedup_vs_sb3_like_for_like'][name]:.2f} vs SB3 + our net"
+                )
+            print(f"    {name:<34}{rate:>7.1f} steps/s{ratios}")
+    for key, title in sections:
+        if key in report:
+            print(f"  {title}:")
+            for name, rate in report[key]["steps_per_s"].items():
+                print(f"    {name:<34}{rate:>7.1f} steps/s")
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("learner", help="DQN update/act cost, training steps/s, vs SB3 DQN")
+    p.add_argument("--repeats", type=int, default=5, help="interleaved repeats (default 5)")
+    p.add_argument("--updates", type=int, default=30, help="updates per timed block")
+    p.add_argument("--block-steps", type=int, default=150, help="env steps per timed block")
+    p.add_argument("--train-episodes", type=int, default=3, help="episodes per real run (0 = skip)")
+    p.add_argument("--no-sb3", action="store_true", help="skip the Stable-Baselines3 runs")
+    p.add_argument("--no-lstm", action="store_true", help="skip the LSTM runs")
+    p.add_argument("--out", default="outputs/bench/learner.json", help="JSON file to write")
+    p.set_defaults(func=cmd_learner)
+
+
+def cmd_learner(args) -> int:
+    from pixelreach.training.files import write_json
+
+    report = run_all(args)
+    print_learner(report)
+    print(f"  wrote {write_json(report, args.out)}")
+    return 0

@@ -1,0 +1,23 @@
+"""The learner benchmark's pieces run, cheaply (the figures themselves are never asserted)."""
+
+from pixelreach.dqn import AgentConfig
+from pixelreach.tools import bench_learner
+from pixelreach.tools.bench import build_parser
+
+
+def test_learner_subcommand_is_registered():
+    args = build_parser().parse_args(["learner", "--no-sb3", "--repeats", "2"])
+    assert args.func is bench_learner.cmd_learner and args.no_sb3 and args.repeats == 2
+
+
+def test_update_and_act_benchmarks_report_every_variant():
+    update = bench_learner.bench_update(repeats=1, updates=1)
+    assert set(update["ms"]) == set(bench_learner.UPDATE_VARIANTS)
+    assert all(ms > 0 for ms in update["ms"].values())
+    act = bench_learner.bench_act(repeats=1, calls=2)
+    assert set(act["ms"]) == {"act (greedy)", "forward no_grad", "forward inference_mode"}
+
+
+def test_filled_agent_learns_at_once():
+    agent = bench_learner.filled_agent(AgentConfig(use_lstm=True, seq_len=4, burn_in=2))
+    assert agent.learn() is not None
