@@ -87,11 +87,12 @@ class AgentConfig:
     """Agent steps over which beta anneals linearly to 1 (agent steps); used with prioritized."""
     per_eps: float = 1e-6
     """Added to |TD error| so no priority is zero (Q units); used with prioritized."""
-    # Speed switches. Off by default: each changes the floating-point arithmetic of the update,
-    # so the default agent's seeded results stay exactly the report's.
-    channels_last: bool = False
+    # Speed switches. channels_last is on: it computes bit for bit what the NCHW weights did
+    # (tests/dqn/test_speed.py). The others change the update's rounding, so they are off and
+    # the default agent's seeded results stay exactly the report's.
+    channels_last: bool = True
     """Conv weights in channels_last memory format (a layout, no unit); the frames already are,
-    so the convolutions skip a weight reorder per call."""
+    so the convolutions run the same kernels minus a weight reorder per call."""
     fused_optimizer: bool = False
     """Adam's fused CPU/GPU kernel instead of the foreach one (a switch, no unit); Adam only."""
     bf16: bool = False

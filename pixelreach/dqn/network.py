@@ -20,7 +20,9 @@ def _conv_block(c_in: int, c_out: int, i: int) -> list[tuple[str, nn.Module]]:
     return [
         (f"conv{i}", nn.Conv2d(c_in, c_out, kernel_size=5, stride=2)),
         (f"bn{i}", nn.BatchNorm2d(c_out)),
-        (f"relu{i}", nn.ReLU()),
+        # In place: BatchNorm's backward needs its input, not its output, so the output's buffer
+        # can be reused (the same values, one allocation less per block).
+        (f"relu{i}", nn.ReLU(inplace=True)),
     ]
 
 
@@ -108,7 +110,7 @@ class QNetwork(nn.Module):
         state. The trunk runs once over all B·T frames (one BatchNorm batch).
         """
         b, t = x.shape[:2]
-        features = self.trunk(x.flatten(0, 1)).view(b, t, -1)
+        features = self._trunk_frames(x).view(b, t, -1)
         if self.lstm is None:
             return self._q(features)
         outputs, _ = self._unroll(features, keep, hidden)
@@ -120,8 +122,15 @@ class QNetwork(nn.Module):
         if self.lstm is None:
             raise ValueError("sequence_state needs the LSTM")
         b, t = x.shape[:2]
-        features = self.trunk(x.flatten(0, 1)).view(b, t, -1)
+        features = self._trunk_frames(x).view(b, t, -1)
         return self._unroll(features, keep, None)[1]
+
+    def _trunk_frames(self, x: torch.Tensor) -> torch.Tensor:
+        # The agent's frames arrive channels_last; a time slice of them (burn-in) flattens into
+        # a copy, which must keep that layout or the convolutions take another kernel (other
+        # rounding, and slower). A no-op where the flatten is a view.
+        frames = x.flatten(0, 1)
+        return self.trunk(frames.contiguous(memory_format=torch.channels_last))
 
     def _unroll(
         self, features: torch.Tensor, keep: torch.Tensor, hidden: Hidden | None

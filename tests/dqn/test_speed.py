@@ -14,9 +14,10 @@ from .test_learning import Greedy, success_rate
 from .test_quirks import GOLDEN, seeded_run
 
 
-def test_speed_switches_are_off_by_default_and_must_be_bools():
+def test_only_the_exact_speed_switch_is_on_by_default_and_all_must_be_bools():
     cfg = AgentConfig()
-    assert not any(getattr(cfg, name) for name in SPEED_SWITCHES) and cfg.burn_in == 0
+    on = {name for name in SPEED_SWITCHES if getattr(cfg, name)}
+    assert on == {"channels_last"} and cfg.burn_in == 0
     for name in SPEED_SWITCHES:
         with pytest.raises(ValueError, match=f"AgentConfig.{name} must be a bool"):
             AgentConfig(**{name: "false"}).validate()
@@ -36,13 +37,21 @@ def test_validate_rejects_bad_speed_settings(cfg, match):
         AgentConfig(**cfg).validate()
 
 
-@pytest.mark.parametrize("name", list(GOLDEN))
+EXACT_CASES = {
+    **{name: cfg for name, (cfg, _) in GOLDEN.items()},
+    "lstm-burn-in": {"use_lstm": True, "lstm_size": 8, "burn_in": 1},  # sliced frames
+    "stack-dueling": {"frame_stack": 2, "dueling": True},
+}
+
+
+@pytest.mark.parametrize("name", list(EXACT_CASES))
 def test_channels_last_changes_nothing(name):
     # The frames already reach the first conv in channels_last layout, so the convolutions run
     # the same kernels either way; only the per-call weight reorder goes.
-    cfg, _ = GOLDEN[name]
-    actions, results, agent = seeded_run(**cfg)
+    cfg = EXACT_CASES[name]
+    actions, results, agent = seeded_run(**cfg, channels_last=False)
     cl_actions, cl_results, cl_agent = seeded_run(**cfg, channels_last=True)
+    assert not agent.online.trunk.conv1.weight.is_contiguous(memory_format=torch.channels_last)
     assert (actions, results) == (cl_actions, cl_results)
     for p, q in zip(agent.online.parameters(), cl_agent.online.parameters(), strict=True):
         assert torch.equal(p, q)
