@@ -83,21 +83,31 @@ def _spaces():
     return gym.spaces.Box(0, 255, FRAME, np.uint8), gym.spaces.Discrete(N_ACTIONS)
 
 
-UPDATE_VARIANTS = {
-    "fp32 (default)": {},
-    "channels_last": {"channels_last": True},
+# "_relu_copies": the ReLUs as they were before (out of place), for the before/after ratio.
+BEFORE = "fp32 before (NCHW weights, ReLU copies)"
+UPDATE_VARIANTS: dict[str, dict[str, Any]] = {
+    BEFORE: {"channels_last": False, "_relu_copies": True},
+    "fp32 defaults (channels_last, ReLU in place)": {},
     "bf16": {"bf16": True},
-    "channels_last + bf16": {"channels_last": True, "bf16": True},
     "Adam foreach": {"optimizer": "Adam"},
     "Adam fused": {"optimizer": "Adam", "fused_optimizer": True},
+    "Adam fused + bf16": {"optimizer": "Adam", "fused_optimizer": True, "bf16": True},
 }
 
 
+def _variant_agent(kw: dict[str, Any], batch: int) -> DQNAgent:
+    kw = dict(kw)
+    relu_copies = kw.pop("_relu_copies", False)
+    agent = filled_agent(AgentConfig(batch_size=batch, **kw))
+    if relu_copies:
+        for module in agent.online.modules():
+            if isinstance(module, torch.nn.ReLU):
+                module.inplace = False
+    return agent
+
+
 def bench_update(repeats: int, updates: int = 30, batch: int = 8) -> dict[str, Any]:
-    agents = {
-        name: filled_agent(AgentConfig(batch_size=batch, **kw))
-        for name, kw in UPDATE_VARIANTS.items()
-    }
+    agents = {name: _variant_agent(kw, batch) for name, kw in UPDATE_VARIANTS.items()}
 
     def block(agent: DQNAgent) -> Callable[[], float]:
         def run() -> float:
@@ -111,22 +121,19 @@ def bench_update(repeats: int, updates: int = 30, batch: int = 8) -> dict[str, A
     for agent in agents.values():  # warm-up: allocator, oneDNN primitive caches
         block(agent)()
     times = interleave({n: block(a) for n, a in agents.items()}, repeats)
-    base = times["fp32 (default)"]
-    ratio = {  # paired per repeat, then the median: steadier than a ratio of medians
-        n: round(statistics.median(b / t for b, t in zip(base, ts, strict=True)), 3)
-        for n, ts in times.items()
-    }
-    ratio["Adam fused"] = round(
-        statistics.median(
-            b / t for b, t in zip(times["Adam foreach"], times["Adam fused"], strict=True)
-        ),
-        3,
-    )
+
+    def paired(ref: str, name: str) -> float:  # per repeat, then the median
+        pairs = zip(times[ref], times[name], strict=True)
+        return round(statistics.median(r / t for r, t in pairs), 3)
+
+    ratio = {n: paired(BEFORE, n) for n in times}
+    for name in ("Adam fused", "Adam fused + bf16"):
+        ratio[name] = paired("Adam foreach", name)
     return {
         "batch": batch,
         "ms": {n: _median_ms(ts) for n, ts in times.items()},
         "speedup": ratio,
-        "speedup_note": "vs fp32 (default); Adam fused vs Adam foreach",
+        "speedup_note": f"vs {BEFORE}; Adam fused rows vs Adam foreach (RMSprop has no fused)",
     }
 
 
@@ -183,7 +190,7 @@ def train_steps_per_s(agent_overrides: dict[str, Any], episodes: int, seed: int 
 
 
 def bench_train(repeats: int, episodes: int) -> dict[str, Any]:
-    variants = {"defaults": {}, "channels_last + bf16": {"channels_last": True, "bf16": True}}
+    variants = {"defaults": {}, "bf16": {"bf16": True}}
     rates = interleave(
         {n: (lambda kw=kw: train_steps_per_s(kw, episodes)) for n, kw in variants.items()},
         repeats,
@@ -306,8 +313,8 @@ def bench_sb3(repeats: int, block_steps: int, threads: int = 2) -> dict[str, Any
     loops: dict[str, Any] = {}
     env_pr = [_make_env() for _ in range(2)]
     loops["pixelreach fp32"] = EnvLoop(sb3_like_agent(env_pr[0]), env_pr[0])
-    loops["pixelreach channels_last + bf16"] = EnvLoop(
-        sb3_like_agent(env_pr[1], channels_last=True, bf16=True), env_pr[1]
+    loops["pixelreach bf16 + fused Adam"] = EnvLoop(
+        sb3_like_agent(env_pr[1], bf16=True, fused_optimizer=True), env_pr[1]
     )
     try:
         loops["SB3 default CnnPolicy (NatureCNN)"] = SB3Loop(sb3_model(_make_env(), False))
@@ -410,10 +417,10 @@ def print_learner(report: dict[str, Any]) -> None:
     print(f"pixelreach learner benchmark ({report['machine']['cpu_count']} cpus; {report['note']})")
     print(f"  update at batch {u['batch']}, 1 thread:")
     for name, ms in u["ms"].items():
-        print(f"    {name:<34}{ms:>9.2f} ms  x{u['speedup'][name]:.2f}")
+        print(f"    {name:<46}{ms:>9.2f} ms  x{u['speedup'][name]:.2f}")
     print("  act, batch 1:")
     for name, ms in report["act"]["ms"].items():
-        print(f"    {name:<34}{ms:>9.3f} ms")
+        print(f"    {name:<46}{ms:>9.3f} ms")
     sections = [("train", "real training runs, 1 thread"), ("lstm", "LSTM agent on the arm")]
     if "sb3" in report:
         sb3 = report["sb3"]
@@ -426,12 +433,12 @@ def print_learner(report: dict[str, Any]) -> None:
                     f"  x{sb3['speedup_vs_sb3_default'][name]:.2f} vs SB3 default, "
                     f"x{sb3['speedup_vs_sb3_like_for_like'][name]:.2f} vs SB3 + our net"
                 )
-            print(f"    {name:<34}{rate:>7.1f} steps/s{ratios}")
+            print(f"    {name:<46}{rate:>7.1f} steps/s{ratios}")
     for key, title in sections:
         if key in report:
             print(f"  {title}:")
             for name, rate in report[key]["steps_per_s"].items():
-                print(f"    {name:<34}{rate:>7.1f} steps/s")
+                print(f"    {name:<46}{rate:>7.1f} steps/s")
 
 
 def add_parser(sub) -> None:
