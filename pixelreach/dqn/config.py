@@ -89,6 +89,20 @@ class AgentConfig:
     """Agent steps over which beta anneals linearly to 1 (agent steps); used with prioritized."""
     per_eps: float = 1e-6
     """Added to |TD error| so no priority is zero (Q units); used with prioritized."""
+    # Speed switches. channels_last is on: it computes bit for bit what the NCHW weights did
+    # (tests/dqn/test_speed.py). The others change the update's rounding, so they are off and
+    # the default agent's seeded results stay exactly the report's.
+    channels_last: bool = True
+    """Conv weights in channels_last memory format (a layout, no unit); the frames already are,
+    so the convolutions run the same kernels minus a weight reorder per call."""
+    fused_optimizer: bool = False
+    """Adam's fused CPU/GPU kernel instead of the foreach one (a switch, no unit); Adam only."""
+    bf16: bool = False
+    """Run the update's forward passes under bfloat16 autocast (a switch, no unit); losses,
+    targets and weights stay float32. Fast on CPUs with AMX and on recent GPUs."""
+    burn_in: int = 0
+    """With use_lstm: the first burn_in steps of each training sequence only warm up the LSTM
+    state, under no_grad and outside the loss (agent steps); 0 = off, must be < seq_len."""
 
     def validate(self, prefix: str = "") -> AgentConfig:
         """Raise ConfigError ``<prefix><key>=<value> <bound>`` for the first bad field (NaN and
@@ -114,7 +128,7 @@ class AgentConfig:
             checks.positive(f"{p}grad_clip_value", self.grad_clip_value)
         else:
             checks.finite(f"{p}grad_clip_value", self.grad_clip_value)
-        for name in ("target_update", "learning_starts", "augment_shift"):
+        for name in ("target_update", "learning_starts", "augment_shift", "burn_in"):
             checks.integer(f"{p}{name}", getattr(self, name), 0)
         if self.use_lstm:  # these assume single transitions; sequences would need their own
             refused = {
@@ -127,10 +141,25 @@ class AgentConfig:
                 checks.require(
                     f"{p}{name}", getattr(self, name), not on, "is not supported with use_lstm"
                 )
-        for name in QUIRKS:
+        for name in (*QUIRKS, *SPEED_SWITCHES):
             value = getattr(self, name)
-            # a string "false" would switch the quirk on
+            # a string "false" would switch it on
             checks.require(f"{p}{name}", value, isinstance(value, bool), "must be a bool")
+        checks.require(
+            f"{p}burn_in",
+            self.burn_in,
+            self.burn_in < self.seq_len,
+            f"must be below agent.seq_len={self.seq_len}",
+        )
+        checks.require(
+            f"{p}burn_in", self.burn_in, not self.burn_in or self.use_lstm, "needs use_lstm"
+        )
+        checks.require(
+            f"{p}fused_optimizer",
+            self.fused_optimizer,
+            not self.fused_optimizer or self.optimizer == "Adam",
+            "needs optimizer Adam",
+        )
         # The quirks reproduce the original agent, which had none of the later components.
         components = {
             "frame_stack": self.frame_stack != 1,
@@ -164,3 +193,6 @@ QUIRKS = (
     "bn_train_acting",
     "lstm_greedy_only",
 )
+
+# Switches that make the update cheaper without changing what it computes (up to rounding).
+SPEED_SWITCHES = ("channels_last", "fused_optimizer", "bf16")

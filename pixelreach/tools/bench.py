@@ -3,6 +3,7 @@
     pixelreach-bench env [--steps N] [--repeats R] [--out PATH]
     pixelreach-bench learn [--seeds ...] [--jobs 2] [-- train.py overrides]
     pixelreach-bench sac [--seeds ...] [--episodes 300] [-- train.py overrides]
+    pixelreach-bench learner [--repeats 5] [--no-sb3] [--no-lstm]   (see bench_learner.py)
 
 ``env`` times ``env.step`` of the default PixelReach-v0 (64x64 TinyRenderer camera, random
 actions, resets included) against the bare ``getCameraImage`` call the env makes for each frame,
@@ -254,6 +255,10 @@ def build_parser() -> argparse.ArgumentParser:
     sac.add_argument("--out", default="outputs/bench/sac.json", help="JSON file to write")
     sac.add_argument("overrides", nargs="*", help="train.py overrides after +experiment=reach_sac")
     sac.set_defaults(func=cmd_sac)
+
+    from pixelreach.tools import bench_learner
+
+    bench_learner.add_parser(sub)
     return parser
 
 
