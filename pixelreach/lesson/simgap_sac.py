@@ -2,13 +2,14 @@
 randomization, each evaluated greedily on every sim-gap preset.
 
     python -m pixelreach.lesson simgap [--seeds 3] [--episodes 300] [--eval-episodes 50]
-                                       [--jobs 2] [--out outputs/simgap_sac] [-- overrides]
+                                       [--jobs 2] [--out outputs/simgap_sac] [--reuse]
+                                       [-- overrides]
 
 Training is ``+experiment=reach_sac reward=shaped`` (the point task) through train.py, plus the
 overrides; the randomized policy adds ``env.domain_randomization=true`` (a new perturbed arm
-each episode, within the default preset's deviations). Evaluation is evaluate.py's, on presets none, mild, default and
-harsh. Writes simgap.md / simgap.csv / simgap.json: reach rate per policy and preset, median
-(range) over seeds.
+each episode, within the default preset's deviations). Evaluation is evaluate.py's, on presets
+none, mild, default and harsh. Writes simgap.md / simgap.csv / simgap.json: reach rate per
+policy and preset, median (range) over seeds. --reuse keeps the runs already in --out/runs.
 """
 
 from __future__ import annotations
@@ -46,9 +47,11 @@ def run_one(policy: str, seed: int, args: dict) -> dict:
         f"hydra.run.dir={run_dir}",
         *args["extra"],
     ]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    if proc.returncode != 0:
-        return {"policy": policy, "seed": seed, "error": proc.stderr.strip()[-1500:]}
+    # --reuse: a run directory with results.json has finished training; only evaluate it.
+    if not (args.get("reuse") and (run_dir / "results.json").exists()):
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        if proc.returncode != 0:
+            return {"policy": policy, "seed": seed, "error": proc.stderr.strip()[-1500:]}
     reach = {}
     for preset in PRESETS:
         res = evaluate(
@@ -99,6 +102,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--eval-episodes", type=int, default=50, help="greedy episodes / preset")
     parser.add_argument("--jobs", type=int, default=2, help="runs at a time (1 thread each)")
     parser.add_argument("--out", default="outputs/simgap_sac", help="directory to write")
+    parser.add_argument(
+        "--reuse", action="store_true", help="keep finished runs in --out/runs, train the rest"
+    )
     parser.add_argument("extra", nargs="*", help="more train.py overrides, after --")
     args = parser.parse_args(argv)
     if min(args.seeds, args.episodes, args.eval_episodes, args.jobs) < 1:
