@@ -1,14 +1,15 @@
 """Our SAC beside Stable-Baselines3's, on the same env, seeds, step budget and settings.
 
     pixelreach-bench sac [--seeds 0 1 2] [--episodes 300] [--out outputs/bench/sac.json]
-                         [-- train.py overrides, e.g. env.task=point reward=shaped]
+                         [-- train.py overrides, e.g. agent.batch_size=256]
 
 Ours runs through the training loop with ``+experiment=reach_sac`` (and the overrides) for
 ``--episodes`` episodes; SB3's ``SAC`` then trains on an env built from the same config for the
 same number of agent steps, with the same batch, network widths, update rate, learning rate,
 gamma, tau, replay size, random-action phase and entropy tuning, through its public API. Each
 side: training steps/s (env and learning, wall clock, 1 torch thread) and the reach rate of the
-last 100 episodes finished within the budget. Runs alternate ours/SB3 per seed so a change in the
+last 100 episodes finished within the budget, and steps per CPU second of the process (what a
+shared machine's wall clock blurs). Runs alternate ours/SB3 per seed so a change in the
 machine's load hits both. Needs ``pip install -e .[sb3]``.
 """
 
@@ -61,13 +62,17 @@ def compose(overrides: list[str]) -> Config:
 def run_ours(cfg: Config, out: Path) -> dict:
     from pixelreach.training.loop import train
 
+    cpu = time.process_time()
     results = train(cfg, out)
+    cpu = time.process_time() - cpu
     outcomes = [row["outcome"] for row in _rows(out)]
     return {
         "steps": results["steps"],
         "episodes": results["episodes"],
         "wall_seconds": results["wall_seconds"],
         "steps_per_second": results["steps"] / results["wall_seconds"],
+        "cpu_seconds": cpu,
+        "steps_per_cpu_second": results["steps"] / cpu,
         "reach_rate_last100": reach_rate(outcomes),
     }
 
@@ -106,15 +111,17 @@ def run_sb3(cfg: Config, steps: int) -> dict:
         device="cpu",
         verbose=0,
     )
-    t0 = time.perf_counter()
+    t0, cpu = time.perf_counter(), time.process_time()
     model.learn(total_timesteps=steps, progress_bar=False)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - cpu
     env.close()
     return {
         "steps": steps,
         "episodes": len(env.outcomes),
         "wall_seconds": wall,
         "steps_per_second": steps / wall,
+        "cpu_seconds": cpu,
+        "steps_per_cpu_second": steps / cpu,
         "reach_rate_last100": reach_rate(env.outcomes),
     }
 
@@ -149,12 +156,20 @@ def bench_sac(seeds: list[int], episodes: int, overrides: list[str], out: Path) 
         return statistics.median(values) if values else None
 
     summary = {
-        side: {k: median(side, k) for k in ("steps_per_second", "reach_rate_last100")}
+        side: {
+            k: median(side, k)
+            for k in ("steps_per_second", "steps_per_cpu_second", "reach_rate_last100")
+        }
         for side in ("ours", "sb3")
     }
     speedups = [r["ours"]["steps_per_second"] / r["sb3"]["steps_per_second"] for r in runs]
     summary["speedup_median"] = statistics.median(speedups)
     summary["speedups"] = speedups
+    # CPU seconds of this process: on a shared machine the wall clock also measures the others.
+    cpu_speedups = [
+        r["ours"]["steps_per_cpu_second"] / r["sb3"]["steps_per_cpu_second"] for r in runs
+    ]
+    summary["cpu_speedup_median"] = statistics.median(cpu_speedups)
     reach = summary["ours"]["reach_rate_last100"], summary["sb3"]["reach_rate_last100"]
     summary["pass"] = {
         f"speedup >= {TARGET_SPEEDUP}": summary["speedup_median"] >= TARGET_SPEEDUP,
@@ -191,7 +206,11 @@ def print_sac(report: dict) -> None:
     for side, name in (("ours", "pixelreach"), ("sb3", "Stable-Baselines3")):
         r = s[side]
         print(
-            f"  {name:<18} {r['steps_per_second']:.0f} steps/s (median), reach rate last 100 "
+            f"  {name:<18} {r['steps_per_second']:.0f} steps/s (median), "
+            f"{r['steps_per_cpu_second']:.0f} steps per CPU s, reach rate last 100 "
             f"{r['reach_rate_last100']}"
         )
-    print(f"  speedup {s['speedup_median']:.2f}x (target >= {TARGET_SPEEDUP}x); {s['pass']}")
+    print(
+        f"  speedup {s['speedup_median']:.2f}x wall, {s['cpu_speedup_median']:.2f}x CPU "
+        f"(target >= {TARGET_SPEEDUP}x); {s['pass']}"
+    )
