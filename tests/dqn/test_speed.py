@@ -19,7 +19,7 @@ def test_only_the_exact_speed_switch_is_on_by_default_and_all_must_be_bools():
     on = {name for name in SPEED_SWITCHES if getattr(cfg, name)}
     assert on == {"channels_last"} and cfg.burn_in == 0
     for name in SPEED_SWITCHES:
-        with pytest.raises(ValueError, match=f"AgentConfig.{name} must be a bool"):
+        with pytest.raises(ValueError, match=f"^{name}=.* must be a bool"):
             AgentConfig(**{name: "false"}).validate()
 
 
@@ -28,8 +28,8 @@ def test_only_the_exact_speed_switch_is_on_by_default_and_all_must_be_bools():
     [
         ({"use_lstm": True, "seq_len": 4, "burn_in": 4}, "burn_in"),
         ({"use_lstm": True, "burn_in": -1}, "burn_in"),
-        ({"burn_in": 2}, "burn_in needs use_lstm"),
-        ({"fused_optimizer": True}, "fused_optimizer needs optimizer Adam"),
+        ({"burn_in": 2}, "burn_in=2 needs use_lstm"),
+        ({"fused_optimizer": True}, "fused_optimizer=True needs optimizer Adam"),
     ],
 )
 def test_validate_rejects_bad_speed_settings(cfg, match):
