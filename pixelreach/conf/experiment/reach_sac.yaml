@@ -20,8 +20,10 @@ agent:
   hidden_sizes: [64, 64]  # units per hidden layer, actor and each critic
   batch_size: 128  # transitions per update
   learning_starts: 1000  # agent steps of uniform random torques first (20-40 episodes)
-  # Gradient updates per agent step: 2 reached 0.89 of the last 100 of 300 episodes where 1
-  # reached 0.66 (seed 0); the env's 12 physics substeps cost more than a 64-64 update does.
+  # Gradient updates per agent step: with 2, the last 100 of 300 episodes reached 0.89 (seed 0)
+  # and 0.69 (seed 1); with 1, 0.66 (seed 0). Short of the 0.95 target (docs/lesson.md); the
+  # env's 12 physics substeps cost about as much CPU as a 64-64 update. Tried on seed 0 and
+  # worse: alpha_init 0.1 (0.59, with 2 updates 0.60), and gamma 0.95 with it (0.79).
   updates_per_step: 2
   replay_size: 100000  # transitions: every step of a 300-episode run
   gamma: 0.98  # per agent step: a 5 s horizon is ~50 steps, 1/(1-0.98) = 50
