@@ -85,9 +85,10 @@ def _spaces():
 
 # "_relu_copies": the ReLUs as they were before (out of place), for the before/after ratio.
 BEFORE = "fp32 before (NCHW weights, ReLU copies)"
+DEFAULTS = "fp32 defaults (channels_last, ReLU in place)"
 UPDATE_VARIANTS: dict[str, dict[str, Any]] = {
     BEFORE: {"channels_last": False, "_relu_copies": True},
-    "fp32 defaults (channels_last, ReLU in place)": {},
+    DEFAULTS: {},
     "bf16": {"bf16": True},
     "Adam foreach": {"optimizer": "Adam"},
     "Adam fused": {"optimizer": "Adam", "fused_optimizer": True},
@@ -199,6 +200,26 @@ def bench_train(repeats: int, episodes: int) -> dict[str, Any]:
         "episodes_per_run": episodes,
         "steps_per_s": {n: round(statistics.median(r), 1) for n, r in rates.items()},
         "runs_steps_per_s": {n: [round(x, 1) for x in r] for n, r in rates.items()},
+    }
+
+
+def sum_of_parts(report: dict[str, Any]) -> dict[str, Any]:
+    """A default training run's steps/s against what its parts cost timed alone: one update, one
+    greedy act (an upper bound: exploring steps skip the forward pass) and one env.step."""
+    from pixelreach.tools.bench import bench_env
+
+    env = bench_env(steps=500, repeats=3, warmup=100)["results"]
+    parts = {
+        "update_ms": report["update"]["ms"][DEFAULTS],
+        "act_ms": report["act"]["ms"]["act (greedy)"],
+        "env_step_ms": round(env["step_ms"], 3),
+    }
+    predicted = 1e3 / sum(parts.values())
+    measured = report["train"]["steps_per_s"]["defaults"]
+    return parts | {
+        "predicted_steps_per_s": round(predicted, 1),
+        "measured_steps_per_s": measured,
+        "measured_over_predicted": round(measured / predicted, 3),
     }
 
 
@@ -402,6 +423,7 @@ def run_all(args) -> dict[str, Any]:
         report["act"] = bench_act(args.repeats)
         if args.train_episodes:
             report["train"] = bench_train(max(1, args.repeats // 2), args.train_episodes)
+            report["parts"] = sum_of_parts(report)
         if not args.no_sb3:
             report["sb3"] = bench_sb3(args.repeats, args.block_steps)
         if not args.no_lstm:
@@ -421,6 +443,14 @@ def print_learner(report: dict[str, Any]) -> None:
     print("  act, batch 1:")
     for name, ms in report["act"]["ms"].items():
         print(f"    {name:<46}{ms:>9.3f} ms")
+    if "parts" in report:
+        p = report["parts"]
+        print(
+            f"  a default run against its parts: update {p['update_ms']:.2f} + act "
+            f"{p['act_ms']:.2f} + env.step {p['env_step_ms']:.2f} ms -> "
+            f"{p['predicted_steps_per_s']:.1f} steps/s predicted, {p['measured_steps_per_s']:.1f}"
+            f" measured (x{p['measured_over_predicted']:.2f})"
+        )
     sections = [("train", "real training runs, 1 thread"), ("lstm", "LSTM agent on the arm")]
     if "sb3" in report:
         sb3 = report["sb3"]
