@@ -27,20 +27,32 @@ def compose_cfg(*overrides: str):
     "override",
     [f"+experiment={n}" for n in presets("experiment")]
     + [f"objective={n}" for n in presets("objective")]
-    + [f"reward={n}" for n in presets("reward")],
+    + [f"reward={n}" for n in presets("reward")]
+    + [f"agent={n}" for n in presets("agent") if n == "dqn"]
+    + [f"agent={n} env.control=torque env.obs=state" for n in presets("agent") if n != "dqn"]
+    + [f"+quirks={n}" for n in presets("quirks")]
+    + [f"+components={n}" for n in presets("components")],
 )
 def test_every_preset_composes_and_validates(override):
-    cfg = compose_cfg(override)
+    cfg = compose_cfg(*override.split())
     with open_dict(cfg):
         del cfg["hydra"]  # composed only to prove the preset's hydra/ overrides exist
     typed = validate(cfg)
     assert isinstance(typed, Config)
-    group, _, name = override.lstrip("+").partition("=")
+    group, _, name = override.split()[0].lstrip("+").partition("=")
     if group in ("objective", "reward"):
         assert getattr(typed.env, group) == name
+    if group == "agent":
+        assert typed.agent.kind == name
 
 
 def test_the_groups_are_all_there():
     assert presets("objective") == ["arm", "gripper"]
     assert set(presets("reward")) == {"report", "sparse", "shaped", "misshaped", "potential"}
-    assert {"debug", "report", "lr_study", "tune"} <= set(presets("experiment"))
+    assert {"debug", "report", "lr_study", "tune", "original", "quirks"} <= set(
+        presets("experiment")
+    )
+    assert presets("agent") == ["dqn", "sac", "td3"]
+    assert {"all", "none"} <= set(presets("quirks")) and {"all", "none"} <= set(
+        presets("components")
+    )
