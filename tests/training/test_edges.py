@@ -180,8 +180,8 @@ def _spoil(kind: str, finished: Path, target: Path) -> Path:
         elif kind == "network shape":
             bundle["config"]["env"]["camera"]["width"] = 48  # weights are for 64 pixels
         elif kind == "non-finite weights":
-            weight = next(iter(bundle["agent"]["online"]))
-            bundle["agent"]["online"][weight].view(-1)[0] = float("nan")
+            weight = bundle["agent"]["online"][next(iter(bundle["agent"]["online"]))]
+            weight[(0,) * weight.dim()] = float("nan")  # any layout (conv weights are NHWC)
         torch.save(bundle, ckpt)
     return run
 
