@@ -19,8 +19,8 @@ install:  ## create .venv and install pixelreach (editable) with the dev tools
 test:  ## the default test suite (a few minutes on 2 cores)
 	$(BIN)/python -m pytest -q
 
-test-slow:  ## every test, the slow ones too (learning on the real arm, the wheel)
-	$(BIN)/python -m pytest -q -m ""
+test-slow:  ## the slow tests only: learning on the real arm, long CLI scenarios (CI runs them)
+	$(BIN)/python -m pytest -q -m slow
 
 test-wheel:  ## build the wheel, install it in a fresh venv, train/evaluate/study from elsewhere
 	TORCH="$(TORCH)" $(BIN)/python -m pytest -q -m wheel tests/test_wheel.py

@@ -89,7 +89,8 @@ class _Kinematic(Actuator):
         touch = self.world.move(
             self.targets(action, gain, bias), self.cfg.substeps, self.stop_links
         )
-        self.arm.velocities = (self.arm.angles - before) / self.cfg.step_seconds
+        if self.cfg.obs == "state":  # only a state observation shows them; pixels skip the cost
+            self.arm.velocities = (self.arm.angles - before) / self.cfg.step_seconds
         return touch
 
     def targets(self, action, gain: float, bias: float) -> np.ndarray:

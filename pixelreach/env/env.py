@@ -10,6 +10,7 @@ per episode (simgap.py).
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import gymnasium as gym
@@ -92,7 +93,8 @@ class PixelReachEnv(gym.Env):
         self._step += 1
         frame = self.arm.middle_frame()
         tip, previous = self.arm.tip(frame), self._tip
-        self._tip, speed = tip, float(np.linalg.norm(tip - previous)) / self.cfg.step_seconds
+        moved = tip - previous  # np.linalg.norm's own arithmetic, without its overhead
+        self._tip, speed = tip, math.sqrt(moved.dot(moved)) / self.cfg.step_seconds
         distance = self.task.distance(frame)
         outcome = self.task.outcome(touch, self._step, distance)
         reward, terms = self.task.reward(outcome, distance, self._step, self.actuator.effort)

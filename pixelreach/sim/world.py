@@ -55,15 +55,17 @@ class World:
             self.tube = sim.create_cylinder(
                 tube.radius, tube.length, (tube.x, 0.0, tube.length / 2), tube.rgba
             )
-            self.tube_x, self.tube_y = tube.x, 0.0
+            self.place_tube(tube.x)
 
     def place_tube(self, x: float, y: float = 0.0) -> None:
         self.tube_x, self.tube_y = float(x), float(y)
         self.sim.move_body(self.tube, (self.tube_x, self.tube_y, self.spec.length / 2))
+        r, length = self.spec.radius, self.spec.length
+        # read on every step: built once per placement
+        self._tube_aabb = np.array([[x - r, y - r, 0.0], [x + r, y + r, length]])
 
     def tube_aabb(self) -> np.ndarray:
-        r, length, x, y = self.spec.radius, self.spec.length, self.tube_x, self.tube_y
-        return np.array([[x - r, y - r, 0.0], [x + r, y + r, length]])
+        return self._tube_aabb
 
     def add_marker(self, radius: float, rgba) -> int:
         """A drawn, non-colliding sphere (moved with ``sim.move_body``)."""

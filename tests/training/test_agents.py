@@ -174,6 +174,7 @@ def test_resume_from_a_checkpoint_equals_an_unbroken_run(tmp_path, kind):
     assert strip_volatile(whole) == strip_volatile(resumed)
 
 
+@pytest.mark.slow
 def test_sac_interrupted_mid_episode_resumes_exactly(tmp_path):
     args = [*SMALL, "train.episodes=6", "train.checkpoint_every=2", "seed=5"]
     whole = tmp_path / "whole"

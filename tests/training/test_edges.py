@@ -65,6 +65,7 @@ def test_two_runs_started_together_get_their_own_directories(tmp_path, cli):
     assert all((r / "results.json").is_file() for r in runs)
 
 
+@pytest.mark.slow
 def test_a_running_runs_directory_is_refused_and_left_alone(tmp_path, cli):
     run = tmp_path / "run"
     long = ["+experiment=debug", "train.episodes=500", "train.checkpoint_every=1"]
@@ -87,6 +88,7 @@ def test_a_running_runs_directory_is_refused_and_left_alone(tmp_path, cli):
 # -------------------------------------------------- 2. a resume keeps the run's record
 
 
+@pytest.mark.slow
 def test_a_resume_keeps_the_record_and_logs_itself(tmp_path, cli):
     run = tmp_path / "run"
     assert cli.run("train.py", *TINY, "seed=3", f"hydra.run.dir={run}").returncode == 0
@@ -123,6 +125,7 @@ def test_a_finished_resume_removes_the_old_failure_and_the_study_trusts_newer_re
 # -------------------------------------------------- 3. train.repeats resumes as a whole
 
 
+@pytest.mark.slow
 def test_a_repeats_run_resumes_from_its_parent(tmp_path, cli):
     run = tmp_path / "run"
     args = ["+experiment=debug", "train.repeats=2", "train.episodes=12", "train.checkpoint_every=1"]
@@ -237,6 +240,7 @@ def test_sigterm_while_training_checkpoints_in_one_line(tmp_path, cli):
     assert f"resume with train.resume={run}" in cli.error(proc)
 
 
+@pytest.mark.slow
 def test_an_interrupt_while_recording_videos_leaves_whole_files_and_images_once(tmp_path, cli):
     run = tmp_path / "run"
     args = ["+experiment=debug", "train.episodes=1", "env.max_steps=10", "train.video_episodes=2"]
@@ -416,6 +420,7 @@ def test_curves_by_episode_and_by_agent_step_stable_image_tags_typed_hparams(fin
 # -------------------------------------------------- 16. the README's commands, literally
 
 
+@pytest.mark.slow
 def test_a_relative_resume_works_with_chdir(tmp_path, cli):
     assert cli.run("train.py", *TINY, "hydra.run.dir=runs/a", cwd=tmp_path).returncode == 0
     proc = cli.run(
