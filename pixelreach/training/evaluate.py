@@ -194,7 +194,7 @@ def run_episodes(
     views = env.render_mode == "rgb_array"
     realtime = env.cfg.step_seconds if args.render == "human" else 0.0
     for k, options in enumerate(placements):
-        seed = args.seed + k if options is None else None
+        seed = args.seed + k  # with placements too: what they leave open (noise) repeats
         keep = k < record
         played = play_greedy(
             env,

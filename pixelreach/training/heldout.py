@@ -40,9 +40,11 @@ class EvalRecord:
         }
 
 
-def reach_rate(env: PixelReachEnv, agent, placements: list[dict]) -> float:
-    """Greedy episodes, one per placement: the fraction won."""
-    wins = [play_greedy(env, agent, options=p).outcome == "win" for p in placements]
+def reach_rate(env: PixelReachEnv, agent, placements: list[dict], seed: int) -> float:
+    """Greedy episodes, one per placement, episode i reset with ``seed + i`` (what a placement
+    leaves open, a randomized arm say, is the same at every evaluation): the fraction won."""
+    played = (play_greedy(env, agent, seed=seed + i, options=p) for i, p in enumerate(placements))
+    wins = [p.outcome == "win" for p in played]
     return sum(wins) / len(wins)
 
 
@@ -62,11 +64,11 @@ class HeldOut:
         """Play the held-out set; with a curriculum, widen the training range when the policy
         reaches ``curriculum_threshold`` on placements of the range it trains on."""
         c, level = self.cfg, self.train_env.task.level
-        rate = reach_rate(self.env, agent, self.placements)
+        rate = reach_rate(self.env, agent, self.placements, c.eval_seed)
         out = {"reach_rate": rate, "level": level}
         if c.curriculum and level < 1.0:
             here = self.env.evaluation_placements(c.eval_episodes, c.eval_seed, level)
-            out["reach_rate_at_level"] = at_level = reach_rate(self.env, agent, here)
+            out["reach_rate_at_level"] = at_level = reach_rate(self.env, agent, here, c.eval_seed)
             if at_level >= c.curriculum_threshold:
                 self.train_env.set_difficulty(min(1.0, level + c.curriculum_step))
         record.episodes.append(episode)
