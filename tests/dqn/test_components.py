@@ -364,6 +364,7 @@ def test_save_load_continues_exactly_with_every_component_on(tmp_path):
         assert torch.equal(p, q)
 
 
+@pytest.mark.slow
 def test_learns_the_fake_env_with_every_component_on():
     env = DotLineEnv()
     cfg = AgentConfig(replay_memory=3000, **ALL_ON)

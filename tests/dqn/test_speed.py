@@ -112,7 +112,7 @@ def test_bf16_update_is_close_to_fp32_and_keeps_fp32_weights(use_lstm):
 @pytest.mark.parametrize(
     "cfg",
     [
-        AgentConfig(replay_memory=3000, bf16=True),
+        pytest.param(AgentConfig(replay_memory=3000, bf16=True), marks=pytest.mark.slow),
         pytest.param(
             AgentConfig(replay_memory=3000, use_lstm=True, seq_len=8, burn_in=4, batch_size=4),
             marks=pytest.mark.slow,

@@ -74,6 +74,7 @@ def test_study_rejects_a_missing_directory(tmp_path, capsys):
     assert "no such sweep directory" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_submitit_local_launcher_runs_a_grid(tmp_path):
     pytest.importorskip("hydra_plugins.hydra_submitit_launcher")
     sweep = tmp_path / "sweep"
@@ -83,6 +84,7 @@ def test_submitit_local_launcher_runs_a_grid(tmp_path):
     assert sorted(r["config"]["lr"] for r in results) == [0.001, 0.01]
 
 
+@pytest.mark.slow
 def test_optuna_tune_writes_its_best_trial(tmp_path):
     pytest.importorskip("hydra_plugins.hydra_optuna_sweeper")
     sweep = tmp_path / "tune"

@@ -387,6 +387,7 @@ def test_a_refused_config_leaves_no_parent_directories(tmp_path, cli):
     assert not (tmp_path / "x").exists()
 
 
+@pytest.mark.slow
 def test_results_and_episodes_get_the_umask(tmp_path, cli):
     run = tmp_path / "run"
     proc = cli.run("train.py", *TINY, f"hydra.run.dir={run}", preexec_fn=lambda: os.umask(0o022))

@@ -167,6 +167,7 @@ def test_non_finite_loss_stops_with_a_checkpoint(tmp_path, monkeypatch):
     assert (tmp_path / "checkpoint.pt").is_file()
 
 
+@pytest.mark.slow
 def test_interrupt_then_resume_equals_an_unbroken_run(tmp_path):
     args = [*SMALL, "train.episodes=12", "train.checkpoint_every=2", "seed=5"]
     whole = tmp_path / "whole"
