@@ -82,20 +82,18 @@ class PixelReachEnv(gym.Env):
         self.arm.reset(options.get("angles"))
         self.actuator.reset()
         self._step = 0
-        frame = self.arm.middle_frame()
-        self._tip = self.arm.tip(frame)
-        distance = self.task.begin(frame)
+        self._tip = self.arm.tip()
+        distance = self.task.begin()
         return self.observe(), self._info(None, distance, 0.0, {}, self.arm.limit_hits())
 
     def step(self, action):
         self.task.advance()
         touch = self.actuator.step(action)
         self._step += 1
-        frame = self.arm.middle_frame()
-        tip, previous = self.arm.tip(frame), self._tip
+        tip, previous = self.arm.tip(), self._tip
         moved = tip - previous  # np.linalg.norm's own arithmetic, without its overhead
         self._tip, speed = tip, math.sqrt(moved.dot(moved)) / self.cfg.step_seconds
-        distance = self.task.distance(frame)
+        distance = self.task.distance()
         outcome = self.task.outcome(touch, self._step, distance)
         reward, terms = self.task.reward(outcome, distance, self._step, self.actuator.effort)
         terminated = outcome in self.task.terminal

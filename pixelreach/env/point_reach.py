@@ -58,12 +58,12 @@ class PointReach(Task):
         """The goal (metres), what a state observation shows."""
         return tuple(self.goal)
 
-    def distance(self, frame) -> float:
+    def distance(self) -> float:
         """The tip (gripper_middle's far end) to the goal, metres."""
-        return float(np.linalg.norm(self.arm.tip(frame) - self.goal))
+        return float(np.linalg.norm(self.arm.tip() - self.goal))
 
-    def begin(self, frame) -> float:
-        distance = self.distance(frame)
+    def begin(self) -> float:
+        distance = self.distance()
         self.reward_fn.reset(distance)
         return distance
 

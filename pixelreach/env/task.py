@@ -157,12 +157,12 @@ class TubeTouch(Task):
         """The tube's centre (metres), what a state observation shows."""
         return (self.world.tube_x, self.world.tube_y, self.world.spec.length / 2)
 
-    def distance(self, frame) -> float:
+    def distance(self) -> float:
         """gripper_middle's box to the tube's (metres), the original's BoxDistance."""
-        return box_distance(self.arm.middle_aabb(frame), self.world.tube_aabb())
+        return box_distance(self.arm.middle_aabb(), self.world.tube_aabb())
 
-    def begin(self, frame) -> float:
-        distance = self.distance(frame)
+    def begin(self) -> float:
+        distance = self.distance()
         self.reward_fn.reset(distance)
         return distance
 

@@ -73,6 +73,7 @@ class Arm:
         self._middle = self.link_index["gripper_middle"]
         self.angles = np.zeros(len(self.joints))
         self.velocities = np.zeros(len(self.joints))  # rad/s, as the physics has them
+        self._pose: tuple | None = None  # gripper_middle's (frame, aabb) until the joints move
         self._init_dynamics()
         self.reset()
 
@@ -108,6 +109,7 @@ class Arm:
 
     def set_angles(self, angles) -> None:
         self.angles = np.array(angles, dtype=np.float64)
+        self._pose = None
         for j, a in zip(self.joints, self.angles, strict=True):
             self.sim.teleport_joint(self.body, j, a)
 
@@ -119,12 +121,14 @@ class Arm:
     def set_state(self, angles, velocities) -> None:
         self.angles = np.array(angles, dtype=np.float64)
         self.velocities = np.array(velocities, dtype=np.float64)
+        self._pose = None
         for j, a, v in zip(self.joints, self.angles, self.velocities, strict=True):
             self.sim.teleport_joint(self.body, j, a, v)
 
     def sync(self) -> None:
         """Read back where the physics moved the joints."""
         self.angles, self.velocities = self.read_angles()
+        self._pose = None
 
     def limit_hits(self, angles=None) -> int:
         """How many controlled joints are at (or past) a limit."""
@@ -149,6 +153,7 @@ class Arm:
                 outward = v[i] > 0 if over[i] else v[i] < 0
                 self.sim.teleport_joint(self.body, self.joints[i], limit, 0.0 if outward else v[i])
                 q[i] = limit
+                self._pose = None
         return (q <= self.lower + LIMIT_TOL) | (q >= self.upper - LIMIT_TOL)
 
     def torque_mode(self, friction: float = 0.0) -> None:
@@ -164,9 +169,10 @@ class Arm:
             self.sim.set_mass(self.body, link, mass * scale, [i * scale for i in inertia])
         self.mass_scale = scale
 
-    def dynamics_state(self) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray]]:
+    def dynamics_state(self) -> np.ndarray:
         """From one getLinkStates call: the joint torques (N·m) that hold the *nominal* arm still
-        against gravity, and gripper_middle's frame (for the contact check).
+        against gravity; gripper_middle's frame, read by the same call, is kept for the contact
+        check.
 
         Gravity is along z, so joint j needs -g_z (a_x m_y - a_y m_x), with a its world axis and
         m = sum_i m_i (c_i - p_j) over the links i it carries (c_i their centres of mass).
@@ -187,20 +193,30 @@ class Arm:
             my = moment[row, 1] - self._carried_mass[row] * py
             torques[row] = -gz * (wx * my - wy * mx)
         middle = states[self._middle]
-        return torques, (np.asarray(middle[4]), self.sim.rotation(middle[5]))
+        frame = (np.asarray(middle[4]), self.sim.rotation(middle[5]))
+        self._pose = (frame, None)  # read after the physics step: the pose as it is now
+        return torques
 
     def gravity_compensation(self) -> np.ndarray:
         """Joint torques (N·m) that hold the nominal arm still against gravity where it is."""
-        return self.dynamics_state()[0]
+        return self.dynamics_state()
 
     # -- geometry -------------------------------------------------------------------------------
+    # A kinematic step reads gripper_middle's pose three times (before the move, after it, for
+    # the reward): it is read from pybullet once per pose and kept until the joints move.
     def middle_frame(self) -> tuple[np.ndarray, np.ndarray]:
-        return self.sim.link_pose(self.body, self._middle)
+        if self._pose is None:
+            self._pose = (self.sim.link_pose(self.body, self._middle), None)
+        return self._pose[0]
 
-    def middle_aabb(self, frame=None) -> np.ndarray:
-        pos, rot = frame if frame is not None else self.middle_frame()
-        return oriented_box_aabb(pos, rot, MIDDLE_OFFSET, MIDDLE_HALF)
+    def middle_aabb(self) -> np.ndarray:
+        frame = self.middle_frame()
+        box = self._pose[1]
+        if box is None:
+            box = oriented_box_aabb(*frame, MIDDLE_OFFSET, MIDDLE_HALF)
+            self._pose = (frame, box)
+        return box
 
-    def tip(self, frame=None) -> np.ndarray:
-        pos, rot = frame if frame is not None else self.middle_frame()
+    def tip(self) -> np.ndarray:
+        pos, rot = self.middle_frame()
         return pos + rot @ TIP_OFFSET

@@ -71,11 +71,11 @@ class World:
         """A drawn, non-colliding sphere (moved with ``sim.move_body``)."""
         return self.sim.create_marker(radius, (0.0, 0.0, -1.0), rgba)
 
-    def touch(self, frame=None) -> Touch:
+    def touch(self) -> Touch:
         links = ()
         if self.tube is not None:
             links = self.sim.touching_links(self.tube, self.arm.body, self.contact_margin)
-        grounded = bool(self.arm.middle_aabb(frame)[0, 2] <= self.ground_z)
+        grounded = bool(self.arm.middle_aabb()[0, 2] <= self.ground_z)
         return Touch(frozenset(self.arm.link_names[i] for i in links), grounded)
 
     def _clear_of_everything(self, reach: float) -> bool:
@@ -109,14 +109,14 @@ class World:
         arm, sim = self.arm, self.sim
         torques = np.asarray(torques, dtype=np.float64)
         touch = Touch(frozenset(), False)
-        hold, _ = arm.dynamics_state()
+        hold = arm.dynamics_state()
         limited = np.zeros(len(arm.joints), dtype=bool)
         for _ in range(steps):
             sim.apply_torques(arm.body, arm.joints, torques + hold if compensate else torques)
             sim.step()
             limited |= arm.check_limits(hard_limits)
-            hold, frame = arm.dynamics_state()
-            touch = self.touch(frame)
+            hold = arm.dynamics_state()
+            touch = self.touch()
             if touch.grounded or touch.links & stop_links:
                 break
         arm.sync()

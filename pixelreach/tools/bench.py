@@ -28,7 +28,7 @@ from pixelreach.training.files import write_json
 ENV_TARGETS = {
     "steps_per_s_floor": 300.0,  # below this a laptop run of the report takes too long
     "steps_per_s_aim": 1000.0,
-    "step_over_render_max": 1.3,  # a step should cost little more than its frame
+    "step_over_render_max": 1.2,  # a step should cost little more than its frame
 }
 
 

@@ -125,7 +125,7 @@ def test_annulus_option_puts_the_tube_at_that_radius_and_angle(make_env):
     np.testing.assert_allclose(info["target"][:2], [1.15 * math.cos(1.2), 1.15 * math.sin(1.2)])
     np.testing.assert_allclose(tube_xy(env), info["target"][:2])
     # the tube's box sits there too: the distance is to the placed tube
-    assert info["distance"] == pytest.approx(env.task.distance(env.arm.middle_frame()))
+    assert info["distance"] == pytest.approx(env.task.distance())
 
 
 def test_widened_base_turns_past_the_urdf_limit_and_touches_the_tube(make_env):
