@@ -10,7 +10,6 @@ Double DQN are options; the defaults reproduce the original's choices otherwise.
 
 from __future__ import annotations
 
-import contextlib
 import copy
 import dataclasses
 from pathlib import Path
@@ -19,23 +18,15 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import torch
-import torch.nn.functional as F
 
-from pixelreach.dqn.augment import random_shift
 from pixelreach.dqn.config import AgentConfig
+from pixelreach.dqn.loss import TDLoss, to_input
 from pixelreach.dqn.network import Hidden, QNetwork
 from pixelreach.dqn.per import PrioritizedReplay
 from pixelreach.dqn.quirks import LateTransitions, init_like_torch_0_3
 from pixelreach.dqn.replay import ReplayMemory
-from pixelreach.dqn.sampling import build_batch, stack_frames
+from pixelreach.dqn.sampling import component_batch, stack_frames
 from pixelreach.dqn.schedule import epsilon_at
-
-
-def td_target(
-    reward: torch.Tensor, terminated: torch.Tensor, next_value: torch.Tensor, gamma: float
-) -> torch.Tensor:
-    """r + γ·(1 − terminated)·V(s'): terminated transitions don't bootstrap, truncated do."""
-    return reward + gamma * (~terminated).to(reward.dtype) * next_value
 
 
 class DQNAgent:
@@ -88,6 +79,7 @@ class DQNAgent:
         if self.cfg.target_update > 0:
             self.target = copy.deepcopy(self.online)
             self.target.requires_grad_(False)
+        self.loss = TDLoss(self.online, self.target, self.cfg, self.device)
         # After the whole network exists: the original built its head lazily, in the first
         # forward(), after the optimizer, so the head never trained (lazy_head brings that back).
         opt_cls = {"RMSprop": torch.optim.RMSprop, "Adam": torch.optim.Adam}[self.cfg.optimizer]
@@ -134,8 +126,7 @@ class DQNAgent:
 
     def _input(self, frames: np.ndarray) -> torch.Tensor:
         """uint8 (..., H, W, C) → float (..., C, H, W) on the device, converted once."""
-        x = torch.from_numpy(frames).to(self.device).movedim(-1, -3).float()
-        return x.div_(255.0) if self.cfg.scale_input else x
+        return to_input(frames, self.device, self.cfg.scale_input)
 
     def reset_hidden(self) -> None:
         """Zero the acting LSTM state and frame stack (greedy evaluation episodes, which store
@@ -207,109 +198,11 @@ class DQNAgent:
 
     # -------------------------------------------------------------- learning
 
-    def _next_values(
-        self, online_next_q: torch.Tensor | None, target_next_q: torch.Tensor
-    ) -> torch.Tensor:
-        """max_a Q_target(s', a), or Q_target(s', argmax_a Q_online(s', a)) for Double DQN."""
-        if self.cfg.double_dqn and online_next_q is not None:
-            best = online_next_q.argmax(dim=-1, keepdim=True)
-            return target_next_q.gather(-1, best).squeeze(-1)
-        return target_next_q.max(dim=-1).values
-
-    @property
-    def _sequences(self) -> bool:
-        """Train on sequences; the original's LSTM (lstm_greedy_only) saw single transitions."""
-        return self.cfg.use_lstm and not self.cfg.lstm_greedy_only
-
-    def _terminated(self, batch: dict[str, np.ndarray]) -> torch.Tensor:
-        """The target mask; all False with bootstrap_terminal (the original never masked)."""
-        terminated = torch.from_numpy(batch["terminated"]).to(self.device)
-        return torch.zeros_like(terminated) if self.cfg.bootstrap_terminal else terminated
-
     def td_loss(
         self, batch: dict[str, np.ndarray]
     ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """(loss, Q(s, a), target) for a batch from ReplayMemory.sample, or from
-        sample_sequences with use_lstm (then Q and target are flattened over the valid steps;
-        with lstm_greedy_only a sample batch, each transition from a zero LSTM state).
-
-        Runs the networks in their current mode; learn() sets train mode, where the no-grad
-        s' pass also moves the BatchNorm running statistics (s' frames are the same
-        distribution as s, so the acting statistics stay representative)."""
-        if self._sequences:
-            return self._sequence_loss(batch)
-        dev = self.device
-        action = torch.from_numpy(batch["action"]).to(dev)
-        reward = torch.from_numpy(batch["reward"]).to(dev)
-        terminated = self._terminated(batch)
-        discount = batch.get("discount")  # n-step etc.: γ^m, 0 where terminated
-        with self._autocast():
-            q, _ = self.online(self._input(batch["obs"]))  # LSTM: hidden None, a zero state
-        q_sa = q.float().gather(1, action[:, None]).squeeze(1)  # (B,): no B×B broadcast
-        # s' in separate no-grad passes: cheaper than one grad pass over [s; s'], whose backward
-        # would cover 2B frames.
-        with torch.no_grad():
-            next_x = self._input(batch["next_obs"])
-            with self._autocast():
-                if self.target is None:
-                    online_next = None  # Double DQN without a target net is plain DQN
-                    target_next = self.online(next_x)[0]
-                else:
-                    online_next = self.online(next_x)[0] if self.cfg.double_dqn else None
-                    target_next = self.target(next_x)[0]
-            next_v = self._next_values(online_next, target_next).float()
-            if discount is None:
-                target = td_target(reward, terminated, next_v, self.cfg.gamma)
-            else:
-                target = reward + torch.from_numpy(discount).to(dev) * next_v
-        if "weight" in batch:  # prioritized replay's importance weights
-            weight = torch.from_numpy(batch["weight"]).to(dev)
-            per_sample = F.smooth_l1_loss(q_sa, target, reduction="none")
-            return (weight * per_sample).mean(), q_sa, target
-        return F.smooth_l1_loss(q_sa, target), q_sa, target
-
-    def _sequence_loss(
-        self, batch: dict[str, np.ndarray]
-    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        # One online pass over the L+1 frames: positions 0..L-1 give Q(s_t, a_t), positions
-        # 1..L (detached) are the same net's values of s_{t+1} with the same hidden history.
-        # With burn_in b, positions 0..b-1 only build the LSTM state, without gradient (their
-        # backward is most of the saving), and the loss covers steps b..L-1.
-        dev = self.device
-        b = self.cfg.burn_in
-        frames = self._input(batch["frames"])  # (B, L+1, C, H, W)
-        mask = torch.from_numpy(batch["mask"]).to(dev)
-        action = torch.from_numpy(batch["action"][:, b:]).to(dev)
-        reward = torch.from_numpy(batch["reward"][:, b:]).to(dev)
-        terminated = self._terminated(batch)[:, b:]
-        keep = torch.cat([mask, mask.new_ones(mask.shape[0], 1)], dim=1).float()
-        with self._autocast():
-            hidden = None
-            if b:
-                with torch.no_grad():
-                    hidden = self.online.sequence_state(frames[:, :b], keep[:, :b])
-            q_all = self.online.sequence_q(frames[:, b:], keep[:, b:], hidden).float()
-        q_sa = q_all[:, :-1].gather(2, action[..., None]).squeeze(2)  # (B, L - b)
-        with torch.no_grad():
-            online_next = q_all[:, 1:].detach()
-            if self.target is None:
-                next_v = self._next_values(None, online_next)
-            else:
-                with self._autocast():  # the target net burns in over the same frames
-                    target_next = self.target.sequence_q(frames, keep)[:, b + 1 :].float()
-                next_v = self._next_values(online_next, target_next)
-            target = td_target(reward, terminated, next_v, self.cfg.gamma)
-        mask = mask[:, b:]
-        weight = mask.float()
-        per_step = F.smooth_l1_loss(q_sa, target, reduction="none")
-        loss = (per_step * weight).sum() / weight.sum()
-        return loss, q_sa[mask], target[mask]
-
-    def _autocast(self) -> contextlib.AbstractContextManager:
-        """bfloat16 autocast for forward passes with cfg.bf16; otherwise nothing at all."""
-        if not self.cfg.bf16:
-            return contextlib.nullcontext()
-        return torch.autocast(self.device.type, dtype=torch.bfloat16)
+        """(loss, Q(s, a), target) for a replay batch (TDLoss)."""
+        return self.loss(batch)
 
     def _clip_gradients(self) -> None:
         c = self.cfg
@@ -327,10 +220,10 @@ class DQNAgent:
         c = self.cfg
         if self.steps < c.learning_starts or len(self.replay) < c.batch_size:
             return None
-        if self._sequences:
+        if self.loss.on_sequences:
             batch = self.replay.sample_sequences(c.batch_size, c.seq_len)
         elif self._uses_components:
-            batch = self._component_batch()
+            batch = component_batch(self.replay, c, self.rng, self.per_beta)
         else:
             batch = self.replay.sample(c.batch_size)
         # BatchNorm batch statistics for the update; the target net is evaluated the same way
@@ -361,23 +254,6 @@ class DQNAgent:
         """The importance-weight exponent now: per_beta annealed linearly to 1 over steps."""
         c = self.cfg
         return c.per_beta + (1.0 - c.per_beta) * min(1.0, self.steps / c.per_beta_steps)
-
-    def _component_batch(self) -> dict[str, np.ndarray]:
-        """A batch with the optional components: stacked frames and n-step returns from the
-        stored slots, drawn uniformly or by priority, then randomly shifted."""
-        c = self.cfg
-        if c.prioritized:
-            replay: PrioritizedReplay = self.replay  # type: ignore[assignment]
-            slots, weight = replay.sample_prioritized(c.batch_size, self.per_beta)
-        else:
-            slots, weight = self.replay._sample_valid(c.batch_size), None
-        batch = build_batch(self.replay, slots, c.frame_stack, c.n_step, c.gamma)
-        if weight is not None:
-            batch["weight"], batch["slots"] = weight, slots
-        if c.augment_shift > 0:  # s and s' independently, as DrQ does
-            batch["obs"] = random_shift(batch["obs"], c.augment_shift, self.rng)
-            batch["next_obs"] = random_shift(batch["next_obs"], c.augment_shift, self.rng)
-        return batch
 
     def sync_target(self) -> None:
         """Hard copy of the online network (weights and BatchNorm buffers) into the target."""

@@ -9,6 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from pixelreach.dqn.augment import random_shift
+from pixelreach.dqn.config import AgentConfig
+from pixelreach.dqn.per import PrioritizedReplay
 from pixelreach.dqn.replay import ReplayMemory
 
 
@@ -98,3 +101,22 @@ def build_batch(
         "terminated": terminated,
         "discount": discount,
     }
+
+
+def component_batch(
+    replay: ReplayMemory, cfg: AgentConfig, rng: np.random.Generator, per_beta: float
+) -> dict[str, np.ndarray]:
+    """A batch with the optional components: stacked frames and n-step returns from the stored
+    slots, drawn uniformly or by priority (importance exponent ``per_beta``), then randomly
+    shifted."""
+    if isinstance(replay, PrioritizedReplay):
+        slots, weight = replay.sample_prioritized(cfg.batch_size, per_beta)
+    else:
+        slots, weight = replay._sample_valid(cfg.batch_size), None
+    batch = build_batch(replay, slots, cfg.frame_stack, cfg.n_step, cfg.gamma)
+    if weight is not None:
+        batch["weight"], batch["slots"] = weight, slots
+    if cfg.augment_shift > 0:  # s and s' independently, as DrQ does
+        batch["obs"] = random_shift(batch["obs"], cfg.augment_shift, rng)
+        batch["next_obs"] = random_shift(batch["next_obs"], cfg.augment_shift, rng)
+    return batch

@@ -20,13 +20,6 @@ from pixelreach.sac.replay import ReplayBuffer
 Batch = dict[str, torch.Tensor]
 
 
-def td_target(
-    reward: torch.Tensor, terminated: torch.Tensor, next_value: torch.Tensor, gamma: float
-) -> torch.Tensor:
-    """r + gamma (1 - terminated) V(s'): terminated transitions don't bootstrap, truncated do."""
-    return reward + gamma * (1.0 - terminated.to(reward.dtype)) * next_value
-
-
 def polyak_update(target: nn.Module, source: nn.Module, tau: float) -> None:
     """target <- (1 - tau) target + tau source, for every parameter."""
     with torch.no_grad():  # one foreach call instead of a Python loop over the tensors

@@ -8,13 +8,13 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
+from pixelreach.dqn.loss import td_target
 from pixelreach.sac.base import (
     Batch,
     OffPolicyAgent,
     adam,
     optimizer_step,
     polyak_update,
-    td_target,
 )
 from pixelreach.sac.config import TD3Config
 from pixelreach.sac.networks import DeterministicActor, TwinQ

@@ -19,6 +19,7 @@ import platform
 import statistics
 import sys
 import time
+from collections.abc import Callable
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
@@ -51,6 +52,15 @@ def machine_info() -> dict[str, Any]:
         "pybullet": of("pybullet"),
         "torch": of("torch"),
     }
+
+
+def interleave(blocks: dict[str, Callable[[], float]], repeats: int) -> dict[str, list[float]]:
+    """Run each block once per repeat, in turn; each returns its own per-item seconds."""
+    out: dict[str, list[float]] = {name: [] for name in blocks}
+    for _ in range(repeats):
+        for name, block in blocks.items():
+            out[name].append(block())
+    return out
 
 
 def _now() -> str:

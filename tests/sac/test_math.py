@@ -6,7 +6,8 @@ import math
 import pytest
 import torch
 
-from pixelreach.sac.base import polyak_update, td_target
+from pixelreach.dqn.loss import td_target
+from pixelreach.sac.base import polyak_update
 from pixelreach.sac.networks import (
     DeterministicActor,
     SquashedGaussianActor,

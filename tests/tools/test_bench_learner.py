@@ -1,7 +1,9 @@
 """The learner benchmark's pieces run, cheaply (the figures themselves are never asserted)."""
 
+import torch
+
 from pixelreach.dqn import AgentConfig
-from pixelreach.tools import bench_learner
+from pixelreach.tools import bench_learner, bench_loops
 from pixelreach.tools.bench import build_parser
 
 
@@ -21,3 +23,12 @@ def test_update_and_act_benchmarks_report_every_variant():
 def test_filled_agent_learns_at_once():
     agent = bench_learner.filled_agent(AgentConfig(use_lstm=True, seq_len=4, burn_in=2))
     assert agent.learn() is not None
+
+
+def test_env_loop_benchmarks_report_every_variant():
+    lstm = bench_loops.bench_lstm(repeats=1, block_steps=2)
+    assert len(lstm["steps_per_s"]) == 3 and all(r > 0 for r in lstm["steps_per_s"].values())
+    torch.set_num_threads(1)  # bench_lstm sets the threads it runs with
+    env = bench_loops._make_env()
+    loop = bench_loops.EnvLoop(bench_loops.sb3_like_agent(env), env)
+    assert loop.steps(3) > 0 and loop.agent.steps == 3
