@@ -115,6 +115,12 @@ class EnvConfig:
     """Exponential slope (per metre, < 0); null = Table 1."""
     reward_beta: float | None = None
     """Continuous reward scale (> 0); null = Table 1."""
+    reward_loss: float | None = None
+    """reward=linear: every loss (ground, wrong contact, timeout) is -reward_loss; null = -K."""
+    reward_scale: float = 1.0
+    """reward=linear: interim reward per metre of low-passed approach per step (> 0)."""
+    reward_offset: float = 0.0
+    """reward=linear: added to every interim reward (reward per step; < 0 makes idling cost)."""
     gamma: float = 0.9
     """Discount of the potential-based shaping term; training sets it from agent.gamma."""
     action_penalty: float = 0.0
@@ -217,6 +223,10 @@ class EnvConfig:
             )
         if self.reward_beta is not None:
             checks.positive(f"{p}reward_beta", self.reward_beta, 1e6)
+        if self.reward_loss is not None:
+            checks.positive(f"{p}reward_loss", self.reward_loss, 1e6)
+        checks.positive(f"{p}reward_scale", self.reward_scale, 1e6)
+        checks.within(f"{p}reward_offset", self.reward_offset, -1e6, 1e6)
         checks.within(f"{p}gamma", self.gamma, 0.0, 1.0)
         checks.positive(f"{p}max_torque", self.max_torque, 1000.0)
         if not isinstance(self.sim_gap, SimGap):  # a hand-made SimGap checks itself

@@ -1,7 +1,9 @@
 """Reward functions: distances and outcomes in, a number and its terms out.
 
-``report`` is the report's (its section 3.a); the other four are the course page's, for the
-tube (``Reward``) and for the point-reach task (``PointReward``). Every mode returns its terms as
+``report`` is the report's (its section 3.a); ``linear`` is the project template's, which the
+other student ports of the project tuned (constant win and loss, an interim reward linear in the
+low-passed approach); the other four are the course page's, for the tube (``Reward``) and for
+the point-reach task (``PointReward``). Every mode returns its terms as
 a dict that sums to the reward, so a test can recompute it; ``action_penalty`` is an optional
 extra term for every task and mode.
 """
@@ -11,7 +13,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-REWARDS = ("report", "sparse", "shaped", "misshaped", "potential")
+REWARDS = ("report", "linear", "sparse", "shaped", "misshaped", "potential")
 POINT_REWARDS = ("sparse", "shaped", "misshaped", "potential")  # report is the tube's
 OUTCOMES = ("win", "wrong_contact", "ground", "timeout")
 
@@ -56,6 +58,9 @@ class Reward:
     max_steps: int = 100  # t_max of the win reward, agent steps
     gamma: float = 0.9  # discount of the potential-based shaping term
     misshape_gain: float = 6.0  # the lesson's approach-speed multiplier
+    loss: float | None = None  # linear: every loss is -loss (None: -k)
+    scale: float = 1.0  # linear: interim reward per metre of low-passed approach per step
+    offset: float = 0.0  # linear: added to every interim reward (a per-step cost when < 0)
 
     def __post_init__(self):
         if self.mode not in REWARDS:
@@ -87,6 +92,8 @@ class Reward:
         win = 1.0 if outcome == "win" else 0.0
         if self.mode == "report":
             terms = self._report_terms(outcome, t)
+        elif self.mode == "linear":
+            terms = self._linear_terms(outcome)
         elif self.mode == "sparse":
             terms = {"win": win}
         elif self.mode == "shaped":
@@ -97,6 +104,15 @@ class Reward:
             phi_next = 0.0 if outcome in ("win", "wrong_contact", "ground") else -distance
             terms = {"win": win, "shaping": self.gamma * phi_next - (-prev)}
         return float(sum(terms.values())), terms
+
+    def _linear_terms(self, outcome: str | None) -> dict:
+        """The template's: +k on a win, -loss on any loss (timeout included), otherwise
+        scale <d> + offset."""
+        if outcome == "win":
+            return {"win": self.k}
+        if outcome is not None:
+            return {outcome: -(self.k if self.loss is None else self.loss)}
+        return {"progress": self.scale * self.avg_delta + self.offset}
 
     def _report_terms(self, outcome: str | None, t: int) -> dict:
         if outcome == "win":

@@ -106,6 +106,9 @@ class TubeTouch(Task):
             epsilon=pick("epsilon"),
             alpha1=pick("alpha1"),
             beta=pick("beta"),
+            loss=cfg.reward_loss,
+            scale=cfg.reward_scale,
+            offset=cfg.reward_offset,
         )
         self.annulus = cfg.target_placement == "annulus"
         self.travel = cfg.target_speed * cfg.step_seconds  # metres per agent step

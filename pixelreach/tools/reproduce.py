@@ -7,6 +7,7 @@ Runs, through the installed training app (Hydra multiruns, two jobs at a time):
   objective2   objective=gripper,  seeds 0-4, 300 episodes (> 95 % after ~200; 80 % overall at 230)
   lr_study     the report's Table 3 with the fixed agent: lr 0.1 / 0.01 / 0.001 x 5 seeds x 100
   lr_original  the same with every quirk of the original agent on (+quirks=all)
+  students     with --students: the other ports' published settings (+student=...), seed 0
 then writes <out>/reproduction.md with its figures; --docs also copies them to docs/. Every run
 is seeded, so a second run prints the same numbers.
 """
@@ -31,13 +32,26 @@ from pixelreach.training.files import write_bytes, write_json, write_text
 from pixelreach.training.metrics import episodes_to, rolling_accuracy
 
 SEEDS = "0,1,2,3,4"
+# Other ports of the project that met its rubric (conf/student): preset -> (their reported
+# result, its episode count or None where the text gives none, what they measured).
+STUDENTS = {
+    "s2h_arm": (0.980, 100, "cumulative accuracy, objective 1"),
+    "lwohlhart_arm": (0.9206, None, "cumulative accuracy, task 1"),
+    "lwohlhart_gripper": (0.8297, None, "cumulative accuracy, task 2"),
+    "s2h_gripper": (0.8202, 228, "cumulative accuracy, objective 2"),
+}
+# Run by --students; s2h_gripper's batch 256 through an LSTM of 256 costs ~30x the report's
+# update, hours on this project's 2-core machines, so it ships as a preset only.
+STUDENTS_RUN = ("s2h_arm", "lwohlhart_arm", "lwohlhart_gripper")
 STAGES = {
     "objective1": ["objective=arm", f"seed={SEEDS}", "train.episodes=200"],
     "objective2": ["objective=gripper", f"seed={SEEDS}", "train.episodes=300"],
     "lr_study": ["+experiment=lr_study"],
     "lr_original": ["+experiment=lr_study", "+quirks=all"],
+    "students": [f"+student={','.join(STUDENTS_RUN)}", "seed=0"],  # with --students only
 }
-JOBS = {"objective1": 5, "objective2": 5, "lr_study": 15, "lr_original": 15}
+JOBS = {"objective1": 5, "objective2": 5, "lr_study": 15, "lr_original": 15, "students": 3}
+
 # The report's Table 3 (objective 2, 5 trials of 100 runs): lr -> (average result, std).
 TABLE3 = {"0.1": (0.726, 0.115), "0.01": (0.198, 0.185), "0.001": (0.402, 0.288)}
 
@@ -157,6 +171,22 @@ def table3(fixed: list[Run], original: list[Run]) -> list[dict]:
     return rows
 
 
+def students(runs: list[Run]) -> list[dict]:
+    """Each student preset: the reported figure beside this run's, at the same episode."""
+    measured = {r.overrides["student"]: r for r in runs}
+    rows = []
+    for name, (value, episodes, what) in STUDENTS.items():
+        run = measured.get(name)
+        row = {"preset": name, "reported": value, "episodes": episodes, "what": what}
+        if run is not None:
+            n = episodes or len(run.wins)
+            row["pixelreach"] = cumulative(run, n)
+            row["pixelreach_episodes"] = n
+            row["accuracy_last100"] = run.results["accuracy_last100"]
+        rows.append(row)
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="pixelreach-reproduce",
@@ -166,6 +196,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", default="outputs/reproduce", help="where runs and page go")
     parser.add_argument("--docs", action="store_true", help="also copy the page into docs/")
     parser.add_argument("--reuse", action="store_true", help="only rebuild the page from --out")
+    parser.add_argument(
+        "--students", action="store_true", help="also run the student ports' presets (seed 0)"
+    )
     parser.add_argument("overrides", nargs="*", help="extra training overrides for every stage")
     args = parser.parse_args(argv)
     out = Path(args.out)
@@ -173,18 +206,25 @@ def main(argv: list[str] | None = None) -> int:
     if not args.reuse:
         if out.exists():
             shutil.rmtree(out)
-        with tqdm(total=sum(JOBS.values()), unit="run", desc="reproduce") as bar:
-            for name in STAGES:
+        stages = [n for n in STAGES if n != "students" or args.students]
+        with tqdm(total=sum(JOBS[n] for n in stages), unit="run", desc="reproduce") as bar:
+            for name in stages:
                 bar.set_postfix(stage=name)
                 run_stage(name, out, bar, args.overrides)
     obj1, obj2 = read_runs(out / "objective1"), read_runs(out / "objective2")
     head = headline(obj1, obj2)
     rows = table3(read_runs(out / "lr_study"), read_runs(out / "lr_original"))
     pictures = figures(obj1, obj2, rows, out)
-    text = page(head, rows, pictures)
+    ports = students(read_runs(out / "students") if (out / "students").is_dir() else [])
+    text = page(head, rows, pictures, ports)
     md = write_text(text + "\n", out / "reproduction.md")
     write_json(
-        {"headline": head, "table3": rows, "seconds": time.perf_counter() - started},
+        {
+            "headline": head,
+            "table3": rows,
+            "students": ports,
+            "seconds": time.perf_counter() - started,
+        },
         out / "reproduction.json",
     )
     for what, theirs, ours in head:

@@ -121,7 +121,9 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
-def page(head: list[tuple[str, str, str]], rows: list[dict], pictures: list[Path]) -> str:
+def page(
+    head: list[tuple[str, str, str]], rows: list[dict], pictures: list[Path], ports: list[dict]
+) -> str:
     lines = [
         "# The report reproduced",
         "",
@@ -152,4 +154,26 @@ def page(head: list[tuple[str, str, str]], rows: list[dict], pictures: list[Path
             f"{r['original']:.3f} ± {r['original_std']:.3f} |"
         )
     lines += ["", f"![table 3]({pictures[2].name})", ""]
-    return "\n".join(lines)
+    return "\n".join(lines + student_lines(ports))
+
+
+def student_lines(ports: list[dict]) -> list[str]:
+    lines = [
+        "## Other ports' settings",
+        "",
+        "Presets of the published settings of other ports that met the project's rubric "
+        "(`python train.py +student=<name>`), each on the project template's agent (its quirks "
+        "on) and reward (`reward=linear`). Measured with `pixelreach-reproduce --students`, "
+        "seed 0 only: one run each.",
+        "",
+        "| preset | they report | pixelreach, seed 0 (same measure) | last-100 at the end |",
+        "|---|---|---|---|",
+    ]
+    for r in ports:
+        at = f" at episode {r['episodes']}" if r["episodes"] else " (episodes not stated)"
+        ours = "not run"
+        if "pixelreach" in r:
+            ours = f"{r['pixelreach']:.1%} at episode {r['pixelreach_episodes']}"
+        last = f"{r['accuracy_last100']:.1%}" if "accuracy_last100" in r else ""
+        lines.append(f"| {r['preset']} | {r['reported']:.1%}{at}, {r['what']} | {ours} | {last} |")
+    return lines + [""]

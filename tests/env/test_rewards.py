@@ -133,6 +133,24 @@ def test_reset_clears_the_filter():
     assert (r.avg_delta, r.prev_distance) == (0.0, 2.0)
 
 
+# -- the project template's linear reward (the student ports') ----------------------------------
+def test_linear_interim_is_scale_times_the_low_passed_approach_plus_offset():
+    r = Reward(mode="linear", k=100.0, loss=30.0, alpha=0.2, scale=20.0, offset=-0.1)
+    r.reset(1.0)
+    # avg = 0.2 * 0 + 0.8 * 0.1 = 0.08, then 0.2 * 0.08 + 0.8 * (-0.05) = -0.024
+    assert r(None, 0.9, 1) == (pytest.approx(20 * 0.08 - 0.1), {"progress": pytest.approx(1.5)})
+    assert r(None, 0.95, 2)[0] == pytest.approx(20 * -0.024 - 0.1)
+
+
+@pytest.mark.parametrize("outcome", ["ground", "wrong_contact", "timeout"])
+def test_linear_wins_k_and_every_loss_costs_the_same(outcome):
+    r = Reward(mode="linear", k=100.0, loss=30.0)
+    r.reset(1.0)
+    assert r("win", 0.5, 40) == (100.0, {"win": 100.0})  # no speed bonus, unlike the report's
+    assert r(outcome, 0.5, 7) == (-30.0, {outcome: -30.0})
+    assert Reward(mode="linear", k=20.0)(outcome, 0.5, 7)[0] == -20.0  # loss None: -K
+
+
 # -- the lesson's modes ---------------------------------------------------------------------------
 def test_sparse():
     r = Reward(mode="sparse")
@@ -309,3 +327,21 @@ def test_env_lesson_rewards_recomputed_from_info(make_env, mode):
             assert reward == pytest.approx(expected, abs=1e-12)
             assert sum(info["reward_terms"].values()) == reward
             prev = d
+
+
+def test_env_linear_rewards_recomputed_from_info(make_env):
+    env = make_env(
+        reward="linear", reward_k=100.0, reward_loss=30.0, reward_scale=20.0,
+        reward_offset=-0.1, reward_alpha=0.2, max_steps=20,
+    )  # fmt: skip
+    outcomes = set()
+    for reset_info, steps in env_episodes(env, seed=3, steps=80):
+        prev, avg = reset_info["distance"], 0.0
+        for reward, info in steps:
+            d, outcome = info["distance"], info["outcome"]
+            avg = 0.2 * avg + 0.8 * (prev - d)
+            expected = {None: 20.0 * avg - 0.1, "win": 100.0}.get(outcome, -30.0)
+            assert reward == pytest.approx(expected, abs=1e-12)
+            outcomes.add(outcome)
+            prev = d
+    assert "timeout" in outcomes  # a loss was met, not only interim steps

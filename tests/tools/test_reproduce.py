@@ -7,8 +7,8 @@ import sys
 import numpy as np
 import pytest
 
-from pixelreach.tools.reproduce import TABLE3, cumulative, headline, table3
-from pixelreach.tools.reproduce_page import Run
+from pixelreach.tools.reproduce import STUDENTS, TABLE3, cumulative, headline, students, table3
+from pixelreach.tools.reproduce_page import Run, student_lines
 
 
 def run(wins, lr=None, accuracy=None) -> Run:
@@ -38,6 +38,17 @@ def test_table3_groups_by_lr_and_reads_the_column_both_ways():
     assert by_lr["0.1"]["fixed_std"] == pytest.approx(0.1)
     for lr, (value, _) in TABLE3.items():
         assert by_lr[lr]["report_as_failure"] == pytest.approx(1 - value)
+
+
+def test_students_are_measured_at_their_reported_episode_and_unrun_ones_say_so():
+    s2h = Run({"student": "s2h_arm"}, {"accuracy_last100": 0.9}, np.array([0] * 20 + [1] * 180), [])
+    rows = {r["preset"]: r for r in students([s2h])}
+    assert set(rows) == set(STUDENTS)
+    assert rows["s2h_arm"]["pixelreach"] == pytest.approx(0.8)  # 80 wins in its first 100
+    assert rows["s2h_arm"]["pixelreach_episodes"] == 100
+    assert "pixelreach" not in rows["s2h_gripper"]
+    table = "\n".join(student_lines(list(rows.values())))
+    assert "80.0% at episode 100" in table and table.count("not run") == 3
 
 
 @pytest.mark.slow

@@ -31,7 +31,8 @@ def compose_cfg(*overrides: str):
     + [f"agent={n}" for n in presets("agent") if n == "dqn"]
     + [f"agent={n} env.control=torque env.obs=state" for n in presets("agent") if n != "dqn"]
     + [f"+quirks={n}" for n in presets("quirks")]
-    + [f"+components={n}" for n in presets("components")],
+    + [f"+components={n}" for n in presets("components")]
+    + [f"+student={n}" for n in presets("student")],
 )
 def test_every_preset_composes_and_validates(override):
     cfg = compose_cfg(*override.split())
@@ -44,11 +45,21 @@ def test_every_preset_composes_and_validates(override):
         assert getattr(typed.env, group) == name
     if group == "agent":
         assert typed.agent.kind == name
+    if group == "student":  # the template's agent and reward, with the student's values
+        assert typed.env.reward == "linear" and typed.agent.lazy_head
+        assert typed.env.objective == name.rpartition("_")[2]
 
 
 def test_the_groups_are_all_there():
     assert presets("objective") == ["arm", "gripper"]
-    assert set(presets("reward")) == {"report", "sparse", "shaped", "misshaped", "potential"}
+    assert set(presets("reward")) == {
+        "report",
+        "linear",
+        "sparse",
+        "shaped",
+        "misshaped",
+        "potential",
+    }
     assert {"debug", "report", "lr_study", "tune", "original", "quirks"} <= set(
         presets("experiment")
     )
