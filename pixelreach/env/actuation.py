@@ -27,9 +27,12 @@ from pixelreach.sim import (
 class Actuator:
     """The common part: the sim gap's error and latency around a mode's ``drive``."""
 
-    def __init__(self, world: World, cfg: EnvConfig, stop_links: frozenset[str]):
+    def __init__(
+        self, world: World, cfg: EnvConfig, stop_links: frozenset[str], stop_on_ground: bool
+    ):
         self.world, self.arm, self.cfg = world, world.arm, cfg
         self.stop_links = stop_links  # contacts that end a move
+        self.stop_on_ground = stop_on_ground  # and whether a ground contact does
         self.n_joints = len(self.arm.joints)
         self.gap = NOMINAL
         self._pending: deque = deque()  # actions still in flight (latency)
@@ -74,8 +77,8 @@ class _Kinematic(Actuator):
     """The original's teleport-and-hold: joints jump to their targets, swept in substeps so a
     move stops at its first contact. Velocities are the step's mean motion."""
 
-    def __init__(self, world: World, cfg: EnvConfig, stop_links: frozenset[str]):
-        super().__init__(world, cfg, stop_links)
+    def __init__(self, world: World, cfg: EnvConfig, *stops):
+        super().__init__(world, cfg, *stops)
         self.action_space = gym.spaces.Discrete(2 * self.n_joints)
 
     def parse(self, action) -> int:
@@ -86,9 +89,8 @@ class _Kinematic(Actuator):
 
     def drive(self, action, gain: float, bias: float) -> Touch:
         before = self.arm.angles
-        touch = self.world.move(
-            self.targets(action, gain, bias), self.cfg.substeps, self.stop_links
-        )
+        targets = self.targets(action, gain, bias)
+        touch = self.world.move(targets, self.cfg.substeps, self.stop_links, self.stop_on_ground)
         if self.cfg.obs == "state":  # only a state observation shows them; pixels skip the cost
             self.arm.velocities = (self.arm.angles - before) / self.cfg.step_seconds
         return touch
@@ -148,9 +150,9 @@ class TorqueControl(Actuator):
     integrated by pybullet's dynamics (motors off, optional gravity compensation). The joint
     limits are pybullet's soft constraint, or hard end stops with hard_joint_limits."""
 
-    def __init__(self, world: World, cfg: EnvConfig, stop_links: frozenset[str]):
+    def __init__(self, world: World, cfg: EnvConfig, *stops):
         world.torque_mode()
-        super().__init__(world, cfg, stop_links)
+        super().__init__(world, cfg, *stops)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (self.n_joints,), np.float32)
 
     def set_gap(self, gap: SimGap) -> None:
@@ -169,7 +171,12 @@ class TorqueControl(Actuator):
         c = self.cfg
         torques = joint_torques(action, c.max_torque, self.n_joints, gain, bias)
         return self.world.drive(
-            torques, c.torque_substeps, self.stop_links, c.gravity_compensation, c.hard_joint_limits
+            torques,
+            c.torque_substeps,
+            self.stop_links,
+            self.stop_on_ground,
+            c.gravity_compensation,
+            c.hard_joint_limits,
         )
 
 

@@ -4,9 +4,10 @@ The goal is drawn per episode in the arm's x–z plane (y = 0), polar about join
 radius in goal_radius_range and a tilt from the vertical in goal_angle_range (workspace.py; the
 config refuses regions the arm cannot reach or that lie too near the ground). There is no tube;
 a drawn, non-colliding sphere of the tolerance's radius shows the goal to a camera. The episode
-ends on reach ("win", terminated, unless ``reach_ends_episode`` is off), on the probe's ground
-contact ("ground") or at max_steps ("timeout", truncated). Reach is checked at the end of each
-agent step.
+ends on reach ("win", terminated, unless ``reach_ends_episode`` is off) or at max_steps
+("timeout", truncated), as the course page's MDP does. The ground is only a collision: were its
+contact an ending, a reward of -distance per step would pay the arm to crash into it (the
+episode's remaining penalties stop). Reach is checked at the end of each agent step.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ GOAL_RGBA = (0.1, 0.85, 0.1, 1.0)  # green: unlike any arm part or the ground
 
 class PointReach(Task):
     uses_tube = False
+    stop_on_ground = False
 
     def __init__(self, world: World, cfg: EnvConfig):
         super().__init__(world, cfg)
@@ -68,11 +70,9 @@ class PointReach(Task):
         return distance
 
     def outcome(self, touch: Touch, step: int, distance: float) -> str | None:
-        """win (within the tolerance) | ground | timeout, or None while the episode goes on."""
+        """win (within the tolerance) | timeout, or None while the episode goes on."""
         if distance <= self.cfg.goal_tolerance:
             return "win"
-        if touch.grounded:
-            return "ground"
         return "timeout" if step >= self.cfg.max_steps else None
 
     def _reward(self, outcome: str | None, distance: float, step: int) -> tuple[float, dict]:

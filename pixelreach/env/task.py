@@ -36,6 +36,7 @@ class Task:
     terminal = TERMINAL  # outcomes that end an episode (terminated); the rest run to max_steps
     win_links: frozenset[str] = frozenset()
     stop_links: frozenset[str] = frozenset()  # contacts that end a move
+    stop_on_ground = True  # a ground contact ends a move (and, as an outcome, the episode)
 
     def __init__(self, world: World, cfg: EnvConfig):
         self.world, self.arm, self.cfg = world, world.arm, cfg

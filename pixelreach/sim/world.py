@@ -98,12 +98,14 @@ class World:
         torques,
         steps: int,
         stop_links: frozenset[str],
+        stop_on_ground: bool = True,
         compensate: bool = True,
         hard_limits: bool = False,
     ) -> Touch:
         """``steps`` physics steps with ``torques`` (N·m) on the joints, plus the nominal arm's
         gravity compensation when ``compensate``; pybullet clears torques after each step, so
-        they are applied every time. Stops at the first contact, checked after each step. The
+        they are applied every time. Stops at the first contact with ``stop_links`` (or the
+        ground, with ``stop_on_ground``), checked after each step. The
         joint limits are pybullet's soft ones, or hard end stops with ``hard_limits``
         (Arm.check_limits); joints at a limit after any step count in Touch.limits."""
         arm, sim = self.arm, self.sim
@@ -117,12 +119,14 @@ class World:
             limited |= arm.check_limits(hard_limits)
             hold = arm.dynamics_state()
             touch = self.touch()
-            if touch.grounded or touch.links & stop_links:
+            if (touch.grounded and stop_on_ground) or touch.links & stop_links:
                 break
         arm.sync()
         return Touch(touch.links, touch.grounded, int(np.count_nonzero(limited)))
 
-    def move(self, targets, substeps: int, stop_links: frozenset[str]) -> Touch:
+    def move(
+        self, targets, substeps: int, stop_links: frozenset[str], stop_on_ground: bool = True
+    ) -> Touch:
         """Sweep the joints to ``targets`` in ``substeps`` straight joint-space pieces, checking
         contacts after each, and stop where the first contact happens, so a 0.15 rad step (0.2 m
         at the tip) cannot jump through the 0.1 m tube. When no arm point can travel far enough
@@ -135,6 +139,6 @@ class World:
         for i in range(1, substeps + 1):
             self.arm.set_angles(start + (targets - start) * (i / substeps))
             touch = self.touch()
-            if touch.grounded or touch.links & stop_links:
+            if (touch.grounded and stop_on_ground) or touch.links & stop_links:
                 break
         return Touch(touch.links, touch.grounded, self.arm.limit_hits())

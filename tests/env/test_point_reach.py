@@ -91,18 +91,20 @@ def test_reach_ends_episode_false_runs_on_to_max_steps(make_env):
     assert flags[-1] == ("win", 1.0, False, True)  # within the tolerance at the timeout
 
 
-def test_timeout_and_ground(make_env):
+def test_timeout_and_the_ground_is_only_a_collision(make_env):
     env = make_env(**POINT, max_steps=3)
     env.reset(seed=0)
     outcomes = [env.step(np.zeros(2, np.float32))[4]["outcome"] for _ in range(3)]
     assert outcomes == [None, None, "timeout"]
-    env = make_env(**POINT)
+    env = make_env(**POINT, max_steps=20)
     env.reset(seed=0, options={"angles": np.array([1.5, 0.8])})
-    for _ in range(20):  # fall forward onto the ground
-        _, reward, terminated, truncated, info = env.step(np.array([1.0, 1.0], np.float32))
-        if terminated:
-            break
-    assert (info["outcome"], terminated, truncated, reward) == ("ground", True, False, 0.0)
+    lowest = []
+    for _ in range(20):  # slam forward onto the ground at full torque
+        _, _, terminated, truncated, info = env.step(np.array([1.0, 1.0], np.float32))
+        lowest.append(env.arm.middle_aabb()[0, 2])
+        assert not terminated  # a ground contact would pay a -distance reward to crash
+    assert min(lowest) <= 0.05  # it did reach the ground threshold
+    assert truncated and info["outcome"] == "timeout"
 
 
 # -- rewards, recomputed from info ---------------------------------------------------------------
