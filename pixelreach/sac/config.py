@@ -5,7 +5,8 @@ table). TD3: Fujimoto et al. 2018, "Addressing Function Approximation Error in A
 Methods"; where the authors' later code changed a paper value (lr, batch, network width), the
 later value is the default and the field's docstring says so.
 
-validate() raises ValueError("<field>=<value!r> <bound>"); callers add their own prefix.
+validate(prefix) raises checks.ConfigError("<prefix><field>=<value!r> <bound>"), the one format
+of every config in pixelreach.
 """
 
 from __future__ import annotations
@@ -13,35 +14,8 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from numbers import Real
-from typing import Any
 
-
-def _is_int(value: Any) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool)
-
-
-def _fail(name: str, value: Any, bound: str) -> ValueError:
-    return ValueError(f"{name}={value!r} {bound}")
-
-
-def _check_real(name: str, value: Any, low: float, high: float, closed: str) -> None:
-    """value in the interval (low, high) with ``closed`` one of "()", "[)", "(]", "[]".
-
-    NaN fails every comparison and an infinite bound is always open, so both are refused.
-    """
-    real = isinstance(value, Real) and not isinstance(value, bool)
-    lo_ok = real and (value >= low if closed[0] == "[" else value > low)
-    hi_ok = real and (value <= high if closed[1] == "]" else value < high)
-    if not (lo_ok and hi_ok):
-        lo = "-inf" if low == -math.inf else f"{low:g}"
-        hi = "inf" if high == math.inf else f"{high:g}"
-        raise _fail(name, value, f"must be in {closed[0]}{lo}, {hi}{closed[1]}")
-
-
-def _check_int(name: str, value: Any, low: int) -> None:
-    if not _is_int(value) or value < low:
-        raise _fail(name, value, f"must be an integer >= {low}")
+from pixelreach import checks
 
 
 @dataclass
@@ -65,25 +39,28 @@ class OffPolicyConfig:
     updates_per_step: int = 1
     """Gradient updates per learn() call, i.e. per agent step (count); 1 in both papers."""
 
-    def validate(self) -> OffPolicyConfig:
-        """Raise ValueError naming the first bad field; return self for chaining."""
-        _check_real("lr", self.lr, 0.0, math.inf, "()")
-        _check_int("batch_size", self.batch_size, 1)
-        _check_int("replay_size", self.replay_size, 1)
-        if self.batch_size > self.replay_size:
-            raise _fail("batch_size", self.batch_size, f"must be <= replay_size={self.replay_size}")
-        _check_real("gamma", self.gamma, 0.0, 1.0, "[]")
-        _check_real("tau", self.tau, 0.0, 1.0, "(]")
+    def validate(self, prefix: str = "") -> OffPolicyConfig:
+        """Raise ConfigError naming the first bad field; return self for chaining."""
+        p = prefix
+        checks.positive(f"{p}lr", self.lr)
+        checks.integer(f"{p}batch_size", self.batch_size, 1)
+        checks.integer(f"{p}replay_size", self.replay_size, 1)
+        checks.require(
+            f"{p}batch_size",
+            self.batch_size,
+            self.batch_size <= self.replay_size,
+            f"must be <= replay_size={self.replay_size}",
+        )
+        checks.within(f"{p}gamma", self.gamma, 0.0, 1.0)
+        checks.finite(f"{p}tau", self.tau)
+        checks.require(f"{p}tau", self.tau, 0.0 < self.tau <= 1.0, "must be in (0, 1]")
         sizes = self.hidden_sizes
-        if (
-            not isinstance(sizes, Sequence)
-            or isinstance(sizes, str)
-            or not sizes
-            or not all(_is_int(n) and n >= 1 for n in sizes)
-        ):
-            raise _fail("hidden_sizes", sizes, "must be a non-empty sequence of integers >= 1")
-        _check_int("learning_starts", self.learning_starts, 0)
-        _check_int("updates_per_step", self.updates_per_step, 1)
+        ok = isinstance(sizes, Sequence) and not isinstance(sizes, str) and len(sizes) > 0
+        ok = ok and all(isinstance(n, int) and not isinstance(n, bool) and n >= 1 for n in sizes)
+        bound = "must be a non-empty list of whole numbers >= 1"
+        checks.require(f"{p}hidden_sizes", sizes, ok, bound)
+        checks.integer(f"{p}learning_starts", self.learning_starts, 0)
+        checks.integer(f"{p}updates_per_step", self.updates_per_step, 1)
         return self
 
 
@@ -102,18 +79,23 @@ class SACConfig(OffPolicyConfig):
     log_std_max: float = 2.0
     """Upper clamp of the Gaussian's log standard deviation (log of pre-tanh action units)."""
 
-    def validate(self) -> SACConfig:
-        super().validate()
-        if not isinstance(self.autotune, bool):
-            raise _fail("autotune", self.autotune, "must be a bool")
-        _check_real("alpha_init", self.alpha_init, 0.0, math.inf, "()")
+    def validate(self, prefix: str = "") -> SACConfig:
+        super().validate(prefix)
+        p = prefix
+        checks.require(
+            f"{p}autotune", self.autotune, isinstance(self.autotune, bool), "must be a bool"
+        )
+        checks.positive(f"{p}alpha_init", self.alpha_init)
         if self.target_entropy is not None:
-            _check_real("target_entropy", self.target_entropy, -math.inf, math.inf, "()")
-        _check_real("log_std_min", self.log_std_min, -math.inf, math.inf, "()")
-        _check_real("log_std_max", self.log_std_max, -math.inf, math.inf, "()")
-        if not self.log_std_max > self.log_std_min:
-            bound = f"must be > log_std_min={self.log_std_min!r}"
-            raise _fail("log_std_max", self.log_std_max, bound)
+            checks.finite(f"{p}target_entropy", self.target_entropy)
+        checks.finite(f"{p}log_std_min", self.log_std_min)
+        checks.finite(f"{p}log_std_max", self.log_std_max)
+        checks.require(
+            f"{p}log_std_max",
+            self.log_std_max,
+            self.log_std_max > self.log_std_min,
+            f"must be > log_std_min={self.log_std_min!r}",
+        )
         return self
 
 
@@ -131,10 +113,10 @@ class TD3Config(OffPolicyConfig):
     exploration_noise: float = 0.1
     """Std of the Gaussian noise added to the actor when acting (action units); 0.1."""
 
-    def validate(self) -> TD3Config:
-        super().validate()
-        _check_real("policy_noise", self.policy_noise, 0.0, math.inf, "[)")
-        _check_real("noise_clip", self.noise_clip, 0.0, math.inf, "[)")
-        _check_int("policy_delay", self.policy_delay, 1)
-        _check_real("exploration_noise", self.exploration_noise, 0.0, math.inf, "[)")
+    def validate(self, prefix: str = "") -> TD3Config:
+        super().validate(prefix)
+        p = prefix
+        for name in ("policy_noise", "noise_clip", "exploration_noise"):
+            checks.within(f"{p}{name}", getattr(self, name), 0.0, math.inf)
+        checks.integer(f"{p}policy_delay", self.policy_delay, 1)
         return self

@@ -122,11 +122,7 @@ class Config:
         checks.require(
             "agent.kind", self.agent.kind, self.agent.kind == kind, f"is set by agent={kind}"
         )
-        try:
-            self.agent.validate("agent.") if kind == "dqn" else self.agent.validate()
-        except ValueError as err:  # SAC's and TD3's messages name the bare field
-            msg = str(err)
-            raise checks.ConfigError(msg if msg.startswith("agent.") else f"agent.{msg}") from None
+        self.agent.validate("agent.")
         self.train.validate()
         # One key each: agent.lr follows lr, and the potential's discount follows agent.gamma.
         checks.require(
