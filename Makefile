@@ -16,11 +16,11 @@ install:  ## create .venv and install pixelreach (editable) with the dev tools
 	$(BIN)/pip install --quiet "$(TORCH)" || $(BIN)/pip install --quiet "torch>=2.2"
 	$(BIN)/pip install --quiet -e ".[dev]"
 
-test:  ## the default test suite (a few minutes on 2 cores)
-	$(BIN)/python -m pytest -q
+test:  ## the default test suite, one worker per core (a few minutes on 2 cores)
+	$(BIN)/python -m pytest -q -n auto
 
 test-slow:  ## the slow tests only: learning on the real arm, long CLI scenarios (CI runs them)
-	$(BIN)/python -m pytest -q -m slow
+	$(BIN)/python -m pytest -q -n auto -m slow
 
 test-wheel:  ## build the wheel, install it in a fresh venv, train/evaluate/study from elsewhere
 	TORCH="$(TORCH)" $(BIN)/python -m pytest -q -m wheel tests/test_wheel.py

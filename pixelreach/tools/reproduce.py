@@ -1,6 +1,7 @@
 """The report reproduced from one command: its sessions, its lr study, the original agent's.
 
-    pixelreach-reproduce [--out outputs/reproduce] [--docs]      (or: make reproduce)
+    pixelreach-reproduce [--out outputs/reproduce] [--docs] [--students] [--stage NAME]
+                                                         (or: make reproduce)
 
 Runs, through the installed training app (Hydra multiruns, two jobs at a time):
   objective1   objective=arm,      seeds 0-4, 200 episodes (the report: > 95 % after ~100 runs)
@@ -199,14 +200,21 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--students", action="store_true", help="also run the student ports' presets (seed 0)"
     )
+    parser.add_argument(
+        "--stage",
+        action="append",
+        choices=list(STAGES),
+        help="run only this stage (repeatable), keeping the others' runs in --out",
+    )
     parser.add_argument("overrides", nargs="*", help="extra training overrides for every stage")
     args = parser.parse_args(argv)
     out = Path(args.out)
     started = time.perf_counter()
     if not args.reuse:
-        if out.exists():
-            shutil.rmtree(out)
-        stages = [n for n in STAGES if n != "students" or args.students]
+        stages = args.stage or [n for n in STAGES if n != "students" or args.students]
+        for name in stages:  # a stage's runs are replaced whole
+            if (out / name).exists():
+                shutil.rmtree(out / name)
         with tqdm(total=sum(JOBS[n] for n in stages), unit="run", desc="reproduce") as bar:
             for name in stages:
                 bar.set_postfix(stage=name)

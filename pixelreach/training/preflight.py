@@ -9,6 +9,7 @@ on the command line so Hydra uses exactly that one. Every refusal is one line an
 
 from __future__ import annotations
 
+import re
 import sys
 from importlib import resources
 from pathlib import Path
@@ -19,7 +20,7 @@ from hydra.errors import HydraException
 from omegaconf import DictConfig, open_dict
 
 from pixelreach import checks
-from pixelreach.training import lock, resume
+from pixelreach.training import agents, lock, resume
 from pixelreach.training.checkpoint import CheckpointError
 from pixelreach.training.config import UNKNOWN, Config, is_key, validate
 
@@ -60,7 +61,9 @@ def prepare(argv: list[str]) -> list[str]:
 def refuse_unknown_keys(parsed) -> None:
     """A key the schema lacks, however it is spelled (``agent.gama=``, ``+agent.gama=``)."""
     groups = {p.name for p in resources.files("pixelreach.conf").iterdir() if p.is_dir()}
-    kinds = ("dqn",)
+    # Without agent=, a preset (+experiment=reach_sac) may choose any agent: a key of none is
+    # refused here, and the composed config checks the rest against the agent it has.
+    kinds = tuple(agents.SCHEMAS)
     for o in parsed:  # the agents chosen (several in a sweep): their fields are agent.<key>
         if o.key_or_group == "agent":
             kinds = tuple(
@@ -80,6 +83,11 @@ def composed(overrides: list[str]) -> DictConfig:
         with initialize_config_module("pixelreach.conf", version_base="1.3"):
             return compose("config", overrides=overrides, return_hydra_config=True)
     except HydraException as err:
+        unknown = re.search(r"Could not override '([^']+)'\. Key '[^']+' not in", one_line(err))
+        if unknown:  # a key the chosen agent lacks (another agent's, or a typo)
+            key = unknown.group(1)
+            value = next(o.partition("=")[2] for o in overrides if o.lstrip("+").startswith(key))
+            raise Refused(f"bad config: {key}={value} {UNKNOWN}") from None
         raise Refused(f"bad config: {one_line(err)}") from None
 
 

@@ -304,6 +304,7 @@ BAD_VALUES = [
     ("agent.gama=0.5", "agent.gama=0.5 is not a key of the config"),
     ("+agent.gama=0.5", "agent.gama=0.5 is not a key of the config"),
     ("-m +agent.gama=0.5,0.9", "agent.gama='0.5,0.9' is not a key of the config"),
+    ("agent.updates_per_step=3", "agent.updates_per_step=3 is not a key of the config"),  # DQN
 ]
 if not torch.cuda.is_available():
     BAD_VALUES.append(("device=cuda", "device='cuda' needs a CUDA device"))
@@ -322,6 +323,15 @@ def test_every_bad_value_is_refused_naming_key_and_bound(args, expected, tmp_pat
     assert expected in str(err.value)
     assert "+" not in str(err.value).split("is not a key")[-1]  # no advice to add the typo
     assert os.listdir(tmp_path) == []
+
+
+def test_a_key_of_the_agent_a_preset_chooses_is_accepted(tmp_path, monkeypatch):
+    from pixelreach.training import config, preflight
+
+    config.register()
+    monkeypatch.chdir(tmp_path)
+    argv = ["+experiment=reach_sac", "agent.updates_per_step=3", f"hydra.run.dir={tmp_path / 'r'}"]
+    assert preflight.prepare(argv)[:2] == argv[:2]  # SAC's key, SAC chosen by the preset
 
 
 def _refused_through_the_cli(cases, tmp_path, cli) -> None:
