@@ -15,18 +15,22 @@ env:
   task: point  # bring the tip within goal_tolerance of a goal point (the lesson's task)
   control: torque  # the agents output joint torques (fractions of max_torque)
   obs: state  # joint angles rad, velocities rad/s, goal m: 7 numbers, no pixels
-  max_steps: 50  # agent steps of 0.1 s: 5 s to reach
+  # Agent steps of 0.1 s: 10 s to reach. With 50 (5 s) the last 100 of 300 episodes reached
+  # 0.77 and 0.91 (seeds 0, 1), the misses timing out 0.1-0.2 m short; with 100, 0.92 and 0.98.
+  max_steps: 100
 agent:
   hidden_sizes: [64, 64]  # units per hidden layer, actor and each critic
   batch_size: 128  # transitions per update
   learning_starts: 1000  # agent steps of uniform random torques first (20-40 episodes)
-  # Gradient updates per agent step: with 2, the last 100 of 300 episodes reached 0.89 (seed 0)
-  # and 0.69 (seed 1); with 1, 0.66 (seed 0). Short of the 0.95 target (docs/lesson.md); the
-  # env's 12 physics substeps cost about as much CPU as a 64-64 update. Tried on seed 0 and
-  # worse: alpha_init 0.1 (0.59, with 2 updates 0.60), and gamma 0.95 with it (0.79).
+  # Gradient updates per agent step: 2 learns faster than 1 (0.89 against 0.66 of the last 100,
+  # seed 0, when a ground contact still ended the episode); 3 gave 0.98 and 1.00 (seeds 0, 1)
+  # at 1.5x the update cost of 2. Worse on seed 0 then: alpha_init 0.1, gamma 0.95.
   updates_per_step: 2
+  # Entropy the temperature tuning aims for (nats): the paper's -dim(A) = -2 keeps the policy
+  # noisy enough near the goal to miss the 5 cm tolerance (0.92, 0.98); -4: 0.99 and 0.97.
+  target_entropy: -4.0
   replay_size: 100000  # transitions: every step of a 300-episode run
-  gamma: 0.98  # per agent step: a 5 s horizon is ~50 steps, 1/(1-0.98) = 50
+  gamma: 0.98  # per agent step: 1/(1-0.98) = 50 steps (5 s) of effective horizon
 train:
   episodes: 300
   checkpoint_every: 300
