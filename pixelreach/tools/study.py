@@ -174,31 +174,49 @@ def write_tables(summary: dict, sweep_dir: Path) -> tuple[Path, Path]:
 
 
 def write_figures(summary: dict, sweep_dir: Path) -> list[Path]:
+    """One curve per group, mean ± std over its seeds. With two or more swept keys, one panel per
+    value of the key with the fewest values (objective=arm,gripper: two panels), so that no
+    panel holds more curves than it has colours for."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     keys, out = summary["keys"], []
+    facet = min(keys, key=lambda k: len({r[k] for r in summary["rows"]})) if len(keys) > 1 else None
+    panels = sorted({r[facet] for r in summary["rows"]}) if facet else [None]
+    rest = [k for k in keys if k != facet]
+    lines = list(dict.fromkeys(tuple(r[k] for k in rest) for r in summary["rows"]))
+    palette = plt.cm.tab10.colors if len(lines) <= 10 else plt.cm.tab20.colors
+    colours = dict(zip(lines, itertools.cycle(palette)))
     for name, window, ylabel in (
         ("accuracy_last100", 100, "accuracy over the last 100 episodes"),
         ("success_ma50", 50, "success, 50-episode moving average"),
     ):
-        fig, ax = plt.subplots(figsize=(6.4, 3.8))
-        for value, colour in zip(_group_values(summary), itertools.cycle(plt.cm.tab10.colors)):
-            curves = [rolling_accuracy(j.wins, window) for j in _members(summary, value) if j.wins]
-            if not curves:
-                continue
-            n = min(map(len, curves))
-            stack = np.stack([c[:n] for c in curves])
-            mean, std = stack.mean(0), stack.std(0)
-            x = np.arange(1, n + 1)
-            label = ", ".join(f"{k}={v}" for k, v in zip(keys, value, strict=True)) or "all runs"
-            ax.plot(x, mean, color=colour, label=f"{label} (n={len(curves)})")
-            ax.fill_between(x, mean - std, mean + std, color=colour, alpha=0.2)
-        ax.set(xlabel="episode", ylabel=ylabel, ylim=(0, 1.02))
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+        fig, axes = plt.subplots(
+            1, len(panels), figsize=(6.4 * len(panels), 3.8), squeeze=False, sharey=True
+        )
+        for ax, panel in zip(axes[0], panels, strict=True):
+            for value in _group_values(summary):
+                if facet and value[keys.index(facet)] != panel:
+                    continue
+                curves = [
+                    rolling_accuracy(j.wins, window) for j in _members(summary, value) if j.wins
+                ]
+                if not curves:
+                    continue
+                n = min(map(len, curves))
+                stack = np.stack([c[:n] for c in curves])
+                mean, std = stack.mean(0), stack.std(0)
+                x = np.arange(1, n + 1)
+                line = tuple(v for k, v in zip(keys, value, strict=True) if k != facet)
+                label = ", ".join(f"{k}={v}" for k, v in zip(rest, line, strict=True)) or "all runs"
+                ax.plot(x, mean, color=colours[line], label=f"{label} (n={len(curves)})")
+                ax.fill_between(x, mean - std, mean + std, color=colours[line], alpha=0.15)
+            ax.set(xlabel="episode", ylim=(0, 1.02), title=f"{facet}={panel}" if facet else "")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+        axes[0][0].set_ylabel(ylabel)
         fig.tight_layout()
         path = sweep_dir / f"{name}.png"
         with atomic_path(path) as tmp:
