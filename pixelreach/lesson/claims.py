@@ -182,6 +182,7 @@ def main(argv: list[str] | None = None) -> int:
         "action_penalty": args.action_penalty,
         "overrides": ["+experiment=reach_sac", *args.extra],
         "total_wall_seconds": round(time.perf_counter() - started, 1),
+        "reused": bool(args.reuse),  # then the total is this pass's, not the training's
     }
     done = report(runs, meta, out)
     print((out / "claims.md").read_text())

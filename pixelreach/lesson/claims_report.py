@@ -103,13 +103,18 @@ def verdicts(t: dict[str, dict]) -> list[dict]:
             "to brake: the distance traces in distance.png show it.",
         )
     pe, pr = g("potential", "episodes_to_95"), g("potential", "greedy_reached")
-    if None not in (pe, pr, e95):
+    pl = g("potential", "reach_last100")
+    if None not in (pe, pr, e95, pl):
+        when = "never reaches 95 % of the last 100 episodes"
+        if pe != float("inf"):
+            when = f"reaches 95 % of the last 100 episodes at episode {_fmt(pe)}"
         claim(
             "potential-based trains fast while keeping sparse's optimum",
             pe <= max(TARGET_EPISODES, 1.5 * e95) and pr >= 0.9,
-            f"potential gets to 95 % at episode {_fmt(pe)} (shaped {_fmt(e95)}) and its greedy "
-            f"policy reaches the goal in {pr:.0%} of episodes, the sparse optimum (held if within "
-            f"max({TARGET_EPISODES}, 1.5x shaped's) episodes and >= 90 % reached).",
+            f"potential {when} (shaped: episode {_fmt(e95)}; "
+            f"potential ends at {pl:.0%}) and its greedy policy reaches the goal in {pr:.0%} of "
+            f"episodes, the sparse optimum (held if within max({TARGET_EPISODES}, 1.5x shaped's) "
+            "episodes and >= 90 % reached).",
             "The shaping term telescopes, so the optimum is sparse's; what failed is the speed.",
         )
     hn, he = g("shaped", "joint_limit_hits"), g("shaped+energy", "joint_limit_hits")
@@ -132,7 +137,9 @@ def markdown(table: dict, claims: list[dict], meta: dict) -> str:
         "# The course page's reward claims, measured with SAC (median over seeds, range)",
         "",
         f"{meta['seeds']} seeds x {meta['episodes']} episodes, {meta['jobs']} runs at a time, "
-        f"{meta['total_wall_seconds']} s in all; overrides {meta['overrides']}.",
+        f"{meta['total_wall_seconds']} s in all"
+        f"{' (this pass, over reused runs)' if meta.get('reused') else ''}; "
+        f"overrides {meta['overrides']}.",
         "",
         head,
         "|" + "---|" * (len(COLUMNS) + 2),
