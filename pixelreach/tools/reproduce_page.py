@@ -176,4 +176,20 @@ def student_lines(ports: list[dict]) -> list[str]:
             ours = f"{r['pixelreach']:.1%} at episode {r['pixelreach_episodes']}"
         last = f"{r['accuracy_last100']:.1%}" if "accuracy_last100" in r else ""
         lines.append(f"| {r['preset']} | {r['reported']:.1%}{at}, {r['what']} | {ours} | {last} |")
-    return lines + [""]
+    return lines + ["", *NOT_EXPRESSED, ""]
+
+
+# The ports whose published settings pixelreach's parameters cannot express, and why.
+NOT_EXPRESSED = [
+    "`s2h_gripper` ships as a preset but is not run here: a batch of 256 through an LSTM of 256 "
+    "costs ~30x the report's update, hours on a 2-core machine.",
+    "",
+    "Not expressible, so no preset: croomjm's (a reward per touched link, +50 for the gripper "
+    "base and +5 for link2, and a timeout of -1 unlike the ground's -10), mitsunami's (an "
+    "interim reward of WIN(1 - tanh d) minus an x-offset term, and a ground penalty from the "
+    "gripper's and the tube's x), kjames88's (an interim reward quadratic in the distance, "
+    "minus a step cost and a penalty when the distance grew, and wrong-contact penalties per "
+    "link) and luisfelipewb's (+1/-2 on the sign of the low-passed approach, and a timeout "
+    "penalty apart from the loss). Each would need a reward mode of its own; `reward=linear` "
+    "covers the template's reward, which S2H-Mobile and lwohlhart tuned.",
+]

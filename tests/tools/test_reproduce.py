@@ -48,7 +48,7 @@ def test_students_are_measured_at_their_reported_episode_and_unrun_ones_say_so()
     assert rows["s2h_arm"]["pixelreach_episodes"] == 100
     assert "pixelreach" not in rows["s2h_gripper"]
     table = "\n".join(student_lines(list(rows.values())))
-    assert "80.0% at episode 100" in table and table.count("not run") == 3
+    assert "80.0% at episode 100" in table and table.count("| not run |") == 3
 
 
 @pytest.mark.slow
