@@ -42,7 +42,7 @@ bench-learn:  ## 5 seeds x both objectives -> outputs/bench/learn.json
 study:  ## summarise the newest sweep under outputs/multirun (or SWEEP=dir)
 	$(BIN)/pixelreach-study $(or $(SWEEP),latest)
 
-reproduce:  ## the report's sessions, lr study and original agent -> docs/reproduction.md (~15 min)
+reproduce:  ## the report's sessions, lr study and original agent -> docs/reproduction.md (~10 min)
 	$(BIN)/pixelreach-reproduce --docs
 
 clean:  ## remove caches (keeps outputs/)

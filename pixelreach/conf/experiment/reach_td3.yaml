@@ -1,6 +1,6 @@
 # @package _global_
-# TD3 on the torque arm's point task, beside +experiment=reach_sac (same env, nets, batch,
-# replay and schedule; only TD3's own exploration differs):
+# TD3 on the torque arm's point task, beside +experiment=reach_sac (same env, nets, batch and
+# replay; TD3's own exploration, and one more critic update per step):
 #   python train.py +experiment=reach_td3 reward=shaped
 defaults:
   - override /agent: td3
@@ -16,11 +16,13 @@ agent:
   hidden_sizes: [64, 64]  # units per hidden layer, actor and each critic
   batch_size: 128  # transitions per update
   learning_starts: 1000  # agent steps of uniform random torques first (20-40 episodes)
-  updates_per_step: 2  # critic updates per agent step (the actor's every policy_delay-th)
+  # Critic updates per agent step (the actor's every policy_delay-th): with 2, the last 100 of
+  # 300 episodes reached 0.89 and 0.89 (seeds 0, 1); with 3, 0.92 and 0.93.
+  updates_per_step: 3
   replay_size: 100000  # transitions: every step of a 300-episode run
   gamma: 0.98  # per agent step: 1/(1-0.98) = 50 steps (5 s) of effective horizon
-  # Acting noise std (action units = fractions of max_torque): at the paper's 0.1 the policy
-  # found the goals late (0.32 of the last 100 episodes, seed 0); 0.2 reached 0.61.
+  # Acting noise std (action units = fractions of max_torque): at the paper's 0.1 the last 100
+  # reached 0.82 and 0.78 (2 updates per step), at 0.2 0.89 and 0.89.
   exploration_noise: 0.2
 train:
   episodes: 300
