@@ -33,7 +33,7 @@ import torch
 
 from pixelreach.dqn import AgentConfig, DQNAgent
 from pixelreach.tools.bench import interleave
-from pixelreach.tools.bench_loops import bench_lstm, bench_sb3
+from pixelreach.tools.bench_loops import EnvLoop, bench_lstm, bench_sb3, make_env
 
 FRAME = (64, 64, 3)
 N_ACTIONS = 6  # only sizes the head; the update's cost is the trunk's
@@ -204,10 +204,21 @@ def sum_of_parts(report: dict[str, Any]) -> dict[str, Any]:
     }
     predicted = 1e3 / sum(parts.values())
     measured = report["train"]["steps_per_s"]["defaults"]
+    # The same parts timed inside a bare act/step/learn loop: what they cost interleaved (each
+    # evicts the others' caches), apart from what the training loop adds around them.
+    env = make_env()
+    loop = EnvLoop(DQNAgent(env.observation_space, env.action_space, AgentConfig(), seed=0), env)
+    loop.steps(50)
+    in_loop = loop.timed_steps(600)
+    env.close()
+    in_loop_rate = 1e3 / sum(in_loop.values())
     return parts | {
         "predicted_steps_per_s": round(predicted, 1),
         "measured_steps_per_s": measured,
         "measured_over_predicted": round(measured / predicted, 3),
+        "in_loop": in_loop,
+        "in_loop_steps_per_s": round(in_loop_rate, 1),
+        "measured_over_in_loop": round(measured / in_loop_rate, 3),
     }
 
 
@@ -251,6 +262,13 @@ def print_learner(report: dict[str, Any]) -> None:
             f"{p['predicted_steps_per_s']:.1f} steps/s predicted, {p['measured_steps_per_s']:.1f}"
             f" measured (x{p['measured_over_predicted']:.2f})"
         )
+        q = p["in_loop"]
+        print(
+            f"  the same parts inside a bare loop: update {q['update_ms']:.2f} + act "
+            f"{q['act_ms']:.2f} + env.step {q['env_step_ms']:.2f} ms -> "
+            f"{p['in_loop_steps_per_s']:.1f} steps/s; the training loop's own cost: "
+            f"x{p['measured_over_in_loop']:.2f}"
+        )
     sections = [("train", "real training runs, 1 thread"), ("lstm", "LSTM agent on the arm")]
     if "sb3" in report:
         sb3 = report["sb3"]
@@ -276,7 +294,7 @@ def add_parser(sub) -> None:
     p.add_argument("--repeats", type=int, default=5, help="interleaved repeats (default 5)")
     p.add_argument("--updates", type=int, default=30, help="updates per timed block")
     p.add_argument("--block-steps", type=int, default=150, help="env steps per timed block")
-    p.add_argument("--train-episodes", type=int, default=3, help="episodes per real run (0 = skip)")
+    p.add_argument("--train-episodes", type=int, default=30, help="episodes per real run, 0 skips")
     p.add_argument("--no-sb3", action="store_true", help="skip the Stable-Baselines3 runs")
     p.add_argument("--no-lstm", action="store_true", help="skip the LSTM runs")
     p.add_argument("--out", default="outputs/bench/learner.json", help="JSON file to write")

@@ -42,8 +42,31 @@ class EnvLoop:
                 agent.begin_episode(self.obs)
         return (time.perf_counter() - t0) / n
 
+    def timed_steps(self, n: int) -> dict[str, float]:
+        """Run n agent steps timing each part: ms per step of act, the env (steps and resets)
+        and the update (storing the transition and learn())."""
+        agent, env, clock = self.agent, self.env, time.perf_counter
+        act = env_s = update = 0.0
+        for _ in range(n):
+            t0 = clock()
+            action = agent.act(self.obs)
+            t1 = clock()
+            self.obs, reward, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                next_obs, _ = env.reset()
+            t2 = clock()
+            agent.observe(action, reward, self.obs, terminated, truncated)
+            agent.learn()
+            t3 = clock()
+            if terminated or truncated:
+                self.obs = next_obs
+                agent.begin_episode(self.obs)
+            act, env_s, update = act + t1 - t0, env_s + t2 - t1, update + t3 - t2
+        return {name: round(t / n * 1e3, 3) for name, t in
+                (("update_ms", update), ("act_ms", act), ("env_step_ms", env_s))}  # fmt: skip
 
-def _make_env():
+
+def make_env():
     import gymnasium as gym
 
     import pixelreach  # noqa: F401  (registers PixelReach-v0)
@@ -128,14 +151,14 @@ class SB3Loop:
 def bench_sb3(repeats: int, block_steps: int, threads: int = 2) -> dict[str, Any]:
     torch.set_num_threads(threads)
     loops: dict[str, Any] = {}
-    env_pr = [_make_env() for _ in range(2)]
+    env_pr = [make_env() for _ in range(2)]
     loops["pixelreach fp32"] = EnvLoop(sb3_like_agent(env_pr[0]), env_pr[0])
     loops["pixelreach bf16 + fused Adam"] = EnvLoop(
         sb3_like_agent(env_pr[1], bf16=True, fused_optimizer=True), env_pr[1]
     )
     try:
-        loops["SB3 default CnnPolicy (NatureCNN)"] = SB3Loop(sb3_model(_make_env(), False))
-        loops["SB3 + pixelreach net"] = SB3Loop(sb3_model(_make_env(), True))
+        loops["SB3 default CnnPolicy (NatureCNN)"] = SB3Loop(sb3_model(make_env(), False))
+        loops["SB3 + pixelreach net"] = SB3Loop(sb3_model(make_env(), True))
         sb3 = True
     except ImportError:  # stable-baselines3 is the optional extra `sb3`
         sb3 = False
@@ -188,7 +211,7 @@ def bench_lstm(repeats: int, block_steps: int, threads: int = 1) -> dict[str, An
     loops = {}
     envs = []
     for name, kw in variants.items():
-        env = _make_env()
+        env = make_env()
         envs.append(env)
         loops[name] = EnvLoop(
             DQNAgent(env.observation_space, env.action_space, AgentConfig(**kw), seed=0), env

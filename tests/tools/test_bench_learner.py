@@ -29,6 +29,9 @@ def test_env_loop_benchmarks_report_every_variant():
     lstm = bench_loops.bench_lstm(repeats=1, block_steps=2)
     assert len(lstm["steps_per_s"]) == 3 and all(r > 0 for r in lstm["steps_per_s"].values())
     torch.set_num_threads(1)  # bench_lstm sets the threads it runs with
-    env = bench_loops._make_env()
+    env = bench_loops.make_env()
     loop = bench_loops.EnvLoop(bench_loops.sb3_like_agent(env), env)
     assert loop.steps(3) > 0 and loop.agent.steps == 3
+    parts = loop.timed_steps(4)
+    assert set(parts) == {"update_ms", "act_ms", "env_step_ms"} and loop.agent.steps == 7
+    assert all(ms > 0 for ms in parts.values())
