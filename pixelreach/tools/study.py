@@ -6,8 +6,9 @@
 Reads every job directory (results.json, the TensorBoard events, .hydra/overrides.yaml: the
 job's own overrides, which a resume leaves as they were), groups
 the jobs by the swept keys other than the seed, and writes study.md, study.csv,
-accuracy_last100.png and success_ma50.png into the sweep directory. Failed, unfinished and
-missing jobs are named, never fatal.
+accuracy_last100.png and success_ma50.png into the sweep directory, and eval_reach_rate.png
+with the eval columns when the runs evaluated on held-out targets (train.eval_every). Failed,
+unfinished and missing jobs are named, never fatal.
 """
 
 from __future__ import annotations
@@ -130,6 +131,15 @@ def summarise(sweep_dir: Path) -> dict:
             reached = [e for e in reached if e is not None]
             row[f"mean_episodes_to_{level}"] = _mean(reached)
             row[f"reached_{level}"] = f"{len(reached)}/{len(done)}"
+        evals = [j for j in done if j.results.get("eval_history")]
+        if evals:  # held-out evaluation (train.eval_every): the last rate and the first >= 90 %
+            rates = [j.results["eval_reach_rate"] for j in evals]
+            row["mean_eval_reach_rate"] = _mean(rates)
+            row["std_eval"] = float(np.std(rates))
+            reached = [j.results.get("episodes_to_eval_90") for j in evals]
+            reached = [e for e in reached if e is not None]
+            row["mean_episodes_to_eval_90"] = _mean(reached)
+            row["reached_eval_90"] = f"{len(reached)}/{len(evals)}"
         row["mean_final_distance"] = _mean([j.results.get("final_distance_last100") for j in done])
         row["mean_max_tip_speed"] = _mean([j.results.get("max_tip_speed_last100") for j in done])
         row["failed"] = sum(j.status == "failed" for j in members)
@@ -157,7 +167,8 @@ def _fmt(v) -> str:
 
 def write_tables(summary: dict, sweep_dir: Path) -> tuple[Path, Path]:
     rows = summary["rows"]
-    cols = list(rows[0]) if rows else []
+    cols = list(dict.fromkeys(c for r in rows for c in r))  # eval columns: only some groups
+    rows = [{c: r.get(c) for c in cols} for r in rows]
     write_csv(rows, sweep_dir / "study.csv")
     lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     lines += ["| " + " | ".join(_fmt(r[c]) for c in cols) + " |" for r in rows]
@@ -189,10 +200,13 @@ def write_figures(summary: dict, sweep_dir: Path) -> list[Path]:
     lines = list(dict.fromkeys(tuple(r[k] for k in rest) for r in summary["rows"]))
     palette = plt.cm.tab10.colors if len(lines) <= 10 else plt.cm.tab20.colors
     colours = dict(zip(lines, itertools.cycle(palette)))
-    for name, window, ylabel in (
+    curves: list[tuple[str, int | None, str]] = [
         ("accuracy_last100", 100, "accuracy over the last 100 episodes"),
         ("success_ma50", 50, "success, 50-episode moving average"),
-    ):
+    ]
+    if any(j.results and j.results.get("eval_history") for j in summary["jobs"]):
+        curves.append(("eval_reach_rate", None, "held-out greedy reach rate"))
+    for name, window, ylabel in curves:
         fig, axes = plt.subplots(
             1, len(panels), figsize=(6.4 * len(panels), 3.8), squeeze=False, sharey=True
         )
@@ -200,18 +214,13 @@ def write_figures(summary: dict, sweep_dir: Path) -> list[Path]:
             for value in _group_values(summary):
                 if facet and value[keys.index(facet)] != panel:
                     continue
-                curves = [
-                    rolling_accuracy(j.wins, window) for j in _members(summary, value) if j.wins
-                ]
-                if not curves:
+                x, stack = _curves(_members(summary, value), window)
+                if stack is None:
                     continue
-                n = min(map(len, curves))
-                stack = np.stack([c[:n] for c in curves])
                 mean, std = stack.mean(0), stack.std(0)
-                x = np.arange(1, n + 1)
                 line = tuple(v for k, v in zip(keys, value, strict=True) if k != facet)
                 label = ", ".join(f"{k}={v}" for k, v in zip(rest, line, strict=True)) or "all runs"
-                ax.plot(x, mean, color=colours[line], label=f"{label} (n={len(curves)})")
+                ax.plot(x, mean, color=colours[line], label=f"{label} (n={len(stack)})")
                 ax.fill_between(x, mean - std, mean + std, color=colours[line], alpha=0.15)
             ax.set(xlabel="episode", ylim=(0, 1.02), title=f"{facet}={panel}" if facet else "")
             ax.grid(alpha=0.3)
@@ -224,6 +233,23 @@ def write_figures(summary: dict, sweep_dir: Path) -> list[Path]:
         plt.close(fig)
         out.append(path)
     return out
+
+
+def _curves(jobs: list[Job], window: int | None) -> tuple[np.ndarray, np.ndarray | None]:
+    """(x, one row per job): the rolling accuracy over ``window`` episodes, or with window None
+    the held-out evaluations (x = the episodes they followed), cut to the shortest job."""
+    if window is None:
+        histories = [h for h in (j.results.get("eval_history") for j in jobs) if h]
+        if not histories:
+            return np.zeros(0), None
+        n = min(map(len, histories))
+        x = np.array([episode for episode, _, _ in histories[0][:n]])
+        return x, np.array([[rate for _, rate, _ in h[:n]] for h in histories])
+    rows = [rolling_accuracy(j.wins, window) for j in jobs if j.wins]
+    if not rows:
+        return np.zeros(0), None
+    n = min(map(len, rows))
+    return np.arange(1, n + 1), np.stack([r[:n] for r in rows])
 
 
 def _group_values(summary: dict) -> list[tuple]:
@@ -266,9 +292,9 @@ def main(argv=None) -> int:
         print(f"error: no Hydra job directories in {sweep}", file=sys.stderr)
         return 2
     md, _ = write_tables(summary, sweep)
-    write_figures(summary, sweep)
     print(md.read_text(), end="")
-    print(f"wrote {sweep}/study.md, study.csv, accuracy_last100.png, success_ma50.png")
+    figures = ", ".join(p.name for p in write_figures(summary, sweep))
+    print(f"wrote {sweep}/study.md, study.csv, {figures}")
     return 0
 
 

@@ -101,3 +101,29 @@ def test_optuna_tune_writes_its_best_trial(tmp_path):
     assert "best_params" in best and "lr" in best
     trial = json.loads(next(sweep.glob("0/results.json")).read_text())
     assert len(trial["accuracy_last100_per_seed"]) == 2  # several seeds per trial
+
+
+def test_held_out_evaluations_get_their_columns_and_curve(tmp_path):
+    """Jobs written by hand (results.json with an eval history; no events, so no training
+    curve): the eval columns and eval_reach_rate.png come from the evaluations alone."""
+    sweep = tmp_path / "sweep"
+    histories = {
+        ("on", 0): [[25, 0.5, 1.0], [50, 0.9, 1.0]],
+        ("on", 1): [[25, 0.9, 1.0], [50, 1.0, 1.0]],
+        ("off", 0): [[25, 0.2, 1.0], [50, 0.4, 1.0]],
+    }
+    for k, ((stack, seed), history) in enumerate(histories.items()):
+        job = sweep / str(k)
+        (job / ".hydra").mkdir(parents=True)
+        (job / ".hydra" / "overrides.yaml").write_text(f"- +stack={stack}\n- seed={seed}\n")
+        first_90 = next((e for e, rate, _ in history if rate >= 0.9), None)
+        results = {"accuracy_last100": 0.5, "eval_history": history}
+        results |= {"eval_reach_rate": history[-1][1], "episodes_to_eval_90": first_90}
+        (job / "results.json").write_text(json.dumps(results))
+    assert study_main([str(sweep)]) == 0
+    with open(sweep / "study.csv") as f:
+        rows = {r["stack"]: r for r in csv.DictReader(f)}
+    assert float(rows["on"]["mean_eval_reach_rate"]) == pytest.approx(0.95)
+    assert rows["on"]["reached_eval_90"] == "2/2" and rows["off"]["reached_eval_90"] == "0/1"
+    assert float(rows["on"]["mean_episodes_to_eval_90"]) == pytest.approx(37.5)
+    assert (sweep / "eval_reach_rate.png").stat().st_size > 1000
