@@ -77,8 +77,10 @@ class _Kinematic(Actuator):
     """The original's teleport-and-hold: joints jump to their targets, swept in substeps so a
     move stops at its first contact. Velocities are the step's mean motion."""
 
-    def __init__(self, world: World, cfg: EnvConfig, *stops):
-        super().__init__(world, cfg, *stops)
+    def __init__(
+        self, world: World, cfg: EnvConfig, stop_links: frozenset[str], stop_on_ground: bool
+    ):
+        super().__init__(world, cfg, stop_links, stop_on_ground)
         self.action_space = gym.spaces.Discrete(2 * self.n_joints)
 
     def parse(self, action) -> int:
@@ -150,9 +152,11 @@ class TorqueControl(Actuator):
     integrated by pybullet's dynamics (motors off, optional gravity compensation). The joint
     limits are pybullet's soft constraint, or hard end stops with hard_joint_limits."""
 
-    def __init__(self, world: World, cfg: EnvConfig, *stops):
+    def __init__(
+        self, world: World, cfg: EnvConfig, stop_links: frozenset[str], stop_on_ground: bool
+    ):
         world.torque_mode()
-        super().__init__(world, cfg, *stops)
+        super().__init__(world, cfg, stop_links, stop_on_ground)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (self.n_joints,), np.float32)
 
     def set_gap(self, gap: SimGap) -> None:

@@ -58,8 +58,9 @@ class PixelReachEnv(gym.Env):
         self.world = World(self.sim, cfg.dof, tube, cfg.ground_z, base_limit=cfg.base_limit)
         self.arm = self.world.arm
         self.task = task(self.world, cfg)
-        stops = (self.task.stop_links, self.task.stop_on_ground)
-        self.actuator = ACTUATORS[cfg.control](self.world, cfg, *stops)
+        self.actuator = ACTUATORS[cfg.control](
+            self.world, cfg, self.task.stop_links, self.task.stop_on_ground
+        )
         self.camera = Camera(self.sim, cfg.camera, cfg.render_size)
         self.camera2 = (
             None if cfg.camera2 is None else Camera(self.sim, cfg.camera2, cfg.render_size)

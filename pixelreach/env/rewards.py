@@ -3,9 +3,9 @@
 ``report`` is the report's (its section 3.a); ``linear`` is the project template's, which the
 other student ports of the project tuned (constant win and loss, an interim reward linear in the
 low-passed approach); the other four are the course page's, for the tube (``Reward``) and for
-the point-reach task (``PointReward``). Every mode returns its terms as
-a dict that sums to the reward, so a test can recompute it; ``action_penalty`` is an optional
-extra term for every task and mode.
+the point-reach task (``PointReward``). Every mode returns its terms as a dict that sums to the
+reward, so a test can recompute it; ``action_penalty`` is an optional extra term for every task
+and mode.
 """
 
 from __future__ import annotations
