@@ -143,3 +143,26 @@ def test_gui_without_display_raises_instead_of_exiting():
     )
     assert out.returncode == 0, out.stderr
     assert "raised:" in out.stdout and "DISPLAY" in out.stdout
+
+
+def test_the_kept_pose_follows_every_way_the_joints_move(world):
+    """gripper_middle's pose is read once per pose and kept: whatever moves the joints (a
+    teleport, a state restore, physics steps, a hard end stop) must show in the next read."""
+    arm, sim = world.arm, world.sim
+
+    def fresh():  # straight from pybullet, bypassing the kept pose
+        pos, rot = sim.link_pose(arm.body, arm.link_index["gripper_middle"])
+        return pos + rot @ np.array([0.0, 0.0, 0.795])
+
+    moves = [
+        lambda: arm.set_angles([0.6, 0.4]),
+        lambda: arm.set_state([0.2, 1.0], [0.0, 0.0]),
+        lambda: world.drive([5.0, -5.0], 12, frozenset(), stop_on_ground=False),
+        lambda: arm.reset(),
+    ]
+    world.torque_mode()
+    for move in moves:
+        before = arm.tip()
+        move()
+        np.testing.assert_allclose(arm.tip(), fresh(), atol=1e-12)
+        assert not np.allclose(arm.tip(), before)  # it did move
