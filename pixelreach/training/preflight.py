@@ -86,8 +86,10 @@ def composed(overrides: list[str]) -> DictConfig:
         unknown = re.search(r"Could not override '([^']+)'\. Key '[^']+' not in", one_line(err))
         if unknown:  # a key the chosen agent lacks (another agent's, or a typo)
             key = unknown.group(1)
-            value = next(o.partition("=")[2] for o in overrides if o.lstrip("+").startswith(key))
-            raise Refused(f"bad config: {key}={value} {UNKNOWN}") from None
+            given = (o.partition("=")[2] for o in overrides if o.lstrip("+").startswith(f"{key}="))
+            value = next(given, None)
+            if value is not None:  # else a preset names it: Hydra's own message says which
+                raise Refused(f"bad config: {key}={value} {UNKNOWN}") from None
         raise Refused(f"bad config: {one_line(err)}") from None
 
 
