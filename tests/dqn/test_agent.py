@@ -304,16 +304,26 @@ def test_lstm_loss_replays_each_sequence_from_a_zero_state():
     assert not batch["mask"].all()
     agent.online.eval()  # batch-independent BatchNorm, so frame-by-frame runs must agree
     _, q_sa, target = agent.td_loss(batch)
+    expected_q, expected_target = sequence_loss_by_hand(agent, batch, gamma=0.9)
+    torch.testing.assert_close(q_sa, expected_q, atol=1e-5, rtol=1e-4)
+    torch.testing.assert_close(target, expected_target, atol=1e-5, rtol=1e-4)
+
+
+def sequence_loss_by_hand(agent, batch, gamma: float, burn_in: int = 0):
+    """Q(s, a) and the target of every loss step of a sequence batch, frame by frame from a zero
+    LSTM state at each sequence's first real frame; the first ``burn_in`` steps build the state
+    only."""
     expected_q, expected_target = [], []
     with torch.no_grad():
-        for row in range(6):
+        for row in range(len(batch["mask"])):
             hidden = None
-            valid = np.flatnonzero(batch["mask"][row])
-            for j in valid:
+            for j in np.flatnonzero(batch["mask"][row]):
                 q, hidden = agent.online(agent._input(batch["obs"][row, j][None]), hidden)
+                if j < burn_in:
+                    continue
                 q_next, _ = agent.online(agent._input(batch["next_obs"][row, j][None]), hidden)
                 expected_q.append(q[0, batch["action"][row, j]])
                 done = float(batch["terminated"][row, j])
-                expected_target.append(batch["reward"][row, j] + 0.9 * (1 - done) * q_next.max())
-    torch.testing.assert_close(q_sa, torch.stack(expected_q), atol=1e-5, rtol=1e-4)
-    torch.testing.assert_close(target, torch.stack(expected_target).float(), atol=1e-5, rtol=1e-4)
+                reward = batch["reward"][row, j]
+                expected_target.append(reward + gamma * (1 - done) * q_next.max())
+    return torch.stack(expected_q), torch.stack(expected_target).float()

@@ -1,6 +1,5 @@
 """The speed switches: channels_last, fused Adam, bf16 autocast and the LSTM's burn-in."""
 
-import numpy as np
 import pytest
 import torch
 
@@ -9,7 +8,7 @@ from pixelreach.dqn.config import SPEED_SWITCHES
 from pixelreach.dqn.network import QNetwork
 
 from .fake_env import DotLineEnv
-from .test_agent import make_agent, run
+from .test_agent import make_agent, run, sequence_loss_by_hand
 from .test_learning import Greedy, success_rate
 from .test_quirks import GOLDEN, seeded_run
 
@@ -161,21 +160,10 @@ def test_burn_in_loss_covers_only_the_steps_after_it():
     assert not batch["mask"].all()
     agent.online.eval()  # batch-independent BatchNorm, so frame-by-frame runs must agree
     _, q_sa, target = agent.td_loss(batch)
-    expected_q, expected_target = [], []
-    with torch.no_grad():
-        for row in range(6):
-            hidden = None
-            for j in np.flatnonzero(batch["mask"][row]):  # zero state at the first real frame
-                q, hidden = agent.online(agent._input(batch["obs"][row, j][None]), hidden)
-                if j < b:  # burn-in: state only
-                    continue
-                q_next, _ = agent.online(agent._input(batch["next_obs"][row, j][None]), hidden)
-                expected_q.append(q[0, batch["action"][row, j]])
-                done = float(batch["terminated"][row, j])
-                expected_target.append(batch["reward"][row, j] + 0.9 * (1 - done) * q_next.max())
+    expected_q, expected_target = sequence_loss_by_hand(agent, batch, gamma=0.9, burn_in=b)
     assert len(q_sa) == batch["mask"][:, b:].sum()
-    torch.testing.assert_close(q_sa, torch.stack(expected_q), atol=1e-5, rtol=1e-4)
-    torch.testing.assert_close(target, torch.stack(expected_target).float(), atol=1e-5, rtol=1e-4)
+    torch.testing.assert_close(q_sa, expected_q, atol=1e-5, rtol=1e-4)
+    torch.testing.assert_close(target, expected_target, atol=1e-5, rtol=1e-4)
     # Rewards and actions inside the burn-in do not enter the loss.
     changed = {k: v.copy() for k, v in batch.items()}
     changed["reward"][:, :b] += 5.0
