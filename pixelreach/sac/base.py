@@ -26,14 +26,6 @@ def polyak_update(target: nn.Module, source: nn.Module, tau: float) -> None:
         torch._foreach_lerp_(list(target.parameters()), list(source.parameters()), tau)
 
 
-def optimizer_step(optimizer: torch.optim.Optimizer, loss: torch.Tensor) -> None:
-    """Minimise ``loss`` over this optimizer's parameters only: backward(inputs=...) leaves the
-    gradients of every other network (a critic the actor's loss runs through) uncomputed."""
-    optimizer.zero_grad(set_to_none=True)
-    loss.backward(inputs=[p for group in optimizer.param_groups for p in group["params"]])
-    optimizer.step()
-
-
 def adam(params, lr: float) -> torch.optim.Adam:
     """Adam with the fused kernel (one call per step for all tensors) where torch has it."""
     try:
@@ -189,7 +181,8 @@ class OffPolicyAgent:
         for _ in range(c.updates_per_step):
             batch = self._sample()
             self.updates += 1
-            metrics = self._update(batch)
+            with torch.no_grad():  # the updates write their own gradients (sac/backprop.py)
+                metrics = self._update(batch)
         return metrics
 
     # ------------------------------------------------------------- checkpoints

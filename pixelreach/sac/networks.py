@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import NamedTuple
 
 import torch
 import torch.nn.functional as F
@@ -23,6 +24,30 @@ def mlp(in_dim: int, hidden: Sequence[int], out_dim: int) -> nn.Sequential:
         in_dim = width
     layers.append(nn.Linear(in_dim, out_dim))
     return nn.Sequential(*layers)
+
+
+def mlp_activations(net: nn.Sequential, x: torch.Tensor) -> list[torch.Tensor]:
+    """``net(x)`` by the same ops, keeping the input and every layer's output: [x, relu(z1),
+    ..., z_out]; sac/backprop.py differentiates through them."""
+    layers = [x]
+    for module in net:
+        if isinstance(module, nn.Linear):
+            layers.append(F.linear(layers[-1], module.weight, module.bias))
+        else:
+            layers[-1] = torch.relu(layers[-1])
+    return layers
+
+
+class Draw(NamedTuple):
+    """One reparameterised draw of SquashedGaussianActor, with its intermediate values."""
+
+    layers: list[torch.Tensor]  # mlp_activations of the actor's net
+    raw_log_std: torch.Tensor  # the net's log std before the clamp
+    noise: torch.Tensor  # the standard normal draw
+    std: torch.Tensor
+    u: torch.Tensor  # mean + std * noise, before tanh
+    action: torch.Tensor  # tanh(u)
+    log_prob: torch.Tensor  # (N,) nats
 
 
 def tanh_log_abs_det(u: torch.Tensor) -> torch.Tensor:
@@ -69,12 +94,22 @@ class SquashedGaussianActor(nn.Module):
         self, obs: torch.Tensor, generator: torch.Generator | None = None
     ) -> tuple[torch.Tensor, torch.Tensor]:
         """A reparameterised action (N, act_dim) and its log density (N,) (nats)."""
-        mean, log_std = self(obs)
+        draw = self.draw(obs, generator)
+        return draw.action, draw.log_prob
+
+    def draw(self, obs: torch.Tensor, generator: torch.Generator | None = None) -> Draw:
+        """sample(), keeping what its backward pass needs (sac/backprop.py)."""
+        layers = mlp_activations(self.net, obs)
+        mean, raw_log_std = layers[-1].chunk(2, dim=-1)
+        log_std = raw_log_std.clamp(self.log_std_min, self.log_std_max)
         noise = torch.randn(mean.shape, generator=generator, device=mean.device, dtype=mean.dtype)
-        u = mean + log_std.exp() * noise
+        std = log_std.exp()
+        u = mean + std * noise
         # squashed_gaussian_log_prob with its standardised z = (u - mean) / std known: the noise
         gaussian = -0.5 * noise.square() - log_std - _LOG_SQRT_2PI
-        return torch.tanh(u), (gaussian - tanh_log_abs_det(u)).sum(dim=-1)
+        action = torch.tanh(u)
+        log_prob = (gaussian - tanh_log_abs_det(u)).sum(dim=-1)
+        return Draw(layers, raw_log_std, noise, std, u, action, log_prob)
 
     def deterministic(self, obs: torch.Tensor) -> torch.Tensor:
         """tanh of the mean: the evaluation action."""
@@ -110,22 +145,27 @@ class TwinQ(nn.Module):
             nn.Parameter(torch.stack([a.bias.detach(), b.bias.detach()]).unsqueeze(1))
             for a, b in zip(*layers, strict=True)
         )
+        # (weight, bias) per layer, as plain attributes: indexing a ParameterList costs ~10 us
+        self.pairs = tuple(zip(self.weights, self.biases, strict=True))
 
     @property
     def widths(self) -> list[int]:
         """Output width of each layer (units), the last one 1."""
         return [int(w.shape[-1]) for w in self.weights]
 
+    def activations(self, obs: torch.Tensor, action: torch.Tensor, k: int) -> list[torch.Tensor]:
+        """The first ``k`` critics' layers: [input (k, N, in), relu(z1), ..., Q (k, N, 1)]."""
+        x = torch.cat([obs, action], dim=-1)
+        layers = [x.unsqueeze(0).expand(k, *x.shape)]
+        last = len(self.pairs) - 1
+        for i, (w, b) in enumerate(self.pairs):
+            h = torch.baddbmm(b[:k], layers[-1], w[:k])
+            layers.append(torch.relu(h) if i < last else h)
+        return layers
+
     def _stacked(self, obs: torch.Tensor, action: torch.Tensor, k: int) -> torch.Tensor:
         """The first ``k`` critics' Q values, (k, N)."""
-        x = torch.cat([obs, action], dim=-1)
-        h = x.unsqueeze(0).expand(k, *x.shape)
-        last = len(self.weights) - 1
-        for i, (w, b) in enumerate(zip(self.weights, self.biases, strict=True)):
-            h = torch.baddbmm(b[:k], h, w[:k])
-            if i < last:
-                h = torch.relu(h)
-        return h.squeeze(-1)
+        return self.activations(obs, action, k)[-1].squeeze(-1)
 
     def forward(self, obs: torch.Tensor, action: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """(Q1, Q2), each (N,)."""

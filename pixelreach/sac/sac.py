@@ -10,13 +10,14 @@ import torch
 import torch.nn.functional as F
 
 from pixelreach.dqn.loss import td_target
-from pixelreach.sac.base import (
-    Batch,
-    OffPolicyAgent,
-    adam,
-    optimizer_step,
-    polyak_update,
+from pixelreach.sac.backprop import (
+    adam_step,
+    aten,
+    minimum_backward,
+    squashed_sample_backward,
+    twin_backward,
 )
+from pixelreach.sac.base import Batch, OffPolicyAgent, adam, polyak_update
 from pixelreach.sac.config import SACConfig
 from pixelreach.sac.networks import SquashedGaussianActor, TwinQ
 
@@ -69,37 +70,49 @@ class SACAgent(OffPolicyAgent):
         return self.actor.deterministic(obs)
 
     def _update(self, b: Batch) -> dict[str, float]:
-        c = self.cfg
+        # Gradients by hand (sac/backprop.py): the losses are written as their forward values;
+        # their derivatives follow each one.
+        c, n = self.cfg, b["reward"].shape[0]
         alpha = self.log_alpha.detach().exp()
-        with torch.no_grad():  # the soft value of s' under the current policy
-            next_action, next_log_prob = self.actor.sample(b["next_obs"], self.generator)
-            next_q = torch.min(*self.critic_target(b["next_obs"], next_action))
-            target = td_target(
-                b["reward"], b["terminated"], next_q - alpha * next_log_prob, c.gamma
-            )
-        q1, q2 = self.critic(b["obs"], b["action"])
-        critic_loss = 0.5 * (F.mse_loss(q1, target) + F.mse_loss(q2, target))
-        optimizer_step(self.critic_optimizer, critic_loss)
+        # the soft value of s' under the current policy
+        next_action, next_log_prob = self.actor.sample(b["next_obs"], self.generator)
+        next_q = torch.min(*self.critic_target(b["next_obs"], next_action))
+        target = td_target(b["reward"], b["terminated"], next_q - alpha * next_log_prob, c.gamma)
 
-        # The critic is fixed while the actor climbs it: optimizer_step computes no gradient
-        # for the critic's parameters.
-        action, log_prob = self.actor.sample(b["obs"], self.generator)
-        q_pi = torch.min(*self.critic(b["obs"], action))
-        actor_loss = (alpha * log_prob - q_pi).mean()
-        optimizer_step(self.actor_optimizer, actor_loss)
+        # critic_loss = (mse(q1, target) + mse(q2, target)) / 2
+        layers = self.critic.activations(b["obs"], b["action"], 2)
+        q = layers[-1].squeeze(-1)
+        critic_loss = 0.5 * (F.mse_loss(q[0], target) + F.mse_loss(q[1], target))
+        half = torch.tensor(0.5)
+        d_q = torch.stack([aten.mse_loss_backward(half, qi, target, 1) for qi in q])
+        adam_step(self.critic_optimizer, twin_backward(self.critic, layers, d_q)[0])
 
-        if c.autotune:
-            optimizer_step(
-                self.alpha_optimizer, alpha_loss(self.log_alpha, log_prob, self.target_entropy)
-            )
+        # actor_loss = mean(alpha log pi(a|s) - min Q(s, a)), a drawn from pi, on the critic
+        # just updated
+        draw = self.actor.draw(b["obs"], self.generator)
+        layers = self.critic.activations(b["obs"], draw.action, 2)
+        q_pi = layers[-1].squeeze(-1)
+        actor_loss = (alpha * draw.log_prob - torch.min(q_pi[0], q_pi[1])).mean()
+        d_mean = torch.full((n,), 1.0 / n)
+        d_q = torch.stack(minimum_backward(-d_mean, q_pi[0], q_pi[1]))
+        d_action = twin_backward(self.critic, layers, d_q, False, True)[1][:, self.obs_dim :]
+        adam_step(
+            self.actor_optimizer,
+            squashed_sample_backward(self.actor, draw, d_action, d_mean * alpha),
+        )
+
+        log_prob = draw.log_prob
+        if c.autotune:  # alpha_loss's gradient in log alpha: -mean(log pi + target entropy)
+            d_log_alpha = (torch.full((n,), -1.0 / n) * (log_prob + self.target_entropy)).sum()
+            adam_step(self.alpha_optimizer, [d_log_alpha])
         polyak_update(self.critic_target, self.critic, c.tau)
         figures = torch.stack(  # one copy out instead of five .item() calls
             [
-                critic_loss.detach(),
-                0.5 * (q1.detach().mean() + q2.detach().mean()),
-                actor_loss.detach(),
+                critic_loss,
+                0.5 * (q[0].mean() + q[1].mean()),
+                actor_loss,
                 alpha,
-                -log_prob.detach().mean(),
+                -log_prob.mean(),
             ]
         ).tolist()
         return dict(zip(("loss", "q_mean", "actor_loss", "alpha", "entropy"), figures, strict=True))

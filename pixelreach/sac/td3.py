@@ -9,15 +9,10 @@ import torch
 import torch.nn.functional as F
 
 from pixelreach.dqn.loss import td_target
-from pixelreach.sac.base import (
-    Batch,
-    OffPolicyAgent,
-    adam,
-    optimizer_step,
-    polyak_update,
-)
+from pixelreach.sac.backprop import adam_step, aten, mlp_backward, twin_backward
+from pixelreach.sac.base import Batch, OffPolicyAgent, adam, polyak_update
 from pixelreach.sac.config import TD3Config
-from pixelreach.sac.networks import DeterministicActor, TwinQ
+from pixelreach.sac.networks import DeterministicActor, TwinQ, mlp_activations
 
 
 def target_policy_noise(
@@ -64,25 +59,37 @@ class TD3Agent(OffPolicyAgent):
         return self.actor(obs)
 
     def _update(self, b: Batch) -> dict[str, float]:
-        c = self.cfg
-        with torch.no_grad():  # smoothing: a clipped-noise neighbourhood of the target action
-            noise = target_policy_noise(
-                b["action"].shape, c.policy_noise, c.noise_clip, self.generator, self.device
-            )
-            next_action = (self.actor_target(b["next_obs"]) + noise).clamp(-1.0, 1.0)
-            next_q = torch.min(*self.critic_target(b["next_obs"], next_action))
-            target = td_target(b["reward"], b["terminated"], next_q, c.gamma)
-        q1, q2 = self.critic(b["obs"], b["action"])
-        critic_loss = F.mse_loss(q1, target) + F.mse_loss(q2, target)
-        optimizer_step(self.critic_optimizer, critic_loss)
+        # Gradients by hand, as SACAgent's (sac/backprop.py).
+        c, n = self.cfg, b["reward"].shape[0]
+        # smoothing: a clipped-noise neighbourhood of the target action
+        noise = target_policy_noise(
+            b["action"].shape, c.policy_noise, c.noise_clip, self.generator, self.device
+        )
+        next_action = (self.actor_target(b["next_obs"]) + noise).clamp(-1.0, 1.0)
+        next_q = torch.min(*self.critic_target(b["next_obs"], next_action))
+        target = td_target(b["reward"], b["terminated"], next_q, c.gamma)
+
+        # critic_loss = mse(q1, target) + mse(q2, target)
+        layers = self.critic.activations(b["obs"], b["action"], 2)
+        q = layers[-1].squeeze(-1)
+        critic_loss = F.mse_loss(q[0], target) + F.mse_loss(q[1], target)
+        one = torch.tensor(1.0)
+        d_q = torch.stack([aten.mse_loss_backward(one, qi, target, 1) for qi in q])
+        adam_step(self.critic_optimizer, twin_backward(self.critic, layers, d_q)[0])
         metrics = {
             "loss": critic_loss.item(),
-            "q_mean": 0.5 * (q1.detach().mean() + q2.detach().mean()).item(),
+            "q_mean": 0.5 * (q[0].mean() + q[1].mean()).item(),
         }
         if self.updates % c.policy_delay == 0:  # delayed: the critic settles between steps
-            # optimizer_step leaves the critic's parameters without gradients
-            actor_loss = -self.critic.first(b["obs"], self.actor(b["obs"])).mean()
-            optimizer_step(self.actor_optimizer, actor_loss)
+            # actor_loss = -mean Q1(s, pi(s)), on the critic just updated
+            actor_layers = mlp_activations(self.actor.net, b["obs"])
+            action = torch.tanh(actor_layers[-1])
+            layers = self.critic.activations(b["obs"], action, 1)
+            actor_loss = -layers[-1].squeeze(-1)[0].mean()
+            d_q = torch.full((1, n), -1.0 / n)
+            d_action = twin_backward(self.critic, layers, d_q, False, True)[1][:, self.obs_dim :]
+            d_out = aten.tanh_backward(d_action, action)
+            adam_step(self.actor_optimizer, mlp_backward(self.actor.net, actor_layers, d_out)[0])
             polyak_update(self.actor_target, self.actor, c.tau)
             polyak_update(self.critic_target, self.critic, c.tau)
             metrics["actor_loss"] = actor_loss.item()

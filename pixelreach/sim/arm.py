@@ -93,7 +93,7 @@ class Arm:
                 below[row, link] = up == joint
         self._carried = below * masses  # (joints, links) kg
         self._carried_mass = self._carried.sum(axis=1)  # kg
-        self._local_axes = self.sim.joint_axes(self.body, self.joints)
+        self._axes = self.sim.joint_axes(self.body, self.joints).tolist()  # local, per joint
         self._gravity = np.array(GRAVITY)
         self.mass_scale = 1.0
 
@@ -145,6 +145,10 @@ class Arm:
         motors off too, but softly: driven at full torque from 1 rad, joint2 overshoots 2.0 rad
         by ~0.04 rad at 20 N·m (~0.17 rad at 1000 N·m) and is pushed back. A hard stop moves
         the joint onto the limit and drops its outward velocity (an inelastic end stop)."""
+        if not hard:  # plain floats: numpy costs more than the comparisons on 2-3 joints
+            q = self.sim.joint_positions(self.body, self.joints)
+            bands = zip(q, self._bands, strict=True)
+            return np.array([a <= low or a >= high for a, (low, high) in bands])
         q, v = self.read_angles()
         if hard:
             over, under = q > self.upper, q < self.lower
@@ -178,24 +182,25 @@ class Arm:
         m = sum_i m_i (c_i - p_j) over the links i it carries (c_i their centres of mass).
         """
         states = self.sim.link_states(self.body, self._links)
-        com = np.array([s[0] for s in states])
-        moment = self._carried @ com
-        gz = self._gravity[2]
-        torques = np.empty(len(self.joints))
-        for row, (j, (ax, ay, az)) in enumerate(zip(self.joints, self._local_axes, strict=True)):
+        moment = (self._carried @ np.array([s[0] for s in states])).tolist()
+        gz = float(self._gravity[2])
+        torques = []
+        # plain floats (the same IEEE arithmetic as numpy's scalars, at a fraction of the cost)
+        rows = zip(self.joints, self._axes, moment, self._carried_mass.tolist(), strict=True)
+        for j, (ax, ay, az), (m_x, m_y, _), mass in rows:
             px, py, _ = states[j][4]
             x, y, z, w = states[j][5]
             # the local axis v rotated by the frame's quaternion q: v + 2w (q x v) + 2 q x (q x v)
             cx, cy, cz = y * az - z * ay, z * ax - x * az, x * ay - y * ax
             wx = ax + 2 * (w * cx + y * cz - z * cy)
             wy = ay + 2 * (w * cy + z * cx - x * cz)
-            mx = moment[row, 0] - self._carried_mass[row] * px
-            my = moment[row, 1] - self._carried_mass[row] * py
-            torques[row] = -gz * (wx * my - wy * mx)
+            mx = m_x - mass * px
+            my = m_y - mass * py
+            torques.append(-gz * (wx * my - wy * mx))
         middle = states[self._middle]
         frame = (np.asarray(middle[4]), self.sim.rotation(middle[5]))
         self._pose = (frame, None)  # read after the physics step: the pose as it is now
-        return torques
+        return np.array(torques)
 
     def gravity_compensation(self) -> np.ndarray:
         """Joint torques (N·m) that hold the nominal arm still against gravity where it is."""

@@ -183,6 +183,10 @@ class BulletSim:
         states = self.call(pybullet.getJointStates, body, joints)
         return np.array([s[0] for s in states]), np.array([s[1] for s in states])
 
+    def joint_positions(self, body: int, joints: list[int]) -> list[float]:
+        """Joint angles (rad) as plain floats, for the per-physics-step checks."""
+        return [s[0] for s in self.call(pybullet.getJointStates, body, joints)]
+
     def link_states(self, body: int, links: list[int]) -> list[tuple]:
         """pybullet's raw getLinkStates tuples (centre of mass at [0], link frame at [4], [5]);
         raw because torque control reads them on every physics step."""

@@ -1,0 +1,128 @@
+"""Hand-written backward passes for SAC's and TD3's small networks.
+
+At these sizes (two hidden layers of 64 units, batches of 128) an update spends more time in
+the autograd engine and in the optimizers' bookkeeping than in arithmetic. So the updates run
+without autograd: each function below calls the aten kernels that autograd's backward would
+call, in the order it would call them, and gives the same numbers bit for bit
+(tests/sac/test_backprop.py checks whole updates against autograd's).
+
+Shapes: N transitions, k stacked critics, activations as mlp_activations / TwinQ.activations
+keep them.
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import nn
+
+from pixelreach.sac.networks import Draw, SquashedGaussianActor, TwinQ
+
+aten = torch.ops.aten
+
+
+def mlp_backward(
+    net: nn.Sequential, layers: list[torch.Tensor], d_out: torch.Tensor, input_grad: bool = False
+) -> tuple[list[torch.Tensor], torch.Tensor | None]:
+    """Gradients of ``net``'s parameters (in net.parameters() order) given d loss / d output,
+    and d loss / d input when ``input_grad``; ``layers`` from mlp_activations."""
+    linears = [m for m in net if isinstance(m, nn.Linear)]
+    grads: list[torch.Tensor] = []
+    d = d_out
+    for i in reversed(range(len(linears))):
+        weight = linears[i].weight
+        grads += [d.sum(0), d.t().mm(layers[i])]  # bias, then weight: reversed below
+        if i > 0 or input_grad:
+            d = d.mm(weight)
+            if i > 0:
+                d = aten.threshold_backward(d, layers[i], 0)
+    return grads[::-1], d if input_grad else None
+
+
+def twin_backward(
+    critic: TwinQ,
+    layers: list[torch.Tensor],
+    d_q: torch.Tensor,
+    weight_grads: bool = True,
+    input_grad: bool = False,
+) -> tuple[list[torch.Tensor], torch.Tensor | None]:
+    """Backward through the first k critics from d loss / d Q (k, N): the gradients of
+    critic.weights then critic.biases (when ``weight_grads``; k must be 2), and d loss / d
+    input (N, in), summed over the critics (when ``input_grad``)."""
+    k = d_q.shape[0]
+    d = d_q.unsqueeze(-1)
+    weights: list[torch.Tensor] = []
+    biases: list[torch.Tensor] = []
+    for i in reversed(range(len(critic.pairs))):
+        if weight_grads:
+            weights.append(layers[i].transpose(1, 2).bmm(d))
+            biases.append(d.sum(1, keepdim=True))
+        if i > 0 or input_grad:
+            d = d.bmm(critic.pairs[i][0][:k].transpose(1, 2))
+            if i > 0:
+                d = aten.threshold_backward(d, layers[i], 0)
+    return weights[::-1] + biases[::-1], d.sum(0) if input_grad else None
+
+
+def minimum_backward(
+    grad: torch.Tensor, a: torch.Tensor, b: torch.Tensor
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """torch.min(a, b)'s gradient to each side: to the smaller one, halved on a tie."""
+    shared = torch.where(a == b, grad / 2, grad)
+    return shared.masked_fill(a > b, 0), shared.masked_fill(a < b, 0)
+
+
+def squashed_sample_backward(
+    actor: SquashedGaussianActor,
+    draw: Draw,
+    d_action: torch.Tensor,
+    d_log_prob: torch.Tensor,
+) -> list[torch.Tensor]:
+    """The actor's parameter gradients through a reparameterised draw (noise held fixed),
+    given d loss / d action (N, A) and d loss / d log_prob (N,)."""
+    d_term = d_log_prob.unsqueeze(-1).expand_as(draw.u)  # log_prob sums over the action dims
+    # -tanh_log_abs_det(u) = -2 (log 2 - u - softplus(-2u))
+    d_inner = -d_term * 2.0
+    d_u = aten.softplus_backward(-d_inner, -2.0 * draw.u, 1, 20) * -2.0
+    d_u = d_u + -d_inner
+    d_u = d_u + aten.tanh_backward(d_action, draw.action)
+    # the Gaussian term -0.5 noise^2 - log_std, and u = mean + exp(log_std) noise
+    d_log_std = -d_term + d_u * draw.noise * draw.std
+    low, high = actor.log_std_min, actor.log_std_max
+    inside = (draw.raw_log_std >= low).logical_and_(draw.raw_log_std <= high)
+    d_log_std = torch.where(inside, d_log_std, 0.0)
+    return mlp_backward(actor.net, draw.layers, torch.cat([d_u, d_log_std], dim=-1))[0]
+
+
+def adam_step(optimizer: torch.optim.Optimizer, grads: list[torch.Tensor]) -> None:
+    """One step of ``optimizer`` (a fused Adam from sac.base.adam) with these gradients for
+    its parameters, in order. Once its state exists, the fused kernel is called directly with
+    that state: the same arithmetic as optimizer.step(), without the ~0.2 ms of bookkeeping
+    around it. The state stays the optimizer's, so its state_dict is unchanged."""
+    (group,) = optimizer.param_groups
+    params = group["params"]
+    state = [optimizer.state.get(p) for p in params]
+    if not group.get("fused") or group["amsgrad"] or any(s is None for s in state):
+        for p, g in zip(params, grads, strict=True):
+            p.grad = g
+        optimizer.step()
+        for p in params:
+            p.grad = None
+        return
+    steps = [s["step"] for s in state]
+    torch._foreach_add_(steps, 1)
+    beta1, beta2 = group["betas"]
+    torch._fused_adam_(
+        params,
+        grads,
+        [s["exp_avg"] for s in state],
+        [s["exp_avg_sq"] for s in state],
+        [],
+        steps,
+        lr=group["lr"],
+        beta1=beta1,
+        beta2=beta2,
+        weight_decay=group["weight_decay"],
+        eps=group["eps"],
+        amsgrad=False,
+        maximize=group["maximize"],
+    )
