@@ -10,21 +10,35 @@ import torch
 
 from pixelreach.dqn import AgentConfig, DQNAgent
 from pixelreach.dqn.config import QUIRKS
+from tests.cpu import cpu_family
 
 from .fake_env import DotLineEnv
 from .test_agent import hand_batch, make_agent, run
 from .test_checkpoint import lockstep
 
-# Digests of trajectory_digest() computed with the code as it was before the quirk switches
-# existed: the default agent must stay bit-for-bit what it was. Losses are rounded to 5
-# significant digits so that a CPU with other SIMD kernels still matches.
+# Digests of trajectory() computed with the code as it was before the quirk switches existed:
+# the default agent must stay bit-for-bit what it was. Losses are rounded to 5 significant
+# digits; even so the bits depend on the CPU family (tests/cpu.py).
+GOLDEN_CONFIGS = {
+    "dqn": {},
+    "lstm": {"use_lstm": True, "lstm_size": 8},
+    "target-double-adam": {"target_update": 5, "double_dqn": True, "optimizer": "Adam"},
+}
 GOLDEN = {
-    "dqn": ({}, "68b2169cdd535166"),
-    "lstm": ({"use_lstm": True, "lstm_size": 8}, "154dd4aa4ee137a2"),
-    "target-double-adam": (
-        {"target_update": 5, "double_dqn": True, "optimizer": "Adam"},
-        "f7621b797c1402a2",
-    ),
+    # an Intel Xeon (Sapphire Rapids), AVX-512: recorded before the quirk switches
+    "avx512": {
+        "dqn": "68b2169cdd535166",
+        "lstm": "154dd4aa4ee137a2",
+        "target-double-adam": "f7621b797c1402a2",
+    },
+    # an AMD EPYC (Zen 1), AVX2: recorded later (at the SAC/TD3 hand-written gradients). On
+    # this CPU the code before the switches already gave other bits (the AVX-512 digests could
+    # not tell them apart), so these guard only against later changes.
+    "avx2": {
+        "dqn": "00ac8f0942c09805",
+        "lstm": "82b66dbdeb1d1811",
+        "target-double-adam": "b453d2f8e13a0f89",
+    },
 }
 
 
@@ -47,9 +61,9 @@ def trajectory(**cfg) -> str:
     return f"{actions}|{losses}|{total:.5g}"
 
 
-@pytest.mark.parametrize("name", list(GOLDEN))
+@pytest.mark.parametrize("name", list(GOLDEN_CONFIGS))
 def test_default_agent_trajectory_is_unchanged(name):
-    cfg, digest = GOLDEN[name]
+    cfg, digest = GOLDEN_CONFIGS[name], GOLDEN[cpu_family()][name]
     assert hashlib.sha256(trajectory(**cfg).encode()).hexdigest()[:16] == digest
     # Bit for bit: the quirks spelled out as off change nothing either.
     actions, results, agent = seeded_run(**cfg)
