@@ -10,7 +10,7 @@ from pixelreach.dqn.network import QNetwork
 from .fake_env import DotLineEnv
 from .test_agent import make_agent, run, sequence_loss_by_hand
 from .test_learning import Greedy, success_rate
-from .test_quirks import GOLDEN, seeded_run
+from .test_quirks import GOLDEN_CONFIGS, seeded_run
 
 
 def test_only_the_exact_speed_switch_is_on_by_default_and_all_must_be_bools():
@@ -37,7 +37,7 @@ def test_validate_rejects_bad_speed_settings(cfg, match):
 
 
 EXACT_CASES = {
-    **{name: cfg for name, (cfg, _) in GOLDEN.items()},
+    **GOLDEN_CONFIGS,
     "lstm-burn-in": {"use_lstm": True, "lstm_size": 8, "burn_in": 1},  # sliced frames
     "stack-dueling": {"frame_stack": 2, "dueling": True},
 }
