@@ -48,16 +48,16 @@ def twin_backward(
     """Backward through the first k critics from d loss / d Q (k, N): the gradients of
     critic.weights then critic.biases (when ``weight_grads``; k must be 2), and d loss / d
     input (N, in), summed over the critics (when ``input_grad``)."""
-    k = d_q.shape[0]
+    pairs = critic.layer_pairs(d_q.shape[0])
     d = d_q.unsqueeze(-1)
     weights: list[torch.Tensor] = []
     biases: list[torch.Tensor] = []
-    for i in reversed(range(len(critic.pairs))):
+    for i in reversed(range(len(pairs))):
         if weight_grads:
             weights.append(layers[i].transpose(1, 2).bmm(d))
             biases.append(d.sum(1, keepdim=True))
         if i > 0 or input_grad:
-            d = d.bmm(critic.pairs[i][0][:k].transpose(1, 2))
+            d = d.bmm(pairs[i][0].transpose(1, 2))
             if i > 0:
                 d = aten.threshold_backward(d, layers[i], 0)
     return weights[::-1] + biases[::-1], d.sum(0) if input_grad else None

@@ -108,8 +108,9 @@ class OffPolicyAgent:
         """The noise-free action (1, act_dim)."""
         raise NotImplementedError
 
-    def _update(self, batch: Batch) -> dict[str, float]:
-        """One gradient update on ``batch``; self.updates already counts it."""
+    def _update(self, batch: Batch, report: bool) -> dict[str, float]:
+        """One gradient update on ``batch``; self.updates already counts it. Its figures
+        (losses, ...) only when ``report``: learn() returns only its last update's."""
         raise NotImplementedError
 
     @property
@@ -178,11 +179,11 @@ class OffPolicyAgent:
         if self.steps < c.learning_starts or len(self.replay) < c.batch_size:
             return None
         metrics: dict[str, float] = {}
-        for _ in range(c.updates_per_step):
+        for i in range(c.updates_per_step):
             batch = self._sample()
             self.updates += 1
             with torch.no_grad():  # the updates write their own gradients (sac/backprop.py)
-                metrics = self._update(batch)
+                metrics = self._update(batch, report=i == c.updates_per_step - 1)
         return metrics
 
     # ------------------------------------------------------------- checkpoints

@@ -153,13 +153,20 @@ class TwinQ(nn.Module):
         """Output width of each layer (units), the last one 1."""
         return [int(w.shape[-1]) for w in self.weights]
 
+    def layer_pairs(self, k: int) -> tuple[tuple[torch.Tensor, torch.Tensor], ...]:
+        """(weight, bias) per layer of the first ``k`` critics (no slicing for both: each slice
+        is one more op per layer)."""
+        if k == len(self.pairs[0][0]):
+            return self.pairs
+        return tuple((w[:k], b[:k]) for w, b in self.pairs)
+
     def activations(self, obs: torch.Tensor, action: torch.Tensor, k: int) -> list[torch.Tensor]:
         """The first ``k`` critics' layers: [input (k, N, in), relu(z1), ..., Q (k, N, 1)]."""
         x = torch.cat([obs, action], dim=-1)
         layers = [x.unsqueeze(0).expand(k, *x.shape)]
         last = len(self.pairs) - 1
-        for i, (w, b) in enumerate(self.pairs):
-            h = torch.baddbmm(b[:k], layers[-1], w[:k])
+        for i, (w, b) in enumerate(self.layer_pairs(k)):
+            h = torch.baddbmm(b, layers[-1], w)
             layers.append(torch.relu(h) if i < last else h)
         return layers
 

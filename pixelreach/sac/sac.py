@@ -69,7 +69,7 @@ class SACAgent(OffPolicyAgent):
     def _greedy_action(self, obs: torch.Tensor) -> torch.Tensor:
         return self.actor.deterministic(obs)
 
-    def _update(self, b: Batch) -> dict[str, float]:
+    def _update(self, b: Batch, report: bool) -> dict[str, float]:
         # Gradients by hand (sac/backprop.py): the losses are written as their forward values;
         # their derivatives follow each one.
         c, n = self.cfg, b["reward"].shape[0]
@@ -82,7 +82,6 @@ class SACAgent(OffPolicyAgent):
         # critic_loss = (mse(q1, target) + mse(q2, target)) / 2
         layers = self.critic.activations(b["obs"], b["action"], 2)
         q = layers[-1].squeeze(-1)
-        critic_loss = 0.5 * (F.mse_loss(q[0], target) + F.mse_loss(q[1], target))
         half = torch.tensor(0.5)
         d_q = torch.stack([aten.mse_loss_backward(half, qi, target, 1) for qi in q])
         adam_step(self.critic_optimizer, twin_backward(self.critic, layers, d_q)[0])
@@ -92,7 +91,6 @@ class SACAgent(OffPolicyAgent):
         draw = self.actor.draw(b["obs"], self.generator)
         layers = self.critic.activations(b["obs"], draw.action, 2)
         q_pi = layers[-1].squeeze(-1)
-        actor_loss = (alpha * draw.log_prob - torch.min(q_pi[0], q_pi[1])).mean()
         d_mean = torch.full((n,), 1.0 / n)
         d_q = torch.stack(minimum_backward(-d_mean, q_pi[0], q_pi[1]))
         d_action = twin_backward(self.critic, layers, d_q, False, True)[1][:, self.obs_dim :]
@@ -106,6 +104,10 @@ class SACAgent(OffPolicyAgent):
             d_log_alpha = (torch.full((n,), -1.0 / n) * (log_prob + self.target_entropy)).sum()
             adam_step(self.alpha_optimizer, [d_log_alpha])
         polyak_update(self.critic_target, self.critic, c.tau)
+        if not report:
+            return {}
+        critic_loss = 0.5 * (F.mse_loss(q[0], target) + F.mse_loss(q[1], target))
+        actor_loss = (alpha * log_prob - torch.min(q_pi[0], q_pi[1])).mean()
         figures = torch.stack(  # one copy out instead of five .item() calls
             [
                 critic_loss,

@@ -58,7 +58,7 @@ class TD3Agent(OffPolicyAgent):
     def _greedy_action(self, obs: torch.Tensor) -> torch.Tensor:
         return self.actor(obs)
 
-    def _update(self, b: Batch) -> dict[str, float]:
+    def _update(self, b: Batch, report: bool) -> dict[str, float]:
         # Gradients by hand, as SACAgent's (sac/backprop.py).
         c, n = self.cfg, b["reward"].shape[0]
         # smoothing: a clipped-noise neighbourhood of the target action
@@ -72,25 +72,24 @@ class TD3Agent(OffPolicyAgent):
         # critic_loss = mse(q1, target) + mse(q2, target)
         layers = self.critic.activations(b["obs"], b["action"], 2)
         q = layers[-1].squeeze(-1)
-        critic_loss = F.mse_loss(q[0], target) + F.mse_loss(q[1], target)
         one = torch.tensor(1.0)
         d_q = torch.stack([aten.mse_loss_backward(one, qi, target, 1) for qi in q])
         adam_step(self.critic_optimizer, twin_backward(self.critic, layers, d_q)[0])
-        metrics = {
-            "loss": critic_loss.item(),
-            "q_mean": 0.5 * (q[0].mean() + q[1].mean()).item(),
-        }
+        metrics = {}
+        if report:
+            metrics["loss"] = (F.mse_loss(q[0], target) + F.mse_loss(q[1], target)).item()
+            metrics["q_mean"] = 0.5 * (q[0].mean() + q[1].mean()).item()
         if self.updates % c.policy_delay == 0:  # delayed: the critic settles between steps
             # actor_loss = -mean Q1(s, pi(s)), on the critic just updated
             actor_layers = mlp_activations(self.actor.net, b["obs"])
             action = torch.tanh(actor_layers[-1])
             layers = self.critic.activations(b["obs"], action, 1)
-            actor_loss = -layers[-1].squeeze(-1)[0].mean()
             d_q = torch.full((1, n), -1.0 / n)
             d_action = twin_backward(self.critic, layers, d_q, False, True)[1][:, self.obs_dim :]
             d_out = aten.tanh_backward(d_action, action)
             adam_step(self.actor_optimizer, mlp_backward(self.actor.net, actor_layers, d_out)[0])
             polyak_update(self.actor_target, self.actor, c.tau)
             polyak_update(self.critic_target, self.critic, c.tau)
-            metrics["actor_loss"] = actor_loss.item()
+            if report:
+                metrics["actor_loss"] = -layers[-1].squeeze(-1)[0].mean().item()
         return metrics
