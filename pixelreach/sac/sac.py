@@ -82,7 +82,7 @@ class SACAgent(OffPolicyAgent):
         # critic_loss = (mse(q1, target) + mse(q2, target)) / 2
         layers = self.critic.activations(b["obs"], b["action"], 2)
         q = layers[-1].squeeze(-1)
-        half = torch.tensor(0.5)
+        half = torch.tensor(0.5, device=q.device)
         d_q = torch.stack([aten.mse_loss_backward(half, qi, target, 1) for qi in q])
         adam_step(self.critic_optimizer, twin_backward(self.critic, layers, d_q)[0])
 
@@ -91,7 +91,7 @@ class SACAgent(OffPolicyAgent):
         draw = self.actor.draw(b["obs"], self.generator)
         layers = self.critic.activations(b["obs"], draw.action, 2)
         q_pi = layers[-1].squeeze(-1)
-        d_mean = torch.full((n,), 1.0 / n)
+        d_mean = torch.full((n,), 1.0 / n, device=q.device)
         d_q = torch.stack(minimum_backward(-d_mean, q_pi[0], q_pi[1]))
         d_action = twin_backward(self.critic, layers, d_q, False, True)[1][:, self.obs_dim :]
         adam_step(
@@ -101,7 +101,9 @@ class SACAgent(OffPolicyAgent):
 
         log_prob = draw.log_prob
         if c.autotune:  # alpha_loss's gradient in log alpha: -mean(log pi + target entropy)
-            d_log_alpha = (torch.full((n,), -1.0 / n) * (log_prob + self.target_entropy)).sum()
+            d_log_alpha = (
+                torch.full_like(log_prob, -1.0 / n) * (log_prob + self.target_entropy)
+            ).sum()
             adam_step(self.alpha_optimizer, [d_log_alpha])
         polyak_update(self.critic_target, self.critic, c.tau)
         if not report:

@@ -72,7 +72,7 @@ class TD3Agent(OffPolicyAgent):
         # critic_loss = mse(q1, target) + mse(q2, target)
         layers = self.critic.activations(b["obs"], b["action"], 2)
         q = layers[-1].squeeze(-1)
-        one = torch.tensor(1.0)
+        one = torch.tensor(1.0, device=q.device)
         d_q = torch.stack([aten.mse_loss_backward(one, qi, target, 1) for qi in q])
         adam_step(self.critic_optimizer, twin_backward(self.critic, layers, d_q)[0])
         metrics = {}
@@ -84,7 +84,7 @@ class TD3Agent(OffPolicyAgent):
             actor_layers = mlp_activations(self.actor.net, b["obs"])
             action = torch.tanh(actor_layers[-1])
             layers = self.critic.activations(b["obs"], action, 1)
-            d_q = torch.full((1, n), -1.0 / n)
+            d_q = torch.full((1, n), -1.0 / n, device=q.device)
             d_action = twin_backward(self.critic, layers, d_q, False, True)[1][:, self.obs_dim :]
             d_out = aten.tanh_backward(d_action, action)
             adam_step(self.actor_optimizer, mlp_backward(self.actor.net, actor_layers, d_out)[0])
