@@ -22,8 +22,9 @@ agent:
   replay_size: 100000  # transitions: every step of a 300-episode run
   gamma: 0.98  # per agent step: 1/(1-0.98) = 50 steps (5 s) of effective horizon
   # Acting noise std (action units = fractions of max_torque): at the paper's 0.1 the last 100
-  # reached 0.82 and 0.78 (2 updates per step), at 0.2 0.89 and 0.89.
-  exploration_noise: 0.2
+  # reached 0.82 and 0.78 (2 updates per step), at 0.2 0.89 and 0.89; with 3 updates per step,
+  # 0.92 and 0.93 at 0.2, and at 0.3 0.98, 0.91, 0.96, 0.95, 0.93 (seeds 0-4, median 0.95).
+  exploration_noise: 0.3
 train:
   episodes: 300
   checkpoint_every: 300
