@@ -150,14 +150,13 @@ class Arm:
             bands = zip(q, self._bands, strict=True)
             return np.array([a <= low or a >= high for a, (low, high) in bands])
         q, v = self.read_angles()
-        if hard:
-            over, under = q > self.upper, q < self.lower
-            for i in np.flatnonzero(over | under):
-                limit = self.upper[i] if over[i] else self.lower[i]
-                outward = v[i] > 0 if over[i] else v[i] < 0
-                self.sim.teleport_joint(self.body, self.joints[i], limit, 0.0 if outward else v[i])
-                q[i] = limit
-                self._pose = None
+        over, under = q > self.upper, q < self.lower
+        for i in np.flatnonzero(over | under):
+            limit = self.upper[i] if over[i] else self.lower[i]
+            outward = v[i] > 0 if over[i] else v[i] < 0
+            self.sim.teleport_joint(self.body, self.joints[i], limit, 0.0 if outward else v[i])
+            q[i] = limit
+            self._pose = None
         return (q <= self.lower + LIMIT_TOL) | (q >= self.upper - LIMIT_TOL)
 
     def torque_mode(self, friction: float = 0.0) -> None:
