@@ -67,20 +67,21 @@ def learned_tensors(agent) -> dict[str, torch.Tensor]:
     return out | {name: getattr(agent, name) for name in agent._TENSORS}
 
 
-@pytest.mark.parametrize("batch", [16, 24])  # 24: a mean's 1/N that is not a power of two
+# batch 24: a mean's 1/N that is not a power of two; 2 updates per step: the first one's
+# figures are skipped
+@pytest.mark.parametrize("batch, updates_per_step", [(16, 1), (24, 1), (16, 2)])
 @pytest.mark.parametrize("kind, update", [("sac", sac_update), ("td3", td3_update)])
-def test_updates_equal_autograds_bit_for_bit(kind, update, batch):
+def test_updates_equal_autograds_bit_for_bit(kind, update, batch, updates_per_step):
     env = PointGoalEnv()
-    by_hand, by_autograd = (
-        make_agent(kind, env, batch_size=batch),
-        make_agent(kind, env, batch_size=batch),
-    )
+    cfg = {"batch_size": batch, "updates_per_step": updates_per_step}
+    by_hand, by_autograd = make_agent(kind, env, **cfg), make_agent(kind, env, **cfg)
     run(by_hand, env, 60, learn=False)
     run(by_autograd, env, 60, learn=False)
     for _ in range(8):
         by_hand.learn()
-        by_autograd.updates += 1
-        update(by_autograd, by_autograd._sample())
+        for _ in range(updates_per_step):
+            by_autograd.updates += 1
+            update(by_autograd, by_autograd._sample())
         expected = learned_tensors(by_autograd)
         for name, value in learned_tensors(by_hand).items():
             assert torch.equal(value, expected[name]), name
