@@ -2,7 +2,11 @@
 small products differently on different instruction sets, so the same code gives other bits."""
 
 import pytest
-from numpy._core._multiarray_umath import __cpu_features__
+
+try:  # numpy 2
+    from numpy._core._multiarray_umath import __cpu_features__
+except ImportError:  # numpy 1 (the project allows >= 1.24)
+    from numpy.core._multiarray_umath import __cpu_features__
 
 
 def cpu_family() -> str:
