@@ -21,21 +21,18 @@ aten = torch.ops.aten
 
 
 def mlp_backward(
-    net: nn.Sequential, layers: list[torch.Tensor], d_out: torch.Tensor, input_grad: bool = False
-) -> tuple[list[torch.Tensor], torch.Tensor | None]:
-    """Gradients of ``net``'s parameters (in net.parameters() order) given d loss / d output,
-    and d loss / d input when ``input_grad``; ``layers`` from mlp_activations."""
+    net: nn.Sequential, layers: list[torch.Tensor], d_out: torch.Tensor
+) -> list[torch.Tensor]:
+    """Gradients of ``net``'s parameters (in net.parameters() order) given d loss / d output;
+    ``layers`` from mlp_activations."""
     linears = [m for m in net if isinstance(m, nn.Linear)]
     grads: list[torch.Tensor] = []
     d = d_out
     for i in reversed(range(len(linears))):
-        weight = linears[i].weight
         grads += [d.sum(0), d.t().mm(layers[i])]  # bias, then weight: reversed below
-        if i > 0 or input_grad:
-            d = d.mm(weight)
-            if i > 0:
-                d = aten.threshold_backward(d, layers[i], 0)
-    return grads[::-1], d if input_grad else None
+        if i > 0:
+            d = aten.threshold_backward(d.mm(linears[i].weight), layers[i], 0)
+    return grads[::-1]
 
 
 def twin_backward(
@@ -90,7 +87,7 @@ def squashed_sample_backward(
     low, high = actor.log_std_min, actor.log_std_max
     inside = (draw.raw_log_std >= low).logical_and_(draw.raw_log_std <= high)
     d_log_std = torch.where(inside, d_log_std, 0.0)
-    return mlp_backward(actor.net, draw.layers, torch.cat([d_u, d_log_std], dim=-1))[0]
+    return mlp_backward(actor.net, draw.layers, torch.cat([d_u, d_log_std], dim=-1))
 
 
 def adam_step(optimizer: torch.optim.Optimizer, grads: list[torch.Tensor]) -> None:

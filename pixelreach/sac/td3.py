@@ -87,7 +87,7 @@ class TD3Agent(OffPolicyAgent):
             d_q = torch.full((1, n), -1.0 / n, device=q.device)
             d_action = twin_backward(self.critic, layers, d_q, False, True)[1][:, self.obs_dim :]
             d_out = aten.tanh_backward(d_action, action)
-            adam_step(self.actor_optimizer, mlp_backward(self.actor.net, actor_layers, d_out)[0])
+            adam_step(self.actor_optimizer, mlp_backward(self.actor.net, actor_layers, d_out))
             polyak_update(self.actor_target, self.actor, c.tau)
             polyak_update(self.critic_target, self.critic, c.tau)
             if report:
