@@ -7,10 +7,13 @@ Ours runs through the training loop with ``+experiment=reach_sac`` (and the over
 ``--episodes`` episodes; SB3's ``SAC`` then trains on an env built from the same config for the
 same number of agent steps, with the same batch, network widths, update rate, learning rate,
 gamma, tau, replay size, random-action phase and entropy tuning, through its public API. Each
-side: training steps/s (env and learning, wall clock, 1 torch thread) and the reach rate of the
-last 100 episodes finished within the budget, and steps per CPU second of the process (what a
-shared machine's wall clock blurs). Runs alternate ours/SB3 per seed so a change in the
-machine's load hits both. Needs ``pip install -e .[sb3]``.
+side: training steps/s (env and learning, wall clock, 1 torch thread), steps per CPU second of
+the process (what a shared machine's wall clock blurs), the reach rate of the last 100 training
+episodes finished within the budget, and the held-out reach rate: the final policy, greedy, on
+the same 100 goals (train.eval_seed's set) for both sides. The last 100 training episodes of the
+side that reaches sooner span fewer steps, closer to the end of the budget; the held-out set
+compares the two policies at exactly equal steps. Runs alternate ours/SB3 per seed so a change
+in the machine's load hits both. Needs ``pip install -e .[sb3]``.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ import gymnasium as gym
 from pixelreach.training.config import Config, env_kwargs
 
 WINDOW = 100  # episodes in the reach rate
+EVAL_EPISODES = 100  # held-out goals each final policy plays greedily
 TARGET_SPEEDUP = 2.0  # ours over SB3 in training steps/s
 
 
@@ -41,6 +45,19 @@ class Outcomes(gym.Wrapper):
         if out[2] or out[3]:
             self.outcomes.append(out[4]["outcome"])
         return out
+
+
+class GreedySB3:
+    """An SB3 model behind the act/reset_hidden interface that play_greedy drives."""
+
+    def __init__(self, model):
+        self.model = model
+
+    def act(self, obs, greedy: bool = True):
+        return self.model.predict(obs, deterministic=greedy)[0]
+
+    def reset_hidden(self) -> None:
+        pass
 
 
 def reach_rate(outcomes: list[str]) -> float | None:
@@ -74,7 +91,29 @@ def run_ours(cfg: Config, out: Path) -> dict:
         "cpu_seconds": cpu,
         "steps_per_cpu_second": results["steps"] / cpu,
         "reach_rate_last100": reach_rate(outcomes),
+        "eval_reach_rate": heldout(cfg, lambda env: trained_agent(cfg, env, out)),
     }
+
+
+def trained_agent(cfg: Config, env: gym.Env, run_dir: Path):
+    from pixelreach.training import checkpoint
+    from pixelreach.training.agents import make_agent
+
+    agent = make_agent(cfg.agent, env, "cpu", cfg.seed)
+    agent.load_state_dict(checkpoint.load(run_dir / checkpoint.FILENAME)["agent"])
+    return agent
+
+
+def heldout(cfg: Config, policy_for) -> float:
+    """The held-out reach rate of ``policy_for(env)``: greedy, on EVAL_EPISODES goals of
+    train.eval_seed's set, each episode reset as the training loop's evaluation resets it."""
+    from pixelreach.env import PixelReachEnv
+    from pixelreach.training.heldout import reach_rate as heldout_reach_rate
+
+    seed = cfg.train.eval_seed
+    with PixelReachEnv(**env_kwargs(cfg)) as env:
+        placements = env.evaluation_placements(EVAL_EPISODES, seed)
+        return heldout_reach_rate(env, policy_for(env), placements, seed)
 
 
 def _rows(run_dir: Path) -> list[dict]:
@@ -123,6 +162,7 @@ def run_sb3(cfg: Config, steps: int) -> dict:
         "cpu_seconds": cpu,
         "steps_per_cpu_second": steps / cpu,
         "reach_rate_last100": reach_rate(env.outcomes),
+        "eval_reach_rate": heldout(cfg, lambda env: GreedySB3(model)),
     }
 
 
@@ -146,8 +186,9 @@ def bench_sac(seeds: list[int], episodes: int, overrides: list[str], out: Path) 
         runs.append({"seed": seed, "ours": ours, "sb3": sb3})
         print(
             f"  seed {seed}: ours {ours['steps_per_second']:.0f} steps/s reach "
-            f"{ours['reach_rate_last100']}, SB3 {sb3['steps_per_second']:.0f} steps/s reach "
-            f"{sb3['reach_rate_last100']} ({ours['steps']} steps)",
+            f"{ours['reach_rate_last100']} held-out {ours['eval_reach_rate']}, SB3 "
+            f"{sb3['steps_per_second']:.0f} steps/s reach {sb3['reach_rate_last100']} held-out "
+            f"{sb3['eval_reach_rate']} ({ours['steps']} steps)",
             flush=True,
         )
 
@@ -158,7 +199,12 @@ def bench_sac(seeds: list[int], episodes: int, overrides: list[str], out: Path) 
     summary = {
         side: {
             k: median(side, k)
-            for k in ("steps_per_second", "steps_per_cpu_second", "reach_rate_last100")
+            for k in (
+                "steps_per_second",
+                "steps_per_cpu_second",
+                "reach_rate_last100",
+                "eval_reach_rate",
+            )
         }
         for side in ("ours", "sb3")
     }
@@ -170,10 +216,15 @@ def bench_sac(seeds: list[int], episodes: int, overrides: list[str], out: Path) 
         r["ours"]["steps_per_cpu_second"] / r["sb3"]["steps_per_cpu_second"] for r in runs
     ]
     summary["cpu_speedup_median"] = statistics.median(cpu_speedups)
-    reach = summary["ours"]["reach_rate_last100"], summary["sb3"]["reach_rate_last100"]
+
+    def at_least(key: str) -> bool | None:
+        ours, sb3 = summary["ours"][key], summary["sb3"][key]
+        return None if None in (ours, sb3) else ours >= sb3
+
     summary["pass"] = {
         f"speedup >= {TARGET_SPEEDUP}": summary["speedup_median"] >= TARGET_SPEEDUP,
-        "reach rate >= SB3's": None if None in reach else reach[0] >= reach[1],
+        "reach rate last 100 >= SB3's": at_least("reach_rate_last100"),
+        "held-out reach rate >= SB3's": at_least("eval_reach_rate"),
     }
     a = base.agent
     return {
@@ -208,7 +259,7 @@ def print_sac(report: dict) -> None:
         print(
             f"  {name:<18} {r['steps_per_second']:.0f} steps/s (median), "
             f"{r['steps_per_cpu_second']:.0f} steps per CPU s, reach rate last 100 "
-            f"{r['reach_rate_last100']}"
+            f"{r['reach_rate_last100']}, held-out {r['eval_reach_rate']}"
         )
     print(
         f"  speedup {s['speedup_median']:.2f}x wall, {s['cpu_speedup_median']:.2f}x CPU "
