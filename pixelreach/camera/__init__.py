@@ -2,7 +2,7 @@
 
 from pixelreach.camera.frames import to_chw_float, to_rgb_uint8
 from pixelreach.camera.noise import perturb_frame
-from pixelreach.camera.video import frame_strip, upscale, write_mp4, write_png
+from pixelreach.camera.video import frame_strip, side_by_side, upscale, write_mp4, write_png
 from pixelreach.camera.view import (
     CameraSpec,
     TopCameraSpec,
@@ -23,6 +23,7 @@ __all__ = [
     "to_chw_float",
     "to_rgb_uint8",
     "frame_strip",
+    "side_by_side",
     "upscale",
     "write_mp4",
     "write_png",

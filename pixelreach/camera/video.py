@@ -13,27 +13,36 @@ import cv2
 import numpy as np
 
 
+def side_by_side(frame: np.ndarray) -> np.ndarray:
+    """An observation of k cameras stacked as channels (H, W, 3k) as one picture (H, k*W, 3):
+    the second camera's view beside the first, which an image viewer and an mp4 can show."""
+    if frame.shape[-1] == 3:
+        return frame
+    return np.concatenate(np.split(frame, frame.shape[-1] // 3, axis=-1), axis=1)
+
+
 def upscale(frame: np.ndarray, factor: int) -> np.ndarray:
     """Nearest-neighbour enlargement so 64x64 frames stay crisp in a viewer."""
     return np.repeat(np.repeat(frame, factor, axis=0), factor, axis=1)
 
 
 def frame_strip(frames: list[np.ndarray], max_frames: int = 12) -> np.ndarray:
-    """Evenly spaced frames side by side, (H, k*W, 3) uint8."""
+    """Evenly spaced frames side by side, (H, k*W, 3) uint8 (each frame side_by_side)."""
     if not frames:
         raise ValueError("frame_strip needs at least one frame")
     idx = np.linspace(0, len(frames) - 1, min(max_frames, len(frames))).round().astype(int)
-    return np.concatenate([frames[i] for i in idx], axis=1)
+    return np.concatenate([side_by_side(frames[i]) for i in idx], axis=1)
 
 
 def write_mp4(
     frames: list[np.ndarray], path: str | Path, fps: float = 10.0, scale: int = 4
 ) -> Path:
-    """Write RGB frames to an mp4 at ``path`` (callers that need it atomic pass a temp path)."""
+    """Write RGB frames (or stacked cameras, side_by_side) to an mp4 at ``path`` (callers that
+    need it atomic pass a temp path)."""
     if not frames:
         raise ValueError("write_mp4 needs at least one frame")
     path = Path(path)
-    frames = [even(upscale(f, scale)) for f in frames]
+    frames = [even(upscale(side_by_side(f), scale)) for f in frames]
     try:
         import av
     except ImportError:

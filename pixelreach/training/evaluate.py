@@ -21,7 +21,7 @@ import torch
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, OmegaConf
 
-from pixelreach.camera import write_mp4
+from pixelreach.camera import side_by_side, write_mp4
 from pixelreach.env import PixelReachEnv, simgap
 from pixelreach.env.rewards import OUTCOMES
 from pixelreach.training import checkpoint as ckpt
@@ -239,7 +239,8 @@ def write_videos(frames, run_dir: Path, tag: str, results: dict, step: int) -> l
             with atomic_path(path) as tmp:
                 write_mp4(seen, tmp, scale=max(1, 256 // seen[0].shape[0]))
             paths.append(str(path))
-            writer.add_images(f"eval_{tag}/episode_{k}", np.stack(seen), step, dataformats="NHWC")
+            pictures = np.stack([side_by_side(f) for f in seen])
+            writer.add_images(f"eval_{tag}/episode_{k}", pictures, step, dataformats="NHWC")
         for key in ("reach_rate", "mean_final_distance", "max_tip_speed", "mean_episode_length"):
             writer.add_scalar(f"eval_{tag}/{key}", results[key], step)
     finally:

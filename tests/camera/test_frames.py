@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from pixelreach.camera import frame_strip, to_chw_float, to_rgb_uint8, upscale
+from pixelreach.camera import frame_strip, side_by_side, to_chw_float, to_rgb_uint8, upscale
 
 
 def rgba(h=3, w=2):
@@ -49,3 +49,17 @@ def test_upscale_and_strip():
     strip = frame_strip([frame, frame + 1, frame + 2], max_frames=2)
     assert strip.shape == (3, 4, 3)
     np.testing.assert_array_equal(strip[:, 2:], frame + 2)  # first and last frames kept
+
+
+def test_two_stacked_cameras_show_side_by_side():
+    side = rgba().astype(np.uint8)[..., :3]
+    top = 255 - side
+    stacked = np.concatenate([side, top], axis=-1)  # (3, 2, 6): the env's two-camera frame
+    picture = side_by_side(stacked)
+    assert picture.shape == (3, 4, 3)
+    np.testing.assert_array_equal(picture[:, :2], side)
+    np.testing.assert_array_equal(picture[:, 2:], top)
+    assert side_by_side(side) is side  # one camera: unchanged
+    strip = frame_strip([stacked, stacked], max_frames=2)
+    assert strip.shape == (3, 8, 3)
+    np.testing.assert_array_equal(strip[:, 6:], top)

@@ -138,6 +138,27 @@ def test_debug_run_writes_results_events_and_video(tmp_path):
     assert "_hparams_/session_start_info" in hparams
 
 
+def test_a_two_camera_run_shows_both_views_in_its_strips_and_videos(tmp_path):
+    """The 2-D task's frames are 6 channels (side + top): pictures show them side by side."""
+    run_dir = tmp_path / "run"
+    two_cameras = ("+experiment=debug", "train.episodes=1", "env.max_steps=8", "cameras=side_top")
+    proc = cli(*two_cameras, "train.video_episodes=1", f"hydra.run.dir={run_dir}")
+    assert proc.returncode == 0, proc.stderr
+    assert (run_dir / "results.json").is_file() and list(run_dir.glob("greedy_0_*.mp4"))
+    events = EventAccumulator(str(run_dir), size_guidance={"images": 0}).Reload()
+    (strip,) = events.Images("greedy/episode_0")
+    assert strip.height == 64 and strip.width % (2 * 64) == 0  # (side, top) per frame
+    proc = subprocess.run(
+        [sys.executable, "evaluate.py", f"checkpoint={run_dir}", "episodes=1", "video=true"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert len(list((run_dir / "eval").glob("clean_0_*.mp4"))) == 1
+
+
 def small_cfg(**train):
     cfg = validate(compose_cfg(*SMALL, "env.max_steps=15", "train.episodes=4"))
     return replace(cfg, train=replace(cfg.train, **train))
