@@ -7,6 +7,7 @@ defaults:
   - _self_
   - objective: arm
   - reward: report
+  - cameras: side  # side | side_top (conf/cameras)
   - override hydra/launcher: cores  # joblib, one job per core; or submitit_slurm, ray, ...
 
 seed: 0

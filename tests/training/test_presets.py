@@ -28,6 +28,7 @@ def compose_cfg(*overrides: str):
     [f"+experiment={n}" for n in presets("experiment")]
     + [f"objective={n}" for n in presets("objective")]
     + [f"reward={n}" for n in presets("reward")]
+    + [f"cameras={n}" for n in presets("cameras")]
     + [f"agent={n}" for n in presets("agent") if n == "dqn"]
     + [f"agent={n} env.control=torque env.obs=state" for n in presets("agent") if n != "dqn"]
     + [f"+quirks={n}" for n in presets("quirks")]
@@ -43,6 +44,8 @@ def test_every_preset_composes_and_validates(override):
     group, _, name = override.split()[0].lstrip("+").partition("=")
     if group in ("objective", "reward"):
         assert getattr(typed.env, group) == name
+    if group == "cameras":
+        assert (typed.env.camera2 is not None) == (name == "side_top")
     if group == "agent":
         assert typed.agent.kind == name
     if group == "student":  # the template's agent and reward, with the student's values
@@ -52,6 +55,7 @@ def test_every_preset_composes_and_validates(override):
 
 def test_the_groups_are_all_there():
     assert presets("objective") == ["arm", "gripper"]
+    assert sorted(presets("cameras")) == ["side", "side_top"]
     assert set(presets("reward")) == {
         "report",
         "linear",
