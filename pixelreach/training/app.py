@@ -9,35 +9,24 @@ is one line too.
 
 from __future__ import annotations
 
-import signal
 import sys
+
+from pixelreach.training import startup
 
 CONFIGS = "pkg://pixelreach.conf"
 
 
-_signalled: list[str] = []  # the signals that arrived while starting up
-
-
-def _as_interrupt(signum, frame):
-    _signalled.append(signal.Signals(signum).name)
-    raise KeyboardInterrupt(signal.Signals(signum).name)
-
-
 def train() -> None:
     """``pixelreach-train [overrides]``: train (``-m`` sweeps), the report's values by default."""
-    # SIGTERM stops like Ctrl-C (the loop's own handler takes over while it trains). Both are
-    # also recorded: a library that imports its optional parts under a bare `except:` swallows
-    # the KeyboardInterrupt, and the run would go on as if nothing had been pressed.
-    signal.signal(signal.SIGTERM, _as_interrupt)
-    signal.signal(signal.SIGINT, _as_interrupt)
+    # Ctrl-C and SIGTERM are recorded until the loop's own handler takes over, and acted on
+    # after the imports, after the preflight, and before the run starts (training/startup.py).
+    startup.install()
     try:
         import hydra
 
         from pixelreach.training import agents, config, launch, preflight
 
-        if _signalled:
-            raise KeyboardInterrupt(_signalled[0])
-
+        startup.check()
         bad = agents.bad_agent_choice(sys.argv[1:])
         if bad:  # Hydra's own message for an unknown group option spans several lines
             print(f"error: bad config: {bad}", file=sys.stderr)
@@ -47,8 +36,7 @@ def train() -> None:
             sys.argv[1:] = preflight.prepare(sys.argv[1:])
         except preflight.Refused as err:
             preflight.refuse(err)
-        if _signalled:
-            raise KeyboardInterrupt(_signalled[0])
+        startup.check()
         hydra.main(version_base="1.3", config_path=CONFIGS, config_name="config")(launch.run_job)()
     except KeyboardInterrupt as err:  # while starting up or shutting down: nothing to resume
         print(f"error: interrupted ({err or 'SIGINT'}) before training started", file=sys.stderr)

@@ -17,7 +17,7 @@ from hydra.types import RunMode
 from hydra.utils import to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 
-from pixelreach.training import checkpoint, lock, resume, sweep
+from pixelreach.training import checkpoint, lock, resume, startup, sweep
 from pixelreach.training.checkpoint import CheckpointError
 from pixelreach.training.config import Config, validate
 from pixelreach.training.files import write_json
@@ -58,6 +58,7 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
             typed, train=replace(typed.train, resume=to_absolute_path(typed.train.resume))
         )
     try:
+        startup.check()  # a Ctrl-C while Hydra composed the config
         lock.hold(run_dir)
         if typed.train.resume:
             resume.record(run_dir)

@@ -18,7 +18,7 @@ from tqdm import tqdm
 
 from pixelreach.camera import frame_strip, write_mp4
 from pixelreach.env import PixelReachEnv
-from pixelreach.training import checkpoint, diverged
+from pixelreach.training import checkpoint, diverged, startup
 from pixelreach.training.agents import exploration, make_agent
 from pixelreach.training.config import Config, env_kwargs
 from pixelreach.training.episodes import play_greedy
@@ -39,7 +39,8 @@ class Interrupted(Exception):
 
 class StopFlag:
     """Turns SIGINT/SIGTERM into a flag the loop checks between steps, so a checkpoint is never
-    taken halfway through an update."""
+    taken halfway through an update. A signal recorded while the run was being set up
+    (training/startup.py) is raised as KeyboardInterrupt on entry, once this handler is up."""
 
     def __init__(self):
         self.raised = False
@@ -50,6 +51,11 @@ class StopFlag:
             # Outside the main thread (a threaded launcher) no handler can be installed.
             with contextlib.suppress(ValueError):
                 self._old[sig] = signal.signal(sig, self._set)
+        try:
+            startup.check()
+        except KeyboardInterrupt:
+            self.__exit__()
+            raise
         return self
 
     def _set(self, signum, frame):

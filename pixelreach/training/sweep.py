@@ -21,6 +21,7 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
+from pixelreach.training import startup
 from pixelreach.training.files import write_json, write_text
 
 FLAG = "stopped"
@@ -105,6 +106,7 @@ class SweepEnd(Callback):
     """Registered in conf/config.yaml; runs in the multirun parent."""
 
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
+        startup.check()  # a Ctrl-C while Hydra composed the sweep: no job starts
         sweep_dir = Path(str(config.hydra.sweep.dir))
 
         def on_term(signum, frame):

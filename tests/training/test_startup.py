@@ -1,0 +1,41 @@
+"""Signals during start-up are recorded, not raised mid-library, and stop the run untrained."""
+
+import os
+import signal
+
+import pytest
+
+from pixelreach.training import startup
+from pixelreach.training.loop import StopFlag
+
+
+@pytest.fixture
+def recording(monkeypatch):
+    old = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
+    monkeypatch.setattr(startup, "signalled", [])
+    startup.install()
+    yield
+    for sig, handler in old.items():
+        signal.signal(sig, handler)
+
+
+def test_a_signal_is_recorded_and_raised_only_at_a_check(recording):
+    startup.check()  # nothing yet
+    os.kill(os.getpid(), signal.SIGTERM)  # a handler that raised would fail the test here
+    assert startup.signalled == ["SIGTERM"]
+    with pytest.raises(KeyboardInterrupt, match="SIGTERM"):
+        startup.check()
+
+
+def test_the_loops_handler_raises_a_signal_of_the_setup_and_gives_the_handlers_back(recording):
+    os.kill(os.getpid(), signal.SIGINT)
+    with pytest.raises(KeyboardInterrupt, match="SIGINT"), StopFlag():
+        pytest.fail("the loop must not start")
+    assert signal.getsignal(signal.SIGINT) is startup.record
+
+
+def test_without_a_signal_the_loops_handler_takes_over(recording):
+    with StopFlag() as stop:
+        os.kill(os.getpid(), signal.SIGINT)
+        assert stop.raised and startup.signalled == []
+    assert signal.getsignal(signal.SIGINT) is startup.record
