@@ -3,12 +3,12 @@
 The same app as the installed `pixelreach-train`; its configs ship in pixelreach/conf.
 """
 
-import sys
+import signal
 
 if __name__ == "__main__":
-    try:
-        from pixelreach.training.app import train
-    except KeyboardInterrupt:  # Ctrl-C while Python loads the package: one line all the same
-        print("error: interrupted (SIGINT) before training started", file=sys.stderr)
-        sys.exit(130)
+    # Ctrl-C and SIGTERM wait while the libraries load: one landing inside a compiled module's
+    # import can be swallowed or turn into an ImportError. The app takes them once it is up.
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    from pixelreach.training.app import train
+
     train()

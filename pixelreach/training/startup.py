@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import signal
 
+SIGNALS = (signal.SIGINT, signal.SIGTERM)
 signalled: list[str] = []  # names of the signals received, in order
 
 
@@ -20,9 +21,11 @@ def record(signum, frame) -> None:
 
 
 def install() -> None:
-    """Record SIGINT and SIGTERM from now on (SIGTERM then stops like Ctrl-C)."""
-    for sig in (signal.SIGINT, signal.SIGTERM):
+    """Record SIGINT and SIGTERM from now on (SIGTERM then stops like Ctrl-C), those that
+    train.py held back while the package loaded included."""
+    for sig in SIGNALS:
         signal.signal(sig, record)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, SIGNALS)
 
 
 def check() -> None:

@@ -27,6 +27,22 @@ def test_a_signal_is_recorded_and_raised_only_at_a_check(recording):
         startup.check()
 
 
+def test_a_signal_held_back_while_the_package_loaded_is_recorded_on_install(monkeypatch):
+    old = {sig: signal.getsignal(sig) for sig in startup.SIGNALS}
+    monkeypatch.setattr(startup, "signalled", [])
+    signal.pthread_sigmask(signal.SIG_BLOCK, startup.SIGNALS)  # as train.py does first
+    try:
+        os.kill(os.getpid(), signal.SIGINT)  # blocked: pending, not delivered
+        assert startup.signalled == []
+        startup.install()
+        assert startup.signalled == ["SIGINT"]
+        assert signal.SIGINT not in signal.pthread_sigmask(signal.SIG_BLOCK, [])
+    finally:
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, startup.SIGNALS)
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
+
+
 def test_the_loops_handler_raises_a_signal_of_the_setup_and_gives_the_handlers_back(recording):
     os.kill(os.getpid(), signal.SIGINT)
     with pytest.raises(KeyboardInterrupt, match="SIGINT"), StopFlag():
