@@ -2,6 +2,7 @@
 
 import os
 import signal
+import threading
 
 import pytest
 
@@ -32,7 +33,8 @@ def test_a_signal_held_back_while_the_package_loaded_is_recorded_on_install(monk
     monkeypatch.setattr(startup, "signalled", [])
     signal.pthread_sigmask(signal.SIG_BLOCK, startup.SIGNALS)  # as train.py does first
     try:
-        os.kill(os.getpid(), signal.SIGINT)  # blocked: pending, not delivered
+        # To this thread: a process-wide kill could land in another thread (pytest-xdist's).
+        signal.pthread_kill(threading.get_ident(), signal.SIGINT)  # blocked: pending
         assert startup.signalled == []
         startup.install()
         assert startup.signalled == ["SIGINT"]
