@@ -17,6 +17,7 @@ from hydra.types import RunMode
 from hydra.utils import to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 
+from pixelreach.checks import ConfigError
 from pixelreach.training import checkpoint, lock, resume, startup, sweep
 from pixelreach.training.checkpoint import CheckpointError
 from pixelreach.training.config import Config, validate
@@ -62,7 +63,8 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
         lock.hold(run_dir)
         if typed.train.resume:
             resume.record(run_dir)
-        results = train_repeats(typed, run_dir, in_sweep)
+        named = resume.named_train_keys(list(HydraConfig.get().overrides.task))
+        results = train_repeats(typed, run_dir, in_sweep, named)
     except lock.LockedError as err:
         return _fail(run_dir, str(err), in_sweep, code=2)
     except Interrupted as err:
@@ -82,6 +84,8 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
         return _fail(run_dir, str(err), in_sweep, code=1)
     except (FileNotFoundError, CheckpointError) as err:  # train.resume: none, or not one of ours
         return _fail(run_dir, str(err), in_sweep, code=2, keep=not new)
+    except ConfigError as err:  # a resume's own train.* with those the command line named
+        return _fail(run_dir, f"bad config: {err}", in_sweep, code=2, keep=not new)
     except OSError as err:  # a full disk, a read-only directory: the last checkpoint stays
         where = f" {err.filename}" if err.filename else ""
         return _fail(run_dir, f"cannot write{where}: {err.strerror or err}", in_sweep, code=1)
@@ -97,26 +101,29 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
     return float(results[key])
 
 
-def train_repeats(cfg: Config, run_dir: Path, in_sweep: bool) -> dict:
+def train_repeats(
+    cfg: Config, run_dir: Path, in_sweep: bool, named: frozenset[str] | None = None
+) -> dict:
     """One run, or ``train.repeats`` seeds in seed_<n>/ subdirectories, scored by their mean.
 
     Resuming the parent directory continues them all: finished seeds are read back, the
-    interrupted one resumes, the ones not yet begun start."""
+    interrupted one resumes, the ones not yet begun start. A resume keeps the run's train.*
+    but for the keys in ``named`` (resume.train_settings)."""
     parent = resume.repeats_parent(cfg.train.resume) if cfg.train.resume else None
     if cfg.train.repeats == 1 and parent is None:
-        return train(cfg, run_dir, in_sweep=in_sweep)
+        return train(cfg, run_dir, in_sweep=in_sweep, named=named)
     base = parent or cfg  # a resumed run keeps its own env/agent/seeds
     runs = []
     for seed in range(base.seed, base.seed + base.train.repeats):
         sub = run_dir / f"seed_{seed}"
         sub.mkdir(exist_ok=True)
-        one = resume.seed_config(base, cfg, seed, sub) if parent else replace(cfg, seed=seed)
+        one = resume.seed_config(base, cfg, seed, sub, named) if parent else replace(cfg, seed=seed)
         done = _finished(sub, one.train.episodes)
         if done is not None:
             runs.append(done)
             continue
         try:
-            runs.append(train(one, sub, in_sweep=in_sweep))
+            runs.append(train(one, sub, in_sweep=in_sweep, named=named))
         except Interrupted as err:  # resume the whole run, not this seed inside it
             hint = str(err).replace(f"train.resume={sub}", f"train.resume={run_dir}")
             raise Interrupted(f"seed_{seed}: {hint}") from None

@@ -18,7 +18,7 @@ from tqdm import tqdm
 
 from pixelreach.camera import frame_strip, write_mp4
 from pixelreach.env import PixelReachEnv
-from pixelreach.training import checkpoint, diverged, startup
+from pixelreach.training import checkpoint, diverged, resume, startup
 from pixelreach.training.agents import exploration, make_agent
 from pixelreach.training.config import Config, env_kwargs
 from pixelreach.training.episodes import play_greedy
@@ -84,15 +84,22 @@ class Clock:
         return self.before + time.perf_counter() - self.t0
 
 
-def train(cfg: Config, run_dir: Path, in_sweep: bool = False) -> dict:
+def train(
+    cfg: Config, run_dir: Path, in_sweep: bool = False, named: frozenset[str] | None = None
+) -> dict:
+    """Train (or resume, with cfg.train.resume) one run; its results.json figures. A resume
+    keeps the run's own config, but for the device and the train.* keys in ``named`` (all of
+    cfg.train when None)."""
     bundle = None
     if cfg.train.resume:
         try:
             bundle = checkpoint.load(cfg.train.resume)
         except checkpoint.CheckpointError as err:
             raise checkpoint.CheckpointError(f"train.resume={cfg.train.resume}: {err}") from None
-    if bundle is not None:  # the run's own env/agent/seed; train.* and device from the caller
-        cfg = replace(Config.from_dict(bundle["config"]), train=cfg.train, device=cfg.device)
+    if bundle is not None:
+        saved = Config.from_dict(bundle["config"])
+        settings = resume.train_settings(saved.train, cfg.train, named)
+        cfg = replace(saved, train=settings, device=cfg.device)
     torch.set_num_threads(cfg.train.torch_threads or 1)
     device = pick_device(cfg.device)
     random.seed(cfg.seed)

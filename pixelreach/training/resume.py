@@ -16,7 +16,7 @@ from pixelreach.env import PixelReachEnv
 from pixelreach.training import checkpoint
 from pixelreach.training.agents import make_agent
 from pixelreach.training.checkpoint import CheckpointError
-from pixelreach.training.config import Config, env_kwargs
+from pixelreach.training.config import Config, TrainConfig, env_kwargs
 from pixelreach.training.files import write_text
 from pixelreach.training.progress import Progress
 
@@ -89,9 +89,29 @@ def check(location: str | Path, device: str = "cpu") -> None:
         env.close()
 
 
-def seed_config(parent: Config, caller: Config, seed: int, sub: Path) -> Config:
-    """One seed of a repeats run: the run's env/agent, the caller's train.* and device."""
-    train = replace(caller.train, repeats=parent.train.repeats, resume=None)
+def named_train_keys(overrides: list[str]) -> frozenset[str]:
+    """The ``train.*`` keys a command line names (``train.episodes=3000`` -> ``episodes``)."""
+    keys = (o.split("=", 1)[0].lstrip("+~") for o in overrides)
+    return frozenset(k.split(".")[1] for k in keys if k.startswith("train."))
+
+
+def train_settings(
+    saved: TrainConfig, caller: TrainConfig, named: frozenset[str] | None
+) -> TrainConfig:
+    """A resumed run's train.*: its own, except train.resume and the keys the command line
+    named (all of the caller's when ``named`` is None, as for a call from Python)."""
+    if named is None:
+        return caller
+    return replace(saved, **{k: getattr(caller, k) for k in named | {"resume"}}).validate()
+
+
+def seed_config(
+    parent: Config, caller: Config, seed: int, sub: Path, named: frozenset[str] | None = None
+) -> Config:
+    """One seed of a repeats run: the run's env/agent, its train.* but for those the command
+    line named (train_settings), and the caller's device."""
+    train = train_settings(parent.train, caller.train, named)
+    train = replace(train, repeats=parent.train.repeats, resume=None)
     if (sub / checkpoint.FILENAME).exists():
         train = replace(train, resume=str(sub))
     return replace(parent, seed=seed, train=train, device=caller.device)

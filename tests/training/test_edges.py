@@ -111,6 +111,25 @@ def test_a_resume_keeps_the_record_and_logs_itself(tmp_path, cli):
     assert cli.tree(run) == before
 
 
+def test_a_resume_keeps_its_train_settings_but_those_the_command_line_names(tmp_path, cli):
+    run = tmp_path / "run"
+    evals = ["train.eval_every=2", "train.eval_episodes=2"]
+    assert cli.run("train.py", *TINY, *evals, f"hydra.run.dir={run}").returncode == 0
+
+    def evaluated_at() -> list[int]:
+        history = json.loads((run / "results.json").read_text())["eval_history"]
+        return [episode for episode, *_ in history]
+
+    # only the episode count named: the held-out evaluations go on every 2 episodes
+    resumed = cli.run("train.py", f"train.resume={run}", "train.episodes=4")
+    assert resumed.returncode == 0, resumed.stderr
+    assert evaluated_at() == [2, 4]
+    # a named key wins over the run's own
+    off = cli.run("train.py", f"train.resume={run}", "train.episodes=6", "train.eval_every=0")
+    assert off.returncode == 0, off.stderr
+    assert evaluated_at() == [2, 4]
+
+
 def test_a_finished_resume_removes_the_old_failure_and_the_study_trusts_newer_results(
     finished, tmp_path, cli
 ):
