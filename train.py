@@ -8,7 +8,8 @@ import signal
 if __name__ == "__main__":
     # Ctrl-C and SIGTERM wait while the libraries load: one landing inside a compiled module's
     # import can be swallowed or turn into an ImportError. The app takes them once it is up.
-    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    if hasattr(signal, "pthread_sigmask"):  # POSIX; Windows has no signal masks
+        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
     from pixelreach.training.app import train
 
     train()

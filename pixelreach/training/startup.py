@@ -25,7 +25,8 @@ def install() -> None:
     train.py held back while the package loaded included."""
     for sig in SIGNALS:
         signal.signal(sig, record)
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, SIGNALS)
+    if hasattr(signal, "pthread_sigmask"):  # POSIX; Windows has no signal masks
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, SIGNALS)
 
 
 def check() -> None:
