@@ -47,7 +47,7 @@ class StopFlag:
         self._old = {}
 
     def __enter__(self):
-        for sig in (signal.SIGINT, signal.SIGTERM):
+        for sig in startup.SIGNALS:
             # Outside the main thread (a threaded launcher) no handler can be installed.
             with contextlib.suppress(ValueError):
                 self._old[sig] = signal.signal(sig, self._set)

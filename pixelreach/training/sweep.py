@@ -26,7 +26,6 @@ from pixelreach.training.files import write_json, write_text
 
 FLAG = "stopped"
 NOT_STARTED = "not_started.json"
-SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
 def stop(sweep_dir: Path, signum: int) -> None:
@@ -55,7 +54,7 @@ class JobSignals:
 
     def install(self, sweep_dir: Path) -> None:
         self.sweep_dir = sweep_dir
-        for sig in SIGNALS:
+        for sig in startup.SIGNALS:
             signal.signal(sig, self._on_signal)
 
     def start(self) -> None:

@@ -28,9 +28,7 @@ def test_a_signal_is_recorded_and_raised_only_at_a_check(recording):
         startup.check()
 
 
-def test_a_signal_held_back_while_the_package_loaded_is_recorded_on_install(monkeypatch):
-    old = {sig: signal.getsignal(sig) for sig in startup.SIGNALS}
-    monkeypatch.setattr(startup, "signalled", [])
+def test_a_signal_held_back_while_the_package_loaded_is_recorded_on_install(recording):
     signal.pthread_sigmask(signal.SIG_BLOCK, startup.SIGNALS)  # as train.py does first
     try:
         # To this thread: a process-wide kill could land in another thread (pytest-xdist's).
@@ -41,8 +39,6 @@ def test_a_signal_held_back_while_the_package_loaded_is_recorded_on_install(monk
         assert signal.SIGINT not in signal.pthread_sigmask(signal.SIG_BLOCK, [])
     finally:
         signal.pthread_sigmask(signal.SIG_UNBLOCK, startup.SIGNALS)
-        for sig, handler in old.items():
-            signal.signal(sig, handler)
 
 
 def test_the_loops_handler_raises_a_signal_of_the_setup_and_gives_the_handlers_back(recording):
