@@ -65,6 +65,7 @@ class DQNAgent:
                 self.cfg.use_lstm,
                 self.cfg.lstm_size,
                 dueling=self.cfg.dueling,
+                batch_norm=self.cfg.batch_norm,
             )
             if self.cfg.lazy_head:  # frozen: outside the optimizer, no gradient to keep
                 for lazy in (self.online.head, self.online.lstm):

@@ -79,6 +79,9 @@ class AgentConfig:
     augment_shift: int = 0
     """DrQ random shift of update batches, s and s' (pixels); 0 = off. Edge-padded by this many
     pixels and cropped back per sample; 3 at 64x64 is DrQ's 4 at 84x84. Not with use_lstm."""
+    batch_norm: bool = True
+    """BatchNorm after each conv (the original's network); False = conv + ReLU. BatchNorm
+    learns from the batch's statistics and acts with running ones: at batch 8 the two differ."""
     prioritized: bool = False
     """Proportional prioritized replay with importance weights in the loss. Not with use_lstm."""
     per_alpha: float = 0.6
@@ -141,7 +144,7 @@ class AgentConfig:
                 checks.require(
                     f"{p}{name}", getattr(self, name), not on, "is not supported with use_lstm"
                 )
-        for name in (*QUIRKS, *SPEED_SWITCHES):
+        for name in (*QUIRKS, *SPEED_SWITCHES, "dueling", "prioritized", "batch_norm"):
             value = getattr(self, name)
             # a string "false" would switch it on
             checks.require(f"{p}{name}", value, isinstance(value, bool), "must be a bool")
@@ -153,6 +156,12 @@ class AgentConfig:
         )
         checks.require(
             f"{p}burn_in", self.burn_in, not self.burn_in or self.use_lstm, "needs use_lstm"
+        )
+        checks.require(
+            f"{p}bn_train_acting",
+            self.bn_train_acting,
+            not self.bn_train_acting or self.batch_norm,
+            "needs agent.batch_norm=true",
         )
         checks.require(
             f"{p}fused_optimizer",

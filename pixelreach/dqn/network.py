@@ -16,14 +16,13 @@ def dueling_q(value: torch.Tensor, advantage: torch.Tensor) -> torch.Tensor:
     return value + advantage - advantage.mean(dim=-1, keepdim=True)
 
 
-def _conv_block(c_in: int, c_out: int, i: int) -> list[tuple[str, nn.Module]]:
-    return [
-        (f"conv{i}", nn.Conv2d(c_in, c_out, kernel_size=5, stride=2)),
-        (f"bn{i}", nn.BatchNorm2d(c_out)),
-        # In place: BatchNorm's backward needs its input, not its output, so the output's buffer
-        # can be reused (the same values, one allocation less per block).
-        (f"relu{i}", nn.ReLU(inplace=True)),
-    ]
+def _conv_block(c_in: int, c_out: int, i: int, batch_norm: bool) -> list[tuple[str, nn.Module]]:
+    conv = [(f"conv{i}", nn.Conv2d(c_in, c_out, kernel_size=5, stride=2))]
+    norm = [(f"bn{i}", nn.BatchNorm2d(c_out))] if batch_norm else []
+    # In place: BatchNorm's backward needs its input, not its output, so the output's buffer can
+    # be reused (the same values, one allocation less per block). Without BatchNorm, ReLU's own
+    # backward needs only its output, and the conv's needs its input, not its output.
+    return conv + norm + [(f"relu{i}", nn.ReLU(inplace=True))]
 
 
 class QNetwork(nn.Module):
@@ -31,6 +30,7 @@ class QNetwork(nn.Module):
 
     With ``use_lstm`` an LSTMCell sits between the trunk and the head (the original's DRQN).
     With ``dueling`` the head gives advantages and a second linear layer ``value`` gives V.
+    Without ``batch_norm`` each block is conv+ReLU: the same Q in train and eval mode.
     Input is float (N, C, H, W); 64x64 flattens to 800 features. Use ``eval()`` to act (BatchNorm
     running statistics, works at batch 1) and ``train()`` to learn.
     """
@@ -42,6 +42,7 @@ class QNetwork(nn.Module):
         use_lstm: bool = False,
         lstm_size: int = 32,
         dueling: bool = False,
+        batch_norm: bool = True,
     ) -> None:
         super().__init__()
         c, h, w = in_shape
@@ -49,9 +50,9 @@ class QNetwork(nn.Module):
         self.n_actions = int(n_actions)
         self.trunk = nn.Sequential(
             OrderedDict(
-                _conv_block(c, 16, 1)
-                + _conv_block(16, 32, 2)
-                + _conv_block(32, 32, 3)
+                _conv_block(c, 16, 1, batch_norm)
+                + _conv_block(16, 32, 2, batch_norm)
+                + _conv_block(32, 32, 3, batch_norm)
                 + [("flatten", nn.Flatten())]
             )
         )

@@ -87,3 +87,9 @@ def test_messages_are_the_one_format_with_the_callers_prefix(field, value, messa
 def test_nan_is_refused_even_where_clipping_is_off():
     with pytest.raises(ValueError, match="grad_clip_value=nan"):
         AgentConfig(grad_clip="none", grad_clip_value=float("nan")).validate()
+
+
+def test_acting_in_batch_norm_train_mode_needs_batch_norm():
+    with pytest.raises(ValueError, match=r"^agent.bn_train_acting=True needs agent.batch_norm"):
+        AgentConfig(bn_train_acting=True, batch_norm=False).validate("agent.")
+    AgentConfig(bn_train_acting=True).validate("agent.")

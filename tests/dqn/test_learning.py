@@ -58,11 +58,12 @@ def test_fake_env_passes_the_gymnasium_checker():
     "cfg, steps, threshold",
     [  # the report's hyperparameters, feed-forward and recurrent
         (AgentConfig(replay_memory=3000), 1800, 0.9),
+        (AgentConfig(replay_memory=3000, batch_norm=False), 1800, 0.9),
         pytest.param(
             AgentConfig(replay_memory=3000, use_lstm=True), 1200, 0.9, marks=pytest.mark.slow
         ),
     ],
-    ids=["report-defaults", "report-defaults-lstm"],
+    ids=["report-defaults", "no-batch-norm", "report-defaults-lstm"],
 )
 def test_dqn_learns_the_fake_env_far_beyond_random(cfg, steps, threshold):
     env = DotLineEnv()

@@ -56,3 +56,19 @@ def test_sequence_padding_does_not_leak_into_the_first_real_step():
     torch.testing.assert_close(q_seq[:, 2], q2)
     torch.testing.assert_close(q_seq[:, 3], q3)
     assert not torch.allclose(q_unpadded[:, 2], q2)  # the padding would have mattered
+
+
+def test_without_batch_norm_the_blocks_are_conv_relu_and_train_mode_changes_nothing():
+    torch.manual_seed(0)
+    net = QNetwork((3, 64, 64), 6, batch_norm=False)
+    kinds = [type(m).__name__ for m in net.trunk]
+    assert kinds == ["Conv2d", "ReLU"] * 3 + ["Flatten"]
+    x = torch.rand(4, 3, 64, 64)
+    with torch.no_grad():
+        q_train = net.train()(x)[0]
+        q_eval = net.eval()(x)[0]
+    assert torch.equal(q_train, q_eval)
+    # with BatchNorm, the same frames give other Q-values in the two modes
+    bn = QNetwork((3, 64, 64), 6)
+    with torch.no_grad():
+        assert not torch.allclose(bn.train()(x)[0], bn.eval()(x)[0])
