@@ -54,7 +54,7 @@ def prepare(argv: list[str]) -> list[str]:
         typed = validate(cfg)
     except ValueError as err:
         raise Refused(f"bad config: {err}") from None
-    check_run_dir(run_dir, typed)
+    check_run_dir(run_dir, typed, resume.named_train_keys(overrides))
     return [*argv, f"hydra.run.dir={quote(str(run_dir.resolve()))}"]
 
 
@@ -105,7 +105,7 @@ def one_line(err: BaseException) -> str:
     return " ".join(lines)
 
 
-def check_run_dir(run_dir: Path, cfg: Config) -> None:
+def check_run_dir(run_dir: Path, cfg: Config, named: frozenset[str] | None = None) -> None:
     here = Path.cwd().resolve()
     if str(run_dir) in ("", ".") or run_dir.resolve() == here:
         raise Refused(
@@ -116,9 +116,11 @@ def check_run_dir(run_dir: Path, cfg: Config) -> None:
         raise Refused(f"{run_dir} is in use by another pixelreach process (a run still going)")
     if cfg.train.resume:
         try:
-            resume.check(cfg.train.resume, "cpu")
+            resume.check(cfg.train.resume, "cpu", cfg.train, named)
         except (FileNotFoundError, CheckpointError) as err:
             raise Refused(str(err)) from None
+        except checks.ConfigError as err:  # the run's own train.* with those named here
+            raise Refused(f"bad config: {err}") from None
     if run_dir.exists() and not run_dir.is_dir():
         raise Refused(f"hydra.run.dir={run_dir} is a file, not a directory")
     if not cfg.train.resume and run_dir.is_dir() and any(run_dir.iterdir()):

@@ -46,11 +46,19 @@ def repeats_parent(location: str | Path) -> Config | None:
     return cfg if cfg is not None and cfg.train.repeats > 1 else None
 
 
-def check(location: str | Path, device: str = "cpu") -> None:
+def check(
+    location: str | Path,
+    device: str = "cpu",
+    caller: TrainConfig | None = None,
+    named: frozenset[str] | None = None,
+) -> None:
     """Refuse, with CheckpointError or FileNotFoundError in one line, anything but a run this
-    version resumes; read every part back as the loop will, so a bad one fails now."""
+    version resumes; read every part back as the loop will, so a bad one fails now. With
+    ``caller``, also the train.* the resume would run with (train_settings: ConfigError)."""
     parent = repeats_parent(location)
     if parent is not None:
+        if caller is not None:
+            train_settings(parent.train, caller, named)
         for seed in range(parent.seed, parent.seed + parent.train.repeats):
             sub = Path(location) / f"seed_{seed}"
             if (sub / checkpoint.FILENAME).exists():
@@ -67,6 +75,8 @@ def check(location: str | Path, device: str = "cpu") -> None:
         raise CheckpointError(
             f"train.resume={location}: its config no longer validates ({why})"
         ) from None
+    if caller is not None:
+        train_settings(cfg.train, caller, named)
     bad = checkpoint.non_finite(checkpoint.weights(bundle))
     if bad:
         raise CheckpointError(

@@ -113,7 +113,7 @@ def test_a_resume_keeps_the_record_and_logs_itself(tmp_path, cli):
 
 def test_a_resume_keeps_its_train_settings_but_those_the_command_line_names(tmp_path, cli):
     run = tmp_path / "run"
-    evals = ["train.eval_every=2", "train.eval_episodes=2"]
+    evals = ["train.eval_every=2", "train.eval_episodes=2", "train.curriculum=true"]
     assert cli.run("train.py", *TINY, *evals, f"hydra.run.dir={run}").returncode == 0
 
     def evaluated_at() -> list[int]:
@@ -124,8 +124,16 @@ def test_a_resume_keeps_its_train_settings_but_those_the_command_line_names(tmp_
     resumed = cli.run("train.py", f"train.resume={run}", "train.episodes=4")
     assert resumed.returncode == 0, resumed.stderr
     assert evaluated_at() == [2, 4]
-    # a named key wins over the run's own
-    off = cli.run("train.py", f"train.resume={run}", "train.episodes=6", "train.eval_every=0")
+    # a named key that breaks the run's own settings (its curriculum needs evaluations) is
+    # refused by name before anything is written, the resume log included
+    before = cli.tree(run)
+    refused = cli.run("train.py", f"train.resume={run}", "train.episodes=6", "train.eval_every=0")
+    assert refused.returncode == 2
+    assert cli.error(refused).startswith("error: bad config: train.curriculum=True needs")
+    assert cli.tree(run) == before
+    # named keys win over the run's own
+    off_keys = ["train.eval_every=0", "train.curriculum=false"]
+    off = cli.run("train.py", f"train.resume={run}", "train.episodes=6", *off_keys)
     assert off.returncode == 0, off.stderr
     assert evaluated_at() == [2, 4]
 
