@@ -15,6 +15,5 @@ def random_shift(frames: np.ndarray, shift: int, rng: np.random.Generator) -> np
     padded = np.pad(frames, ((0, 0), (shift, shift), (shift, shift), (0, 0)), mode="edge")
     dy = rng.integers(0, 2 * shift + 1, size=b)
     dx = rng.integers(0, 2 * shift + 1, size=b)
-    rows = dy[:, None, None] + np.arange(h)[None, :, None]
-    cols = dx[:, None, None] + np.arange(w)[None, None, :]
-    return padded[np.arange(b)[:, None, None], rows, cols]
+    # One slice per sample: a (B, H, W) fancy index gathered pixel by pixel, 7x slower.
+    return np.stack([p[y : y + h, x : x + w] for p, y, x in zip(padded, dy, dx)])
