@@ -19,11 +19,12 @@ import gymnasium as gym
 import numpy as np
 import torch
 
+from pixelreach.dqn import build
 from pixelreach.dqn.config import AgentConfig
 from pixelreach.dqn.loss import TDLoss, to_input
 from pixelreach.dqn.network import Hidden, QNetwork
 from pixelreach.dqn.per import PrioritizedReplay
-from pixelreach.dqn.quirks import LateTransitions, init_like_torch_0_3
+from pixelreach.dqn.quirks import LateTransitions
 from pixelreach.dqn.replay import ReplayMemory
 from pixelreach.dqn.sampling import component_batch, stack_frames
 from pixelreach.dqn.schedule import epsilon_at
@@ -54,25 +55,8 @@ class DQNAgent:
         self.seed = int(seed)
         self.n_actions = int(action_space.n)
         self.obs_shape = shape
-        h, w, c = shape
-        # Seed the weight init without touching the caller's global torch RNG; nothing after
-        # init draws from torch, so all later randomness is self.rng's.
-        with torch.random.fork_rng(devices=[]):
-            torch.manual_seed(self.seed)
-            self.online = QNetwork(
-                (c * self.cfg.frame_stack, h, w),
-                self.n_actions,
-                self.cfg.use_lstm,
-                self.cfg.lstm_size,
-                dueling=self.cfg.dueling,
-                batch_norm=self.cfg.batch_norm,
-            )
-            if self.cfg.lazy_head:  # frozen: outside the optimizer, no gradient to keep
-                for lazy in (self.online.head, self.online.lstm):
-                    if lazy is not None:
-                        init_like_torch_0_3(lazy)
-                        lazy.requires_grad_(False)
-        self._check_bn_train_acting()
+        # Nothing after init draws from torch, so all later randomness is self.rng's.
+        self.online = build.online_network(self.cfg, shape, self.n_actions, self.seed)
         self.online.to(self.device)
         if self.cfg.channels_last:  # the frames from _input already have this layout
             self.online.to(memory_format=torch.channels_last)
@@ -81,16 +65,7 @@ class DQNAgent:
             self.target = copy.deepcopy(self.online)
             self.target.requires_grad_(False)
         self.loss = TDLoss(self.online, self.target, self.cfg, self.device)
-        # After the whole network exists: the original built its head lazily, in the first
-        # forward(), after the optimizer, so the head never trained (lazy_head brings that back).
-        opt_cls = {"RMSprop": torch.optim.RMSprop, "Adam": torch.optim.Adam}[self.cfg.optimizer]
-        trainable = [p for p in self.online.parameters() if p.requires_grad]
-        # foreach: one fused call over all tensors instead of a Python loop (CPU default is off);
-        # fused: one kernel per tensor group, the same update rounded differently.
-        if self.cfg.fused_optimizer:
-            self.optimizer = opt_cls(trainable, lr=self.cfg.lr, fused=True)
-        else:
-            self.optimizer = opt_cls(trainable, lr=self.cfg.lr, foreach=True)
+        self.optimizer = build.optimizer(self.cfg, self.online)
         self.rng = np.random.Generator(np.random.PCG64(self.seed))
         if self.cfg.prioritized:
             self.replay: ReplayMemory = PrioritizedReplay(
@@ -103,17 +78,6 @@ class DQNAgent:
         self.updates = 0  # optimizer steps taken
         self._hidden: Hidden | None = None  # the acting LSTM state, carried through an episode
         self._recent: np.ndarray | None = None  # frame_stack > 1: (k, H, W, C), newest last
-
-    def _check_bn_train_acting(self) -> None:
-        # Train-mode BatchNorm needs more than one value per channel; at batch 1 that is the
-        # last conv map's area.
-        conv3 = self.online.trunk.conv3
-        if self.cfg.bn_train_acting and self.online.feature_size <= conv3.out_channels:
-            h, w, _ = self.obs_shape
-            raise ValueError(
-                f"AgentConfig.bn_train_acting needs a last conv map larger than 1x1 (frames of at "
-                f"least 37x37), got {h}x{w} frames"
-            )
 
     # ---------------------------------------------------------------- acting
 

@@ -16,4 +16,4 @@ def random_shift(frames: np.ndarray, shift: int, rng: np.random.Generator) -> np
     dy = rng.integers(0, 2 * shift + 1, size=b)
     dx = rng.integers(0, 2 * shift + 1, size=b)
     # One slice per sample: a (B, H, W) fancy index gathered pixel by pixel, 7x slower.
-    return np.stack([p[y : y + h, x : x + w] for p, y, x in zip(padded, dy, dx)])
+    return np.stack([p[y : y + h, x : x + w] for p, y, x in zip(padded, dy, dx, strict=True)])

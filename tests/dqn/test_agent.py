@@ -280,15 +280,16 @@ def test_gradients_are_clipped(mode, bound):
     assert max(seen) > bound / 10  # the clip was active, not a vanishing gradient
 
 
-def test_same_seed_same_agent_and_global_torch_rng_untouched():
+@pytest.mark.parametrize("lazy_head", [False, True])  # the lazy head has an init of its own
+def test_same_seed_same_agent_and_global_torch_rng_untouched(lazy_head):
     env = DotLineEnv()
     torch.manual_seed(42)
     expected = torch.rand(1)
     torch.manual_seed(42)
-    a = make_agent(seed=7, env=env)
+    a = make_agent(seed=7, env=env, lazy_head=lazy_head)
     assert torch.equal(torch.rand(1), expected)
-    b = make_agent(seed=7, env=env)
-    c = make_agent(seed=8, env=env)
+    b = make_agent(seed=7, env=env, lazy_head=lazy_head)
+    c = make_agent(seed=8, env=env, lazy_head=lazy_head)
     assert torch.equal(a.online.head.weight, b.online.head.weight)
     assert not torch.equal(a.online.head.weight, c.online.head.weight)
     _, ra = run(a, env, 20)
