@@ -1,7 +1,20 @@
 """pixelreach: a PyBullet port of the Udacity Deep RL arm, learned from 64x64 frames with a DQN."""
 
-import gymnasium as gym
-from gymnasium.envs.registration import WrapperSpec
+import signal as _signal
+
+# Ctrl-C and SIGTERM wait while gymnasium (and numpy under it) loads: one landing inside a
+# compiled module's import can be swallowed, or turn into an ImportError. The mask before comes
+# back after, and a signal that came meanwhile is delivered then. (train.py blocks them itself,
+# from its first line until the app is up.)
+_masked = None
+if hasattr(_signal, "pthread_sigmask"):  # POSIX; Windows has no signal masks
+    _masked = _signal.pthread_sigmask(_signal.SIG_BLOCK, {_signal.SIGINT, _signal.SIGTERM})
+try:
+    import gymnasium as gym
+    from gymnasium.envs.registration import WrapperSpec
+finally:
+    if _masked is not None:
+        _signal.pthread_sigmask(_signal.SIG_SETMASK, _masked)
 
 __version__ = "0.1.0"
 

@@ -2,6 +2,8 @@
 
 import os
 import signal
+import subprocess
+import sys
 import threading
 
 import pytest
@@ -53,3 +55,30 @@ def test_without_a_signal_the_loops_handler_takes_over(recording):
         os.kill(os.getpid(), signal.SIGINT)
         assert stop.raised and startup.signalled == []
     assert signal.getsignal(signal.SIGINT) is startup.record
+
+
+# A child importing the package sends itself SIGINT the moment gymnasium asks for numpy, and
+# says where the interrupt landed: inside gymnasium's import (only partly loaded) or after it.
+IMPORT_INTERRUPTED = """
+import os, signal, sys
+
+class Interrupter:
+    def find_spec(self, name, path=None, target=None):
+        if name == "numpy":
+            sys.meta_path.remove(self)
+            os.kill(os.getpid(), signal.SIGINT)
+
+sys.meta_path.insert(0, Interrupter())
+try:
+    import pixelreach
+except KeyboardInterrupt:
+    print("after" if "gymnasium.envs.registration" in sys.modules else "inside")
+"""
+
+
+@pytest.mark.skipif(not hasattr(signal, "pthread_sigmask"), reason="POSIX signal masks")
+def test_a_signal_while_the_package_imports_gymnasium_lands_after_that_import():
+    child = subprocess.run(
+        [sys.executable, "-c", IMPORT_INTERRUPTED], capture_output=True, text=True, timeout=120
+    )
+    assert child.stdout.strip() == "after", child.stderr
