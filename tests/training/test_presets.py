@@ -33,6 +33,7 @@ def compose_cfg(*overrides: str):
     + [f"agent={n} env.control=torque env.obs=state" for n in presets("agent") if n != "dqn"]
     + [f"+quirks={n}" for n in presets("quirks")]
     + [f"+components={n}" for n in presets("components")]
+    + [f"+learner={n}" for n in presets("learner")]
     + [f"+student={n}" for n in presets("student")],
 )
 def test_every_preset_composes_and_validates(override):
@@ -48,6 +49,9 @@ def test_every_preset_composes_and_validates(override):
         assert (typed.env.camera2 is not None) == (name == "side_top")
     if group == "agent":
         assert typed.agent.kind == name
+    if group == "learner":  # not the report's: Adam, Double DQN with a target network
+        assert typed.agent.optimizer == "Adam" and typed.agent.double_dqn
+        assert typed.agent.target_update > 0 and typed.agent.lr == typed.lr
     if group == "student":  # the template's agent and reward, with the student's values
         assert typed.env.reward == "linear" and typed.agent.lazy_head
         assert typed.env.objective == name.rpartition("_")[2]
@@ -68,6 +72,7 @@ def test_the_groups_are_all_there():
         presets("experiment")
     )
     assert presets("agent") == ["dqn", "sac", "td3"]
+    assert presets("learner") == ["adam_ddqn"]
     assert {"all", "none"} <= set(presets("quirks")) and {"all", "none"} <= set(
         presets("components")
     )
