@@ -19,9 +19,8 @@ def dueling_q(value: torch.Tensor, advantage: torch.Tensor) -> torch.Tensor:
 def _conv_block(c_in: int, c_out: int, i: int, batch_norm: bool) -> list[tuple[str, nn.Module]]:
     conv = [(f"conv{i}", nn.Conv2d(c_in, c_out, kernel_size=5, stride=2))]
     norm = [(f"bn{i}", nn.BatchNorm2d(c_out))] if batch_norm else []
-    # In place: BatchNorm's backward needs its input, not its output, so the output's buffer can
-    # be reused (the same values, one allocation less per block). Without BatchNorm, ReLU's own
-    # backward needs only its output, and the conv's needs its input, not its output.
+    # In place: BatchNorm's backward (or the conv's, without it) needs its input, not its output,
+    # so the output's buffer can be reused (the same values, one allocation less per block).
     return conv + norm + [(f"relu{i}", nn.ReLU(inplace=True))]
 
 
