@@ -15,66 +15,18 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import json
 import math
 import sys
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import yaml
 
+from pixelreach.tools.jobs import Job, read_job
 from pixelreach.training.files import atomic_path, write_csv, write_text
 from pixelreach.training.metrics import rolling_accuracy
-from pixelreach.training.sweep import NOT_STARTED
 
 REPLICATE_KEYS = ("seed",)  # swept to repeat a setting, not to compare settings
-
-
-@dataclass
-class Job:
-    path: Path
-    overrides: dict[str, str]
-    status: str  # finished | failed | unfinished | not started
-    results: dict | None = None
-    error: str | None = None
-    wins: list[bool] = field(default_factory=list)
-
-
-def read_job(path: Path) -> Job:
-    overrides_file = path / ".hydra" / "overrides.yaml"
-    overrides = {}
-    if overrides_file.is_file():
-        for item in yaml.safe_load(overrides_file.read_text()) or []:
-            key, _, value = item.partition("=")
-            overrides[key.lstrip("+~")] = value
-    failed, results = path / "failed.json", path / "results.json"
-    if failed.is_file() and not _newer(results, failed):  # a resume may have finished it since
-        err = json.loads(failed.read_text()).get("error", "unknown error")
-        return Job(path, overrides, "failed", error=err)
-    if (path / NOT_STARTED).is_file():
-        return Job(path, overrides, "not started", error="the sweep was stopped first")
-    if results.is_file():
-        results = json.loads((path / "results.json").read_text())
-        return Job(path, overrides, "finished", results=results, wins=episode_wins(path))
-    started = any(path.glob("events.out.tfevents.*"))
-    return Job(path, overrides, "unfinished" if started else "not started")
-
-
-def _newer(a: Path, b: Path) -> bool:
-    return a.is_file() and a.stat().st_mtime_ns >= b.stat().st_mtime_ns
-
-
-def episode_wins(run_dir: Path) -> list[bool]:
-    """Per-episode success, from the cumulative win counter in the TensorBoard events."""
-    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
-
-    events = EventAccumulator(str(run_dir), size_guidance={"scalars": 0}).Reload()
-    if "episode/outcome_win" not in events.Tags()["scalars"]:
-        return []
-    counts = {e.step: e.value for e in events.Scalars("episode/outcome_win")}
-    series = np.array([counts[s] for s in sorted(counts)])
-    return list(np.diff(np.concatenate([[0.0], series])) > 0.5)
 
 
 def expected_jobs(sweep_dir: Path) -> int | None:
@@ -102,7 +54,7 @@ def _job_number(path: Path) -> tuple[float, str]:
 
 def swept_keys(jobs: list[Job]) -> list[str]:
     keys = sorted({k for j in jobs for k in j.overrides})
-    return [k for k in keys if len({j.overrides.get(k) for j in jobs}) > 1]
+    return [k for k in keys if len({j.value(k) for j in jobs}) > 1]
 
 
 def summarise(sweep_dir: Path) -> dict:
@@ -111,7 +63,7 @@ def summarise(sweep_dir: Path) -> dict:
     keys = [k for k in swept_keys(jobs) if k not in REPLICATE_KEYS]
     groups: dict[tuple, list[Job]] = {}
     for job in jobs:
-        groups.setdefault(tuple(job.overrides.get(k, "") for k in keys), []).append(job)
+        groups.setdefault(tuple(job.value(k) for k in keys), []).append(job)
     rows = []
     for value, members in groups.items():
         done = [j for j in members if j.status == "finished"]
@@ -224,7 +176,8 @@ def write_figures(summary: dict, sweep_dir: Path) -> list[Path]:
                 ax.fill_between(x, mean - std, mean + std, color=colours[line], alpha=0.15)
             ax.set(xlabel="episode", ylim=(0, 1.02), title=f"{facet}={panel}" if facet else "")
             ax.grid(alpha=0.3)
-            ax.legend(fontsize=8)
+            if ax.lines:  # no job had these episodes: an empty panel, no legend to draw
+                ax.legend(fontsize=8)
         axes[0][0].set_ylabel(ylabel)
         fig.tight_layout()
         path = sweep_dir / f"{name}.png"

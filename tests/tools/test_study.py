@@ -127,3 +127,31 @@ def test_held_out_evaluations_get_their_columns_and_curve(tmp_path):
     assert rows["on"]["reached_eval_90"] == "2/2" and rows["off"]["reached_eval_90"] == "0/1"
     assert float(rows["on"]["mean_episodes_to_eval_90"]) == pytest.approx(37.5)
     assert (sweep / "eval_reach_rate.png").stat().st_size > 1000
+
+
+def test_a_job_that_named_no_value_is_grouped_by_the_one_it_ran_with(tmp_path):
+    """Runs of different commands in one directory: a preset's run that named no cameras (its
+    group choice is in hydra.yaml) and one that named no agent.gamma (in config.yaml) join the
+    runs that named the same values."""
+    sweep = tmp_path / "sweep"
+    jobs = {
+        "a": ("- cameras=side\n- seed=0\n- agent.gamma=0.95\n", None, None),
+        "b": ("- cameras=side_top\n- seed=0\n- agent.gamma=0.95\n", None, None),
+        "c": ("- seed=1\n- agent.gamma=0.95\n", "cameras: side_top", None),
+        "d": ("- cameras=side\n- seed=1\n", "cameras: side", "agent:\n  gamma: 0.95\n"),
+    }
+    for name, (overrides, choices, config) in jobs.items():
+        hydra = sweep / name / ".hydra"
+        hydra.mkdir(parents=True)
+        (hydra / "overrides.yaml").write_text(overrides)
+        if choices:
+            runtime = f"hydra:\n  runtime:\n    choices:\n      {choices}\n"
+            (hydra / "hydra.yaml").write_text(runtime)
+        if config:
+            (hydra / "config.yaml").write_text(config)
+        (sweep / name / "results.json").write_text(json.dumps({"accuracy_last100": 0.5}))
+    assert study_main([str(sweep)]) == 0
+    with open(sweep / "study.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert {r["cameras"]: r["runs"] for r in rows} == {"side": "2", "side_top": "2"}
+    assert "agent.gamma" not in rows[0]  # 0.95 for every job: not a swept key

@@ -1,0 +1,86 @@
+"""One job directory of a sweep (or any run directory), as the study reads it: what its command
+line named, what it ran with, how it ended, and its episodes' wins."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from pixelreach.training.sweep import NOT_STARTED
+
+
+@dataclass
+class Job:
+    path: Path
+    overrides: dict[str, str]
+    status: str  # finished | failed | unfinished | not started
+    results: dict | None = None
+    error: str | None = None
+    wins: list[bool] = field(default_factory=list)
+
+    def value(self, key: str) -> str:
+        """``key`` as the command line named it, or else as the job ran with it (its config
+        group's choice, or its config's value): runs of other commands can then be grouped
+        together, a preset's run that named no ``cameras`` with one that named its default."""
+        if key in self.overrides:
+            return self.overrides[key]
+        return composed_value(self.path, key)
+
+
+def composed_value(run_dir: Path, key: str) -> str:
+    """A config group's choice (.hydra/hydra.yaml) or a dotted key's value (.hydra/config.yaml)
+    that the run ran with; "" where the run recorded neither."""
+    hydra_file, config_file = run_dir / ".hydra" / "hydra.yaml", run_dir / ".hydra" / "config.yaml"
+    if hydra_file.is_file():
+        choices = (yaml.safe_load(hydra_file.read_text()) or {}).get("hydra", {})
+        choices = (choices.get("runtime") or {}).get("choices") or {}
+        if key in choices:
+            return str(choices[key])
+    if config_file.is_file():
+        node = yaml.safe_load(config_file.read_text())
+        for part in key.split("."):
+            if not isinstance(node, dict) or part not in node:
+                return ""
+            node = node[part]
+        return str(node)
+    return ""
+
+
+def read_job(path: Path) -> Job:
+    overrides_file = path / ".hydra" / "overrides.yaml"
+    overrides = {}
+    if overrides_file.is_file():
+        for item in yaml.safe_load(overrides_file.read_text()) or []:
+            key, _, value = item.partition("=")
+            overrides[key.lstrip("+~")] = value
+    failed, results = path / "failed.json", path / "results.json"
+    if failed.is_file() and not _newer(results, failed):  # a resume may have finished it since
+        err = json.loads(failed.read_text()).get("error", "unknown error")
+        return Job(path, overrides, "failed", error=err)
+    if (path / NOT_STARTED).is_file():
+        return Job(path, overrides, "not started", error="the sweep was stopped first")
+    if results.is_file():
+        results = json.loads((path / "results.json").read_text())
+        return Job(path, overrides, "finished", results=results, wins=episode_wins(path))
+    started = any(path.glob("events.out.tfevents.*"))
+    return Job(path, overrides, "unfinished" if started else "not started")
+
+
+def _newer(a: Path, b: Path) -> bool:
+    return a.is_file() and a.stat().st_mtime_ns >= b.stat().st_mtime_ns
+
+
+def episode_wins(run_dir: Path) -> list[bool]:
+    """Per-episode success, from the cumulative win counter in the TensorBoard events."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    events = EventAccumulator(str(run_dir), size_guidance={"scalars": 0}).Reload()
+    if "episode/outcome_win" not in events.Tags()["scalars"]:
+        return []
+    counts = {e.step: e.value for e in events.Scalars("episode/outcome_win")}
+    series = np.array([counts[s] for s in sorted(counts)])
+    return list(np.diff(np.concatenate([[0.0], series])) > 0.5)
