@@ -18,7 +18,7 @@ import torch
 import yaml
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
-from pixelreach.tools.study import read_job
+from pixelreach.tools.jobs import read_job
 
 ROOT = Path(__file__).resolve().parents[2]
 TINY = ["+experiment=debug", "train.episodes=2", "env.max_steps=10", "train.video_episodes=0"]
