@@ -110,7 +110,7 @@ def test_held_out_evaluations_get_their_columns_and_curve(tmp_path):
     histories = {
         ("on", 0): [[25, 0.5, 1.0], [50, 0.9, 1.0]],
         ("on", 1): [[25, 0.9, 1.0], [50, 1.0, 1.0]],
-        ("off", 0): [[25, 0.2, 1.0], [50, 0.4, 1.0]],
+        ("off", 0): [[25, 0.6, 1.0], [50, 0.4, 1.0]],  # its best is not its last
     }
     for k, ((stack, seed), history) in enumerate(histories.items()):
         job = sweep / str(k)
@@ -126,6 +126,10 @@ def test_held_out_evaluations_get_their_columns_and_curve(tmp_path):
     assert float(rows["on"]["mean_eval_reach_rate"]) == pytest.approx(0.95)
     assert rows["on"]["reached_eval_90"] == "2/2" and rows["off"]["reached_eval_90"] == "0/1"
     assert float(rows["on"]["mean_episodes_to_eval_90"]) == pytest.approx(37.5)
+    assert float(rows["on"]["median_eval_reach_rate"]) == pytest.approx(0.95)
+    assert rows["on"]["eval_range"] == "0.90-1.00" and rows["off"]["eval_range"] == "0.40-0.40"
+    assert float(rows["on"]["median_best_eval"]) == pytest.approx(0.95)  # 0.9 and 1.0
+    assert float(rows["off"]["median_best_eval"]) == pytest.approx(0.6)
     assert (sweep / "eval_reach_rate.png").stat().st_size > 1000
 
 
