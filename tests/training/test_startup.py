@@ -62,6 +62,8 @@ def test_without_a_signal_the_loops_handler_takes_over(recording):
 IMPORT_INTERRUPTED = """
 import os, signal, sys
 
+signal.signal(signal.SIGINT, signal.default_int_handler)  # a test worker's child may ignore it
+
 class Interrupter:
     def find_spec(self, name, path=None, target=None):
         if name == "numpy":
@@ -71,6 +73,7 @@ class Interrupter:
 sys.meta_path.insert(0, Interrupter())
 try:
     import pixelreach
+    print("never")
 except KeyboardInterrupt:
     print("after" if "gymnasium.envs.registration" in sys.modules else "inside")
 """
