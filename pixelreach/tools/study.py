@@ -88,12 +88,13 @@ def summarise(sweep_dir: Path) -> dict:
             rates = [j.results["eval_reach_rate"] for j in evals]
             row["mean_eval_reach_rate"] = _mean(rates)
             row["std_eval"] = float(np.std(rates))
-            # the targets are medians over seeds; a greedy policy's best evaluation shows
-            # what it reached between the swings of its last one
+            # The targets are medians over seeds. A greedy policy swings between evaluations:
+            # each run's best one and the mean of its last five say more than its last alone.
             row["median_eval_reach_rate"] = float(np.median(rates))
             row["eval_range"] = f"{min(rates):.2f}-{max(rates):.2f}"
-            best = [max(rate for _, rate, _ in j.results["eval_history"]) for j in evals]
-            row["median_best_eval"] = float(np.median(best))
+            histories = [[rate for _, rate, _ in j.results["eval_history"]] for j in evals]
+            row["median_best_eval"] = float(np.median([max(h) for h in histories]))
+            row["median_last5_eval"] = float(np.median([np.mean(h[-5:]) for h in histories]))
             reached = [j.results.get("episodes_to_eval_90") for j in evals]
             reached = [e for e in reached if e is not None]
             row["mean_episodes_to_eval_90"] = _mean(reached)

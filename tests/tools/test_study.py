@@ -130,6 +130,8 @@ def test_held_out_evaluations_get_their_columns_and_curve(tmp_path):
     assert rows["on"]["eval_range"] == "0.90-1.00" and rows["off"]["eval_range"] == "0.40-0.40"
     assert float(rows["on"]["median_best_eval"]) == pytest.approx(0.95)  # 0.9 and 1.0
     assert float(rows["off"]["median_best_eval"]) == pytest.approx(0.6)
+    assert float(rows["off"]["median_last5_eval"]) == pytest.approx(0.5)  # both evaluations
+    assert float(rows["on"]["median_last5_eval"]) == pytest.approx(0.825)  # 0.7 and 0.95
     assert (sweep / "eval_reach_rate.png").stat().st_size > 1000
 
 
