@@ -4,11 +4,11 @@
     pixelreach-study latest            # the newest sweep under outputs/multirun
 
 Reads every job directory (results.json, the TensorBoard events, .hydra/overrides.yaml: the
-job's own overrides, which a resume leaves as they were), groups
-the jobs by the swept keys other than the seed, and writes study.md, study.csv,
-accuracy_last100.png and success_ma50.png into the sweep directory, and eval_reach_rate.png
-with the eval columns when the runs evaluated on held-out targets (train.eval_every). Failed,
-unfinished and missing jobs are named, never fatal.
+job's own overrides, which a resume leaves as they were), groups the jobs by the swept keys other
+than the seed (a job that did not name one by the value it ran with), and writes study.md,
+study.csv, accuracy_last100.png and success_ma50.png into the sweep directory, and
+eval_reach_rate.png with the eval columns when the runs evaluated on held-out targets
+(train.eval_every). Failed, unfinished and missing jobs are named, never fatal.
 """
 
 from __future__ import annotations
@@ -220,8 +220,7 @@ def _members(summary: dict, value: tuple) -> list[Job]:
     return [
         j
         for j in summary["jobs"]
-        if j.status == "finished"
-        and tuple(j.overrides.get(k, "") for k in summary["keys"]) == value
+        if j.status == "finished" and tuple(j.value(k) for k in summary["keys"]) == value
     ]
 
 

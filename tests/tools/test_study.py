@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from pixelreach.tools.study import _members, summarise
 from pixelreach.tools.study import main as study_main
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -161,3 +162,5 @@ def test_a_job_that_named_no_value_is_grouped_by_the_one_it_ran_with(tmp_path):
         rows = list(csv.DictReader(f))
     assert {r["cameras"]: r["runs"] for r in rows} == {"side": "2", "side_top": "2"}
     assert "agent.gamma" not in rows[0]  # 0.95 for every job: not a swept key
+    summary = summarise(sweep)  # and the figures' curves are drawn over the same groups
+    assert sorted(j.path.name for j in _members(summary, ("side_top",))) == ["b", "c"]
