@@ -46,6 +46,8 @@ def composed_value(run_dir: Path, key: str) -> str:
             if not isinstance(node, dict) or part not in node:
                 return ""
             node = node[part]
+        if isinstance(node, bool):  # as a command line writes it: train.curriculum=true
+            return "true" if node else "false"
         return str(node)
     return ""
 

@@ -138,14 +138,16 @@ def test_held_out_evaluations_get_their_columns_and_curve(tmp_path):
 
 def test_a_job_that_named_no_value_is_grouped_by_the_one_it_ran_with(tmp_path):
     """Runs of different commands in one directory: a preset's run that named no cameras (its
-    group choice is in hydra.yaml) and one that named no agent.gamma (in config.yaml) join the
-    runs that named the same values."""
+    group choice is in hydra.yaml) and those that named no agent.gamma or agent.dueling (in
+    config.yaml) join the runs that named the same values."""
     sweep = tmp_path / "sweep"
+    both = "agent: {gamma: 0.95, dueling: false}"  # d named neither
     jobs = {
         "a": ("- cameras=side\n- seed=0\n- agent.gamma=0.95\n", None, None),
         "b": ("- cameras=side_top\n- seed=0\n- agent.gamma=0.95\n", None, None),
         "c": ("- seed=1\n- agent.gamma=0.95\n", "cameras: side_top", None),
-        "d": ("- cameras=side\n- seed=1\n", "cameras: side", "agent:\n  gamma: 0.95\n"),
+        "d": ("- cameras=side\n- seed=1\n", "cameras: side", both),
+        "e": ("- cameras=side\n- seed=2\n- agent.gamma=0.95\n- agent.dueling=true\n", None, None),
     }
     for name, (overrides, choices, config) in jobs.items():
         hydra = sweep / name / ".hydra"
@@ -154,13 +156,15 @@ def test_a_job_that_named_no_value_is_grouped_by_the_one_it_ran_with(tmp_path):
         if choices:
             runtime = f"hydra:\n  runtime:\n    choices:\n      {choices}\n"
             (hydra / "hydra.yaml").write_text(runtime)
-        if config:
-            (hydra / "config.yaml").write_text(config)
+        (hydra / "config.yaml").write_text(config or "agent: {dueling: false}")
         (sweep / name / "results.json").write_text(json.dumps({"accuracy_last100": 0.5}))
     assert study_main([str(sweep)]) == 0
     with open(sweep / "study.csv") as f:
         rows = list(csv.DictReader(f))
-    assert {r["cameras"]: r["runs"] for r in rows} == {"side": "2", "side_top": "2"}
+    # dueling: named true by e alone, false as the others ran (a bool as a command line writes it)
+    runs = {(r["cameras"], r["agent.dueling"]): r["runs"] for r in rows}
+    assert runs == {("side", "false"): "2", ("side_top", "false"): "2", ("side", "true"): "1"}
     assert "agent.gamma" not in rows[0]  # 0.95 for every job: not a swept key
     summary = summarise(sweep)  # and the figures' curves are drawn over the same groups
-    assert sorted(j.path.name for j in _members(summary, ("side_top",))) == ["b", "c"]
+    members = _members(summary, ("false", "side_top"))  # keys: agent.dueling, cameras
+    assert sorted(j.path.name for j in members) == ["b", "c"]
