@@ -22,34 +22,42 @@ class Job:
     error: str | None = None
     wins: list[bool] = field(default_factory=list)
 
+    recorded: tuple[dict, dict] | None = field(default=None, repr=False)  # read on first use
+
     def value(self, key: str) -> str:
         """``key`` as the command line named it, or else as the job ran with it (its config
         group's choice, or its config's value): runs of other commands can then be grouped
         together, a preset's run that named no ``cameras`` with one that named its default."""
         if key in self.overrides:
             return self.overrides[key]
-        return composed_value(self.path, key)
+        if self.recorded is None:
+            self.recorded = recorded_config(self.path)
+        return composed_value(*self.recorded, key)
 
 
-def composed_value(run_dir: Path, key: str) -> str:
-    """A config group's choice (.hydra/hydra.yaml) or a dotted key's value (.hydra/config.yaml)
-    that the run ran with; "" where the run recorded neither."""
+def recorded_config(run_dir: Path) -> tuple[dict, dict]:
+    """The config group choices (.hydra/hydra.yaml) and the config (.hydra/config.yaml) that a
+    run ran with; empty where it recorded none."""
     hydra_file, config_file = run_dir / ".hydra" / "hydra.yaml", run_dir / ".hydra" / "config.yaml"
-    if hydra_file.is_file():
-        choices = (yaml.safe_load(hydra_file.read_text()) or {}).get("hydra", {})
-        choices = (choices.get("runtime") or {}).get("choices") or {}
-        if key in choices:
-            return str(choices[key])
-    if config_file.is_file():
-        node = yaml.safe_load(config_file.read_text())
-        for part in key.split("."):
-            if not isinstance(node, dict) or part not in node:
-                return ""
-            node = node[part]
-        if isinstance(node, bool):  # as a command line writes it: train.curriculum=true
-            return "true" if node else "false"
-        return str(node)
-    return ""
+    hydra = yaml.safe_load(hydra_file.read_text()) if hydra_file.is_file() else None
+    runtime = ((hydra or {}).get("hydra") or {}).get("runtime") or {}
+    choices = runtime.get("choices") or {}
+    config = yaml.safe_load(config_file.read_text()) if config_file.is_file() else None
+    return choices, config or {}
+
+
+def composed_value(choices: dict, config: dict, key: str) -> str:
+    """``key``'s group choice, or its dotted value in the config; "" where neither has it."""
+    if key in choices:
+        return str(choices[key])
+    node = config
+    for part in key.split("."):
+        if not isinstance(node, dict) or part not in node:
+            return ""
+        node = node[part]
+    if isinstance(node, bool):  # as a command line writes it: train.curriculum=true
+        return "true" if node else "false"
+    return str(node)
 
 
 def read_job(path: Path) -> Job:
