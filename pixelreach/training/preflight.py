@@ -105,7 +105,7 @@ def one_line(err: BaseException) -> str:
     return " ".join(lines)
 
 
-def check_run_dir(run_dir: Path, cfg: Config, named: frozenset[str] | None = None) -> None:
+def check_run_dir(run_dir: Path, cfg: Config, named: frozenset[str]) -> None:
     here = Path.cwd().resolve()
     if str(run_dir) in ("", ".") or run_dir.resolve() == here:
         raise Refused(

@@ -116,7 +116,7 @@ def train_settings(
 
 
 def seed_config(
-    parent: Config, caller: Config, seed: int, sub: Path, named: frozenset[str] | None = None
+    parent: Config, caller: Config, seed: int, sub: Path, named: frozenset[str] | None
 ) -> Config:
     """One seed of a repeats run: the run's env/agent, its train.* but for those the command
     line named (train_settings), and the caller's device."""
