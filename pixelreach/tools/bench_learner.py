@@ -28,15 +28,12 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import torch
 
 from pixelreach.dqn import AgentConfig, DQNAgent
 from pixelreach.tools.bench import interleave
 from pixelreach.tools.bench_loops import EnvLoop, bench_lstm, bench_sb3, make_env
-
-FRAME = (64, 64, 3)
-N_ACTIONS = 6  # only sizes the head; the update's cost is the trunk's
+from pixelreach.tools.filled import filled_agent
 
 
 def _median_ms(times: list[float]) -> float:
@@ -44,33 +41,6 @@ def _median_ms(times: list[float]) -> float:
 
 
 # -- update and act at batch 8 --------------------------------------------------------------------
-def filled_agent(cfg: AgentConfig, transitions: int = 400, seed: int = 0) -> DQNAgent:
-    """An agent whose replay holds ``transitions`` smooth random frames in 40-step episodes,
-    past learning_starts, so that learn() updates at once."""
-    space = _spaces()
-    agent = DQNAgent(*space, cfg, seed=seed)
-    rng = np.random.default_rng(seed)
-    base = np.kron(rng.integers(0, 256, (8, 8, 3)), np.ones((8, 8, 1))).astype(np.uint8)
-
-    def frame() -> np.ndarray:  # render-like: flat patches plus a little noise
-        return base + rng.integers(0, 8, FRAME, dtype=np.uint8)
-
-    agent.replay.add_first(frame())
-    for i in range(transitions):
-        end = i % 40 == 39
-        agent.replay.add(int(rng.integers(N_ACTIONS)), float(rng.random()), frame(), end, False)
-        if end:
-            agent.replay.add_first(frame())
-    agent.steps = max(agent.steps, cfg.learning_starts)
-    return agent
-
-
-def _spaces():
-    import gymnasium as gym
-
-    return gym.spaces.Box(0, 255, FRAME, np.uint8), gym.spaces.Discrete(N_ACTIONS)
-
-
 # "_relu_copies": the ReLUs as they were before (out of place), for the before/after ratio.
 BEFORE = "fp32 before (NCHW weights, ReLU copies)"
 DEFAULTS = "fp32 defaults (channels_last, ReLU in place)"
