@@ -4,6 +4,7 @@
     pixelreach-bench learn [--seeds ...] [--jobs 2] [-- train.py overrides]
     pixelreach-bench sac [--seeds ...] [--episodes 300] [-- train.py overrides]
     pixelreach-bench learner [--repeats 5] [--no-sb3] [--no-lstm]   (see bench_learner.py)
+    pixelreach-bench shortest [--random 20] [-- train.py overrides]   (see shortest.py)
 
 ``env`` times ``env.step`` of the default PixelReach-v0 (64x64 TinyRenderer camera, random
 actions, resets included) against the bare ``getCameraImage`` call the env makes for each frame,
@@ -220,14 +221,38 @@ def cmd_learn(args: argparse.Namespace) -> int:
 
 
 def cmd_sac(args: argparse.Namespace) -> int:
-    from pixelreach.tools.bench_sac import bench_sac, print_sac
+    from pixelreach.tools.bench_sac import bench_sac, compose, print_sac
+    from pixelreach.training.preflight import Refused, refuse
 
+    try:
+        base = compose(args.overrides)
+    except Refused as err:
+        refuse(err)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    report = bench_sac(args.seeds, args.episodes, args.overrides, out)
+    report = bench_sac(args.seeds, args.episodes, base, args.overrides, out)
     report = {**report, "when": _now(), "machine": machine_info()}
     print_sac(report)
     print(f"  wrote {write_json(report, out)}")
+    return 0
+
+
+def cmd_shortest(args: argparse.Namespace) -> int:
+    from pixelreach.tools.shortest import check, print_search, search
+    from pixelreach.training.preflight import Refused, config_of, refuse
+
+    try:
+        cfg = config_of(args.overrides)
+    except Refused as err:
+        refuse(err)
+    if (why := check(cfg)) is not None:
+        refuse(Refused(f"bad config: {why}"))
+    if args.random < 0:
+        refuse(Refused(f"--random={args.random} must be >= 0"))
+    report = search(cfg, args.random)
+    report = {"benchmark": "shortest", "when": _now(), "overrides": args.overrides, **report}
+    print_search(report)
+    print(f"  wrote {write_json({**report, 'machine': machine_info()}, args.out)}")
     return 0
 
 
@@ -265,6 +290,14 @@ def build_parser() -> argparse.ArgumentParser:
     sac.add_argument("--out", default="outputs/bench/sac.json", help="JSON file to write")
     sac.add_argument("overrides", nargs="*", help="train.py overrides after +experiment=reach_sac")
     sac.set_defaults(func=cmd_sac)
+
+    shortest = sub.add_parser("shortest", help="fewest actions to win each held-out placement")
+    shortest.add_argument(
+        "--random", type=int, default=20, help="random-action episodes per placement (default 20)"
+    )
+    shortest.add_argument("--out", default="outputs/bench/shortest.json", help="JSON file to write")
+    shortest.add_argument("overrides", nargs="*", help="train.py overrides, after --")
+    shortest.set_defaults(func=cmd_shortest)
 
     from pixelreach.tools import bench_learner
 

@@ -66,14 +66,10 @@ def reach_rate(outcomes: list[str]) -> float | None:
 
 
 def compose(overrides: list[str]) -> Config:
-    from hydra import compose as hydra_compose
-    from hydra import initialize_config_module
+    """reach_sac's config with ``overrides``, validated (preflight.Refused: one line)."""
+    from pixelreach.training.preflight import config_of
 
-    from pixelreach.training.config import register, validate
-
-    register()
-    with initialize_config_module(config_module="pixelreach.conf", version_base="1.3"):
-        return validate(hydra_compose("config", overrides=["+experiment=reach_sac", *overrides]))
+    return config_of(["+experiment=reach_sac", *overrides])
 
 
 def run_ours(cfg: Config, out: Path) -> dict:
@@ -166,8 +162,10 @@ def run_sb3(cfg: Config, steps: int) -> dict:
     }
 
 
-def bench_sac(seeds: list[int], episodes: int, overrides: list[str], out: Path) -> dict:
-    base = compose(overrides)
+def bench_sac(
+    seeds: list[int], episodes: int, base: Config, overrides: list[str], out: Path
+) -> dict:
+    """Both sides on each seed, from ``base`` (``compose(overrides)``)."""
     runs = []
     started = time.perf_counter()
     for seed in seeds:

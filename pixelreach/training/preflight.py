@@ -22,7 +22,7 @@ from omegaconf import DictConfig, open_dict
 from pixelreach import checks
 from pixelreach.training import agents, lock, resume
 from pixelreach.training.checkpoint import CheckpointError
-from pixelreach.training.config import UNKNOWN, Config, is_key, validate
+from pixelreach.training.config import UNKNOWN, Config, is_key, register, validate
 
 MULTIRUN = ("-m", "--multirun")
 
@@ -48,14 +48,30 @@ def prepare(argv: list[str]) -> list[str]:
         return argv  # a sweep: each job validates itself and the sweep reports the failures
     cfg = composed(overrides)
     run_dir = Path(str(cfg.hydra.run.dir)).expanduser()
+    typed = validated(cfg)
+    check_run_dir(run_dir, typed, resume.named_train_keys(overrides))
+    return [*argv, f"hydra.run.dir={quote(str(run_dir.resolve()))}"]
+
+
+def config_of(overrides: list[str]) -> Config:
+    """The validated config train.py would run with these overrides (no sweep), or Refused."""
+    register()
+    try:
+        refuse_unknown_keys(OverridesParser.create().parse_overrides(overrides))
+    except HydraException as err:
+        raise Refused(f"bad overrides: {one_line(err)}") from None
+    except checks.ConfigError as err:
+        raise Refused(f"bad config: {err}") from None
+    return validated(composed(overrides))
+
+
+def validated(cfg: DictConfig) -> Config:
     with open_dict(cfg):
         del cfg["hydra"]
     try:
-        typed = validate(cfg)
+        return validate(cfg)
     except ValueError as err:
         raise Refused(f"bad config: {err}") from None
-    check_run_dir(run_dir, typed, resume.named_train_keys(overrides))
-    return [*argv, f"hydra.run.dir={quote(str(run_dir.resolve()))}"]
 
 
 def refuse_unknown_keys(parsed) -> None:

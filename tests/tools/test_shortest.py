@@ -1,0 +1,76 @@
+"""The shortest-win search: its wins are real, none shorter exists, and bad configs are refused."""
+
+import json
+
+import pytest
+
+from pixelreach.tools import shortest
+from pixelreach.tools.bench import main
+from pixelreach.training.preflight import config_of
+
+
+@pytest.fixture
+def env(make_env):
+    return make_env(obs="state", objective="gripper", target_x=1.0)
+
+
+def replay(env, path, seed=0):
+    env.reset(seed=seed)
+    return [env.step(a)[-1]["outcome"] for a in path]
+
+
+def test_the_path_found_wins_at_its_last_action_and_not_before(env):
+    path, states = shortest.shortest_win(env, seed=0, options={})
+    assert path is not None and states > 1
+    outcomes = replay(env, path)
+    assert outcomes[-1] == "win" and all(o is None for o in outcomes[:-1])
+
+
+def test_no_shorter_win_exists(env):
+    path, _ = shortest.shortest_win(env, seed=0, options={})
+    env.set_max_steps(len(path) - 1)  # every win of fewer actions is still allowed
+    assert shortest.shortest_win(env, seed=0, options={})[0] is None
+    assert shortest.random_wins(env, seed=0, options={}, episodes=5) == 0.0
+
+
+def test_the_search_covers_the_heldout_set_as_training_plays_it():
+    cfg = config_of(["+experiment=task_1d", "train.eval_episodes=3"])
+    report = shortest.search(cfg, random_episodes=2)
+    rows, summary = report["placements"], report["summary"]
+    assert [r["placement"] for r in rows] == [
+        {"target_x": x} for x in (1.1, 0.9, 1.3)
+    ]  # task_1d's held-out set of 3: the middle and both edges, in its shuffled order
+    assert summary["placements"] == 3 and summary["winnable"] == 1.0
+    low, high = summary["shortest_range"]
+    assert low <= summary["shortest_median"] <= high
+    assert all(r["shortest"] == len(r["actions"]) for r in rows)
+    assert all(0.0 <= r["random_win_rate"] <= 1.0 for r in rows)
+
+
+def test_the_command_prints_and_writes_its_figures(tmp_path, capsys):
+    out = tmp_path / "shortest.json"
+    assert main(["shortest", "--random", "1", "--out", str(out), "train.eval_episodes=2"]) == 0
+    report = json.loads(out.read_text())
+    assert report["summary"]["placements"] == 2 and report["machine"]["cpu_count"]
+    assert "winnable 1.00" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("args", "named"),
+    [
+        (["env.control=velocity"], "env.control=velocity must be position"),
+        (["env.sim_gap=mild"], "env.sim_gap must be null"),
+        (["env.dof=4"], "env.dof"),
+        (["env.gama=1"], "env.gama"),
+        (["--random", "-1"], "--random=-1 must be >= 0"),
+    ],
+)
+def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys, args, named):
+    out = tmp_path / "shortest.json"
+    flags = [a for a in args if a.startswith("-") or a.lstrip("-").isdigit()]
+    overrides = [a for a in args if a not in flags]
+    with pytest.raises(SystemExit) as exit_:
+        main(["shortest", *flags, "--out", str(out), *overrides])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert exit_.value.code == 2 and len(err) == 1 and named in err[0], err
+    assert not out.exists()
