@@ -26,14 +26,25 @@ from pixelreach.training.config import Config, env_kwargs
 
 def _key(env: PixelReachEnv) -> str:
     """What decides the rest of an episode: the joint targets (the angles follow them), any
-    actions in flight, and the tube. Not the step count, so the first visit is the shortest."""
+    actions in flight, and the tube. Not the step count, so the first visit is the shortest.
+    Rounded, because two paths to one pose sum their ±delta steps in different orders."""
     task = {k: v for k, v in env.task.get_state().items() if k != "reward"}
-    return json.dumps([env.actuator.get_state(), task], sort_keys=True)
+    return json.dumps(_rounded([env.actuator.get_state(), task]), sort_keys=True)
 
 
-def shortest_win(env: PixelReachEnv, seed: int, options: dict) -> tuple[list[int] | None, int]:
+def _rounded(data):
+    if isinstance(data, float):
+        return round(data, 9)
+    if isinstance(data, dict):
+        return {k: _rounded(v) for k, v in data.items()}
+    if isinstance(data, (list, tuple)):
+        return [_rounded(v) for v in data]
+    return data
+
+
+def shortest_win(env: PixelReachEnv, seed: int, options: dict) -> tuple[list[int] | None, set]:
     """The fewest actions from reset(seed, options) to a win (None if none wins before the
-    timeout), and how many distinct states the search visited."""
+    timeout), and the keys of the states the search visited."""
     env.reset(seed=seed, options=options)
     start = env.get_state()
     seen = {_key(env)}
@@ -44,14 +55,14 @@ def shortest_win(env: PixelReachEnv, seed: int, options: dict) -> tuple[list[int
             env.set_state(state)
             *_, info = env.step(action)
             if info["outcome"] == "win":
-                return [*path, action], len(seen)
+                return [*path, action], seen
             if info["outcome"] is not None:  # lost or timed out: a dead end
                 continue
             key = _key(env)
             if key not in seen:
                 seen.add(key)
                 frontier.append((env.get_state(), [*path, action]))
-    return None, len(seen)
+    return None, seen
 
 
 def random_wins(env: PixelReachEnv, seed: int, options: dict, episodes: int) -> float:
@@ -87,9 +98,9 @@ def search(cfg: Config, random_episodes: int = 20) -> dict[str, Any]:
         rows = []
         for i, options in enumerate(placements):
             seed = t.eval_seed + i  # the reset seed the held-out evaluation gives placement i
-            path, states = shortest_win(env, seed, options)
+            path, seen = shortest_win(env, seed, options)
             row = {"placement": options, "shortest": None if path is None else len(path)}
-            row |= {"actions": path, "states": states}
+            row |= {"actions": path, "states": len(seen)}
             if random_episodes:
                 row["random_win_rate"] = random_wins(env, seed, options, random_episodes)
             rows.append(row)

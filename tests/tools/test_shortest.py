@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pytest
 
 from pixelreach.tools import shortest
@@ -20,10 +21,16 @@ def replay(env, path, seed=0):
 
 
 def test_the_path_found_wins_at_its_last_action_and_not_before(env):
-    path, states = shortest.shortest_win(env, seed=0, options={})
-    assert path is not None and states > 1
+    path, seen = shortest.shortest_win(env, seed=0, options={})
+    assert path is not None and len(seen) > 1
     outcomes = replay(env, path)
     assert outcomes[-1] == "win" and all(o is None for o in outcomes[:-1])
+
+
+def test_each_pose_is_visited_once_whatever_order_reached_it(env):
+    _, seen = shortest.shortest_win(env, seed=0, options={})
+    poses = {tuple(np.round(json.loads(key)[0]["targets"], 6)) for key in seen}
+    assert len(poses) == len(seen)  # +a then +b and +b then +a land on one pose, one state
 
 
 def test_no_shorter_win_exists(env):
