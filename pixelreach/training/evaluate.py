@@ -42,10 +42,12 @@ class EvalConfig:
     episodes: int = 100
     """Greedy episodes to run."""
     seed: int = 0
-    """Env seed of the first episode; episode k is reset with seed + k."""
+    """Env seed of the first episode; episode k is reset with seed + k (placements=heldout:
+    the run's train.eval_seed, as its evaluations were)."""
     placements: str = "none"
-    """"none" (episode k reset with seed + k), "heldout" (the run's held-out set: its
-    train.eval_episodes placements, episodes ignored) or a JSON file of reset-options dicts."""
+    """"none" (episode k reset with seed + k), "heldout" (the run's held-out set, played as
+    training played it: its train.eval_episodes placements, episodes and seed ignored) or a JSON
+    file of reset-options dicts."""
     sim_gap: Any = False
     """false (clean arm) | true (the default preset) | a preset: none, mild, default, harsh."""
     video: bool = False
@@ -141,8 +143,9 @@ def evaluate(args: EvalConfig) -> dict:
         agent.load_state_dict(bundle["agent"])
         torch.set_num_threads(1)  # one 64x64 frame at a time: more threads only cost
         placements = placements_of(args, env, cfg)
+        seed = cfg.train.eval_seed if args.placements == "heldout" else args.seed
         episodes, frames = run_episodes(
-            env, agent, args, VIDEO_EPISODES if args.video else 0, placements
+            env, agent, args, VIDEO_EPISODES if args.video else 0, placements, seed
         )
     finally:
         env.close()
@@ -155,7 +158,7 @@ def evaluate(args: EvalConfig) -> dict:
         "checkpoint": str(run_dir / ckpt.FILENAME),
         "episodes": len(episodes),
         "placements": args.placements,
-        "seed": args.seed,
+        "seed": seed,
         "trained_episodes": bundle["progress"]["episode"],
         "trained_with": {
             k: getattr(cfg.env, k)
@@ -165,6 +168,7 @@ def evaluate(args: EvalConfig) -> dict:
     }
     if frames:
         results["videos"] = write_videos(frames, run_dir, tag, results, agent.updates)
+    results["per_episode"] = episodes
     results["json"] = str(run_dir / f"eval_{tag}.json")
     write_json(results, Path(results["json"]))
     return results
@@ -186,15 +190,15 @@ def placements_of(args: EvalConfig, env: PixelReachEnv, cfg: Config) -> list[dic
 
 
 def run_episodes(
-    env: PixelReachEnv, agent, args: EvalConfig, record: int, placements: list
+    env: PixelReachEnv, agent, args: EvalConfig, record: int, placements: list, first_seed: int
 ) -> tuple[list[dict], list[tuple[list[np.ndarray], str]]]:
-    """Per-episode figures, and the frames (or, for state observations, views) of the first
-    ``record`` episodes."""
+    """Per-episode figures (with each one's seed and placement), and the frames (or, for state
+    observations, views) of the first ``record`` episodes."""
     episodes, frames = [], []
     views = env.render_mode == "rgb_array"
     realtime = env.cfg.step_seconds if args.render == "human" else 0.0
     for k, options in enumerate(placements):
-        seed = args.seed + k  # with placements too: what they leave open (noise) repeats
+        seed = first_seed + k  # with placements too: what they leave open (noise) repeats
         keep = k < record
         played = play_greedy(
             env,
@@ -205,7 +209,7 @@ def run_episodes(
             views=keep and views,
             realtime=realtime,
         )
-        episodes.append(played.figures())
+        episodes.append({"seed": seed, "placement": options, **played.figures()})
         if keep:
             frames.append((played.views if views else played.frames, played.outcome))
     return episodes, frames

@@ -53,14 +53,20 @@ def test_evaluate_plays_the_runs_heldout_set_or_a_file(tmp_path):
     run = tmp_path / "run"
     cfg = line_cfg(eval_every=2, eval_episodes=3)
     train(cfg, run)
+    trained = json.loads((run / "results.json").read_text())
     heldout = evaluate(EvalConfig(checkpoint=str(run), placements="heldout"))
     assert heldout["episodes"] == 3 and (run / "eval_clean_heldout.json").is_file()
     env = PixelReachEnv(target_randomize=True)
     try:
-        xs = sorted(p["target_x"] for p in env.evaluation_placements(3, cfg.train.eval_seed))
+        placements = env.evaluation_placements(3, cfg.train.eval_seed)
     finally:
         env.close()
-    assert xs == pytest.approx([0.9, 1.1, 1.3])  # the range, its edges included
+    assert sorted(p["target_x"] for p in placements) == pytest.approx([0.9, 1.1, 1.3])
+    # the episodes training's last evaluation played: the same placements, seeds and result
+    played = heldout["per_episode"]
+    assert [e["placement"] for e in played] == placements
+    assert [e["seed"] for e in played] == [cfg.train.eval_seed + i for i in range(3)]
+    assert heldout["reach_rate"] == trained["eval_reach_rate"]
     chosen = tmp_path / "two.json"
     chosen.write_text(json.dumps([{"target_x": 1.0}, {"target_x": 1.2}]))
     assert evaluate(EvalConfig(checkpoint=str(run), placements=str(chosen)))["episodes"] == 2
