@@ -1,6 +1,6 @@
 """The task's own difficulty, apart from any agent: the shortest win on each held-out placement.
 
-    pixelreach-bench shortest [--random 20] [--out PATH] [-- train.py overrides]
+    pixelreach-bench shortest [--random 20] [--runs RUN ...] [--out PATH] [-- train.py overrides]
 
 Under position control the arm's joints sit on a lattice (each action moves one joint target by
 ±joint_delta), so the states reachable from the start pose are few enough to search them all.
@@ -9,13 +9,18 @@ finds for every placement of the run's held-out set the fewest actions that win,
 wins within max_steps. Beside it, the win rate of uniformly random actions says how often
 ε-greedy exploration stumbles on a win. The observation plays no part, so the env is stepped
 with state observations, which skip the render.
+
+``--runs`` sets trained agents beside it: each run's greedy episodes on the same held-out set,
+as ``evaluate.py checkpoint=<run> placements=heldout`` wrote them, counted per placement and
+grouped by each placement coordinate and by the shortest win, to show where the agents miss.
 """
 
 from __future__ import annotations
 
 import json
 import statistics
-from collections import deque
+from collections import defaultdict, deque
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -88,13 +93,27 @@ def check(cfg: Config) -> str | None:
     return None
 
 
-def search(cfg: Config, random_episodes: int = 20) -> dict[str, Any]:
+def heldout_episodes(run: str) -> list[dict]:
+    """A run's greedy held-out episodes, as evaluate.py wrote them; ValueError (one line)."""
+    path = Path(run) / "eval_clean_heldout.json"
+    if not path.is_file():
+        raise ValueError(
+            f"--runs {run}: no {path.name}; run evaluate.py checkpoint={run} placements=heldout"
+        )
+    return json.loads(path.read_text())["per_episode"]
+
+
+def search(cfg: Config, random_episodes: int = 20, runs: dict | None = None) -> dict[str, Any]:
     """Every held-out placement (train.eval_episodes from train.eval_seed, as training plays
-    them): its shortest win and the random policy's win rate."""
+    them): its shortest win, the random policy's win rate and, for ``runs`` (run: its
+    heldout_episodes), the trained agents'."""
     env = PixelReachEnv(**{**env_kwargs(cfg), "obs": "state"})
     try:
         t = cfg.train
         placements = env.evaluation_placements(t.eval_episodes, t.eval_seed)
+        for run, episodes in (runs or {}).items():  # before the search, not after its minutes
+            if [_name(e["placement"]) for e in episodes] != list(map(_name, placements)):
+                raise ValueError(f"--runs {run}: its held-out placements are not this config's")
         rows = []
         for i, options in enumerate(placements):
             seed = t.eval_seed + i  # the reset seed the held-out evaluation gives placement i
@@ -117,7 +136,42 @@ def search(cfg: Config, random_episodes: int = 20) -> dict[str, Any]:
     if random_episodes:
         rates = [r["random_win_rate"] for r in rows]
         summary |= {"random_win_rate": statistics.fmean(rates), "random_episodes": random_episodes}
+    if runs:
+        summary |= agents_on(rows, runs)
     return {"summary": summary, "placements": rows}
+
+
+def _name(placement: dict) -> str:
+    return json.dumps(placement, sort_keys=True)
+
+
+def _numeric(item: tuple) -> tuple:
+    value = item[0]
+    return (value is None, 0 if value is None else value)  # an unwinnable row goes last
+
+
+def agents_on(rows: list[dict], runs: dict[str, list[dict]]) -> dict[str, Any]:
+    """Each row's wins by the runs' agents (in place), and their win rate overall and grouped
+    by each placement coordinate and by the shortest win."""
+    for i, r in enumerate(rows):  # a run's episode i played placement i (search checked)
+        r["agent_wins"] = sum(episodes[i]["outcome"] == "win" for episodes in runs.values())
+    groups: dict[str, dict] = defaultdict(lambda: defaultdict(list))
+    for r in rows:
+        for key, value in [*r["placement"].items(), ("shortest", r["shortest"])]:
+            groups[key][round(value, 6) if isinstance(value, float) else value].append(r)
+    n = len(runs)
+
+    def rate(rs: list[dict]) -> float:
+        return sum(r["agent_wins"] for r in rs) / (n * len(rs))
+
+    return {
+        "agent_runs": list(runs),
+        "agent_win_rate": rate(rows),
+        "agent_win_rate_by": {
+            key: {str(v): rate(rs) for v, rs in sorted(by.items(), key=_numeric)}
+            for key, by in groups.items()
+        },
+    }
 
 
 def print_search(report: dict) -> None:
@@ -126,7 +180,10 @@ def print_search(report: dict) -> None:
     for r in report["placements"]:
         where = " ".join(f"{k}={v:.3g}" for k, v in r["placement"].items())
         random = f"  random {r['random_win_rate']:.2f}" if "random_win_rate" in r else ""
-        print(f"  {where:<40} shortest {r['shortest']!s:>4}  states {r['states']:>6}{random}")
+        agents = f"  agents {r['agent_wins']}/{len(s['agent_runs'])}" if "agent_wins" in r else ""
+        print(
+            f"  {where:<40} shortest {r['shortest']!s:>4}  states {r['states']:>6}{random}{agents}"
+        )
     line = f"  winnable {s['winnable']:.2f}"
     if s["shortest_median"] is not None:
         lo, hi = s["shortest_range"]
@@ -134,3 +191,7 @@ def print_search(report: dict) -> None:
     if "random_win_rate" in s:
         line += f", random actions win {s['random_win_rate']:.3f}"
     print(line)
+    if "agent_runs" in s:
+        print(f"  {len(s['agent_runs'])} agents win {s['agent_win_rate']:.2f}; by")
+        for key, by in s["agent_win_rate_by"].items():
+            print(f"    {key}: " + ", ".join(f"{v} {rate:.2f}" for v, rate in by.items()))

@@ -81,3 +81,54 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys, args, named)
     err = capsys.readouterr().err.strip().splitlines()
     assert exit_.value.code == 2 and len(err) == 1 and named in err[0], err
     assert not out.exists()
+
+
+RUN = [
+    "+experiment=debug",
+    "env.target_randomize=true",
+    "env.max_steps=15",
+    "train.episodes=3",
+    "train.eval_episodes=3",
+    "train.video_episodes=0",
+    "train.progress=false",
+]
+
+
+def test_trained_agents_are_counted_on_the_placements_they_played(tmp_path):
+    from pixelreach.training.evaluate import EvalConfig, evaluate
+    from pixelreach.training.loop import train
+
+    cfg = config_of(RUN)
+    train(cfg, tmp_path / "run")
+    evaluated = evaluate(EvalConfig(checkpoint=str(tmp_path / "run"), placements="heldout"))
+    runs = {str(tmp_path / "run"): shortest.heldout_episodes(str(tmp_path / "run"))}
+    report = shortest.search(cfg, random_episodes=0, runs=runs)
+    rows, summary = report["placements"], report["summary"]
+    played = evaluated["per_episode"]
+    assert [r["agent_wins"] for r in rows] == [int(e["outcome"] == "win") for e in played]
+    assert summary["agent_win_rate"] == evaluated["reach_rate"]
+    by_x = summary["agent_win_rate_by"]["target_x"]
+    assert list(by_x) == ["0.9", "1.1", "1.3"]  # numeric order, each placement its own group
+
+    other = config_of([*RUN[:-3], "train.eval_episodes=4"])
+    with pytest.raises(ValueError, match="held-out placements are not this config's"):
+        shortest.search(other, random_episodes=0, runs=runs)
+    with pytest.raises(ValueError, match="placements=heldout"):
+        shortest.heldout_episodes(str(tmp_path))
+
+
+def test_agent_wins_are_summed_over_runs_and_grouped():
+    rows = [
+        {"placement": {"target_x": 0.9}, "shortest": 13},
+        {"placement": {"target_x": 1.1}, "shortest": 11},
+        {"placement": {"target_x": 1.3}, "shortest": 13},
+    ]
+    runs = {
+        "a": [{"outcome": o} for o in ("win", "win", "ground")],
+        "b": [{"outcome": o} for o in ("timeout", "win", "win")],
+    }
+    summary = shortest.agents_on(rows, runs)
+    assert [r["agent_wins"] for r in rows] == [1, 2, 1]
+    assert summary["agent_win_rate"] == pytest.approx(4 / 6)
+    assert summary["agent_win_rate_by"]["shortest"] == {"11": 1.0, "13": 0.5}
+    assert summary["agent_win_rate_by"]["target_x"] == {"0.9": 0.5, "1.1": 1.0, "1.3": 0.5}
