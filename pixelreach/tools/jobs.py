@@ -4,6 +4,7 @@ line named, what it ran with, how it ended, and its episodes' wins."""
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -29,10 +30,37 @@ class Job:
         group's choice, or its config's value): runs of other commands can then be grouped
         together, a preset's run that named no ``cameras`` with one that named its default."""
         if key in self.overrides:
-            return self.overrides[key]
+            text = self.overrides[key]
+            return spelled(_parsed(text), text)
         if self.recorded is None:
             self.recorded = recorded_config(self.path)
         return composed_value(*self.recorded, key)
+
+
+def _parsed(text: str):
+    """An override's value as Hydra reads it (5000 an int, 1e-3 a float, on a string)."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.errors import HydraException
+
+    try:
+        return OverridesParser.create().parse_override(f"key={text}").value()
+    except HydraException:
+        return text
+
+
+def spelled(value, text: str | None = None) -> str:
+    """One spelling for one value, however it was given: as a command line writes it (true,
+    null, [0.9,1.3]), numbers without a float's trailing .0 (agent.eps_decay=5000 named, 5000.0
+    recorded), anything else as ``text`` or str()."""
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)) and math.isfinite(value):
+        return str(int(value)) if float(value).is_integer() else repr(float(value))
+    if isinstance(value, (list, tuple)):
+        return "[" + ",".join(spelled(v) for v in value) + "]"
+    return str(value) if text is None else text
 
 
 def recorded_config(run_dir: Path) -> tuple[dict, dict]:
@@ -55,9 +83,7 @@ def composed_value(choices: dict, config: dict, key: str) -> str:
         if not isinstance(node, dict) or part not in node:
             return ""
         node = node[part]
-    if isinstance(node, bool):  # as a command line writes it: train.curriculum=true
-        return "true" if node else "false"
-    return str(node)
+    return spelled(node)
 
 
 def read_job(path: Path) -> Job:

@@ -27,6 +27,7 @@ from pixelreach.training.files import atomic_path, write_csv, write_text
 from pixelreach.training.metrics import rolling_accuracy
 
 REPLICATE_KEYS = ("seed",)  # swept to repeat a setting, not to compare settings
+BOOKKEEPING_KEYS = ("train.progress", "train.resume")  # change how a run is kept, not its result
 
 
 def expected_jobs(sweep_dir: Path) -> int | None:
@@ -60,7 +61,7 @@ def swept_keys(jobs: list[Job]) -> list[str]:
 def summarise(sweep_dir: Path) -> dict:
     dirs = sorted((p for p in sweep_dir.iterdir() if (p / ".hydra").is_dir()), key=_job_number)
     jobs = [read_job(p) for p in dirs]
-    keys = [k for k in swept_keys(jobs) if k not in REPLICATE_KEYS]
+    keys = [k for k in swept_keys(jobs) if k not in REPLICATE_KEYS + BOOKKEEPING_KEYS]
     groups: dict[tuple, list[Job]] = {}
     for job in jobs:
         groups.setdefault(tuple(job.value(k) for k in keys), []).append(job)

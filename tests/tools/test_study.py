@@ -136,6 +136,35 @@ def test_held_out_evaluations_get_their_columns_and_curve(tmp_path):
     assert (sweep / "eval_reach_rate.png").stat().st_size > 1000
 
 
+def study_of(sweep, jobs: dict, default_config: str) -> list[dict]:
+    """study.csv's rows for finished jobs {name: (overrides.yaml, group choices, config.yaml)}."""
+    for name, (overrides, choices, config) in jobs.items():
+        hydra = sweep / name / ".hydra"
+        hydra.mkdir(parents=True)
+        (hydra / "overrides.yaml").write_text(overrides)
+        if choices:
+            runtime = f"hydra:\n  runtime:\n    choices:\n      {choices}\n"
+            (hydra / "hydra.yaml").write_text(runtime)
+        (hydra / "config.yaml").write_text(config or default_config)
+        (sweep / name / "results.json").write_text(json.dumps({"accuracy_last100": 0.5}))
+    assert study_main([str(sweep)]) == 0
+    with open(sweep / "study.csv") as f:
+        return list(csv.DictReader(f))
+
+
+def test_one_value_spelled_two_ways_is_one_group(tmp_path):
+    """5000 named and 5000.0 recorded (or 1e3 and 1000.0) are one setting; train.progress only
+    changes what a run prints, so it is no column even where some jobs named it."""
+    jobs = {
+        "a": ("- agent.eps_decay=5000\n- train.progress=false\n- seed=0\n", None, None),
+        "b": ("- seed=1\n", None, None),
+        "c": ("- agent.eps_decay=1e3\n- seed=2\n", None, "agent: {eps_decay: 1000.0}"),
+    }
+    rows = study_of(tmp_path / "sweep", jobs, default_config="agent: {eps_decay: 5000.0}")
+    assert {r["agent.eps_decay"]: r["runs"] for r in rows} == {"5000": "2", "1000": "1"}
+    assert "train.progress" not in rows[0]
+
+
 def test_a_job_that_named_no_value_is_grouped_by_the_one_it_ran_with(tmp_path):
     """Runs of different commands in one directory: a preset's run that named no cameras (its
     group choice is in hydra.yaml) and those that named no agent.gamma or agent.dueling (in
@@ -149,18 +178,7 @@ def test_a_job_that_named_no_value_is_grouped_by_the_one_it_ran_with(tmp_path):
         "d": ("- cameras=side\n- seed=1\n", "cameras: side", both),
         "e": ("- cameras=side\n- seed=2\n- agent.gamma=0.95\n- agent.dueling=true\n", None, None),
     }
-    for name, (overrides, choices, config) in jobs.items():
-        hydra = sweep / name / ".hydra"
-        hydra.mkdir(parents=True)
-        (hydra / "overrides.yaml").write_text(overrides)
-        if choices:
-            runtime = f"hydra:\n  runtime:\n    choices:\n      {choices}\n"
-            (hydra / "hydra.yaml").write_text(runtime)
-        (hydra / "config.yaml").write_text(config or "agent: {dueling: false}")
-        (sweep / name / "results.json").write_text(json.dumps({"accuracy_last100": 0.5}))
-    assert study_main([str(sweep)]) == 0
-    with open(sweep / "study.csv") as f:
-        rows = list(csv.DictReader(f))
+    rows = study_of(sweep, jobs, default_config="agent: {dueling: false}")
     # dueling: named true by e alone, false as the others ran (a bool as a command line writes it)
     runs = {(r["cameras"], r["agent.dueling"]): r["runs"] for r in rows}
     assert runs == {("side", "false"): "2", ("side_top", "false"): "2", ("side", "true"): "1"}
