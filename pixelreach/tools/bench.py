@@ -4,7 +4,7 @@
     pixelreach-bench learn [--seeds ...] [--jobs 2] [-- train.py overrides]
     pixelreach-bench sac [--seeds ...] [--episodes 300] [-- train.py overrides]
     pixelreach-bench learner [--repeats 5] [--no-sb3] [--no-lstm]   (see bench_learner.py)
-    pixelreach-bench shortest [--random 20] [-- train.py overrides]   (see shortest.py)
+    pixelreach-bench shortest [--random 20] [--runs RUN ...] [-- train.py overrides]
 
 ``env`` times ``env.step`` of the default PixelReach-v0 (64x64 TinyRenderer camera, random
 actions, resets included) against the bare ``getCameraImage`` call the env makes for each frame,

@@ -3,6 +3,7 @@ line named, what it ran with, how it ended, and its episodes' wins."""
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 from dataclasses import dataclass, field
@@ -37,6 +38,7 @@ class Job:
         return composed_value(*self.recorded, key)
 
 
+@functools.cache  # ~1 ms a parse, and a study reads each override several times
 def _parsed(text: str):
     """An override's value as Hydra reads it (5000 an int, 1e-3 a float, on a string)."""
     from hydra.core.override_parser.overrides_parser import OverridesParser

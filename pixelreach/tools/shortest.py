@@ -100,7 +100,10 @@ def heldout_episodes(run: str) -> list[dict]:
         raise ValueError(
             f"--runs {run}: no {path.name}; run evaluate.py checkpoint={run} placements=heldout"
         )
-    return json.loads(path.read_text())["per_episode"]
+    episodes = json.loads(path.read_text()).get("per_episode")
+    if not isinstance(episodes, list):
+        raise ValueError(f"--runs {run}: {path.name} has no per-episode list; evaluate it again")
+    return episodes
 
 
 def search(cfg: Config, random_episodes: int = 20, runs: dict | None = None) -> dict[str, Any]:

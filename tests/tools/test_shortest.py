@@ -115,6 +115,9 @@ def test_trained_agents_are_counted_on_the_placements_they_played(tmp_path):
         shortest.search(other, random_episodes=0, runs=runs)
     with pytest.raises(ValueError, match="placements=heldout"):
         shortest.heldout_episodes(str(tmp_path))
+    (tmp_path / "eval_clean_heldout.json").write_text('{"reach_rate": 0.5}')  # an older file
+    with pytest.raises(ValueError, match="no per-episode list"):
+        shortest.heldout_episodes(str(tmp_path))
 
 
 def test_agent_wins_are_summed_over_runs_and_grouped():
