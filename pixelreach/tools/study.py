@@ -2,10 +2,12 @@
 
     pixelreach-study outputs/multirun/2026-12-13_20-00-00
     pixelreach-study latest            # the newest sweep under outputs/multirun
+    pixelreach-study DIR --ignore learner   # not grouped by a key (runs that spelled a preset out)
 
 Reads every job directory (results.json, the TensorBoard events, .hydra/overrides.yaml: the
 job's own overrides, which a resume leaves as they were), groups the jobs by the swept keys other
-than the seed (a job that did not name one by the value it ran with), and writes study.md,
+than the seed, train.progress/train.resume and any --ignore'd (a job that did not name one by the
+value it ran with), and writes study.md,
 study.csv, accuracy_last100.png and success_ma50.png into the sweep directory, and
 eval_reach_rate.png with the eval columns when the runs evaluated on held-out targets
 (train.eval_every). Failed, unfinished and missing jobs are named, never fatal.
@@ -58,10 +60,13 @@ def swept_keys(jobs: list[Job]) -> list[str]:
     return [k for k in keys if len({j.value(k) for j in jobs}) > 1]
 
 
-def summarise(sweep_dir: Path) -> dict:
+def summarise(sweep_dir: Path, ignore: tuple[str, ...] = ()) -> dict:
+    """The jobs grouped by their swept keys, less ``ignore``d ones (a preset some runs named and
+    others spelled out value by value)."""
     dirs = sorted((p for p in sweep_dir.iterdir() if (p / ".hydra").is_dir()), key=_job_number)
     jobs = [read_job(p) for p in dirs]
-    keys = [k for k in swept_keys(jobs) if k not in REPLICATE_KEYS + BOOKKEEPING_KEYS]
+    skip = REPLICATE_KEYS + BOOKKEEPING_KEYS + tuple(ignore)
+    keys = [k for k in swept_keys(jobs) if k not in skip]
     groups: dict[tuple, list[Job]] = {}
     for job in jobs:
         groups.setdefault(tuple(job.value(k) for k in keys), []).append(job)
@@ -239,6 +244,9 @@ def main(argv=None) -> int:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("sweep_dir", help="a multirun directory, or 'latest'")
+    parser.add_argument(
+        "--ignore", nargs="+", default=[], metavar="KEY", help="swept keys not to group by"
+    )
     args = parser.parse_args(argv)
     try:
         sweep = latest_sweep() if args.sweep_dir == "latest" else Path(args.sweep_dir)
@@ -247,7 +255,7 @@ def main(argv=None) -> int:
     except FileNotFoundError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    summary = summarise(sweep)
+    summary = summarise(sweep, tuple(args.ignore))
     if not summary["jobs"]:
         print(f"error: no Hydra job directories in {sweep}", file=sys.stderr)
         return 2

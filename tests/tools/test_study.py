@@ -163,6 +163,10 @@ def test_one_value_spelled_two_ways_is_one_group(tmp_path):
     rows = study_of(tmp_path / "sweep", jobs, default_config="agent: {eps_decay: 5000.0}")
     assert {r["agent.eps_decay"]: r["runs"] for r in rows} == {"5000": "2", "1000": "1"}
     assert "train.progress" not in rows[0]
+    assert study_main([str(tmp_path / "sweep"), "--ignore", "agent.eps_decay"]) == 0
+    with open(tmp_path / "sweep" / "study.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 1 and rows[0]["runs"] == "3" and "agent.eps_decay" not in rows[0]
 
 
 def test_a_job_that_named_no_value_is_grouped_by_the_one_it_ran_with(tmp_path):
