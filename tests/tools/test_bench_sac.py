@@ -48,3 +48,14 @@ def test_reach_rate_counts_the_last_window():
     assert bench_sac.reach_rate([]) is None
     wins = ["loss"] * 50 + ["win"] * 100
     assert bench_sac.reach_rate(wins) == pytest.approx(1.0)
+
+
+def test_a_bad_override_is_one_line_and_writes_nothing(tmp_path, capsys):
+    from pixelreach.tools.bench import main
+
+    out = tmp_path / "bench" / "sac.json"
+    with pytest.raises(SystemExit) as exit_:
+        main(["sac", "--out", str(out), "agent.gama=0.5"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert exit_.value.code == 2 and len(err) == 1 and "agent.gama" in err[0], err
+    assert not out.parent.exists()
