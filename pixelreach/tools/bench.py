@@ -237,29 +237,6 @@ def cmd_sac(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_shortest(args: argparse.Namespace) -> int:
-    from pixelreach.tools.shortest import check, heldout_episodes, print_search, search
-    from pixelreach.training.preflight import Refused, config_of, refuse
-
-    try:
-        cfg = config_of(args.overrides)
-    except Refused as err:
-        refuse(err)
-    if (why := check(cfg)) is not None:
-        refuse(Refused(f"bad config: {why}"))
-    if args.random < 0:
-        refuse(Refused(f"--random={args.random} must be >= 0"))
-    try:
-        runs = {run: heldout_episodes(run) for run in args.runs}
-        report = search(cfg, args.random, runs)
-    except ValueError as err:
-        refuse(Refused(str(err)))
-    report = {"benchmark": "shortest", "when": _now(), "overrides": args.overrides, **report}
-    print_search(report)
-    print(f"  wrote {write_json({**report, 'machine': machine_info()}, args.out)}")
-    return 0
-
-
 # -- command line ---------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
@@ -295,20 +272,10 @@ def build_parser() -> argparse.ArgumentParser:
     sac.add_argument("overrides", nargs="*", help="train.py overrides after +experiment=reach_sac")
     sac.set_defaults(func=cmd_sac)
 
-    shortest = sub.add_parser("shortest", help="fewest actions to win each held-out placement")
-    shortest.add_argument(
-        "--random", type=int, default=20, help="random-action episodes per placement (default 20)"
-    )
-    shortest.add_argument(
-        "--runs", nargs="+", default=[], help="trained runs to set beside it (evaluated heldout)"
-    )
-    shortest.add_argument("--out", default="outputs/bench/shortest.json", help="JSON file to write")
-    shortest.add_argument("overrides", nargs="*", help="train.py overrides, after --")
-    shortest.set_defaults(func=cmd_shortest)
-
-    from pixelreach.tools import bench_learner
+    from pixelreach.tools import bench_learner, shortest
 
     bench_learner.add_parser(sub)
+    shortest.add_parser(sub)
     return parser
 
 

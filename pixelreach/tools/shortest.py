@@ -198,3 +198,40 @@ def print_search(report: dict) -> None:
         print(f"  {len(s['agent_runs'])} agents win {s['agent_win_rate']:.2f}; by")
         for key, by in s["agent_win_rate_by"].items():
             print(f"    {key}: " + ", ".join(f"{v} {rate:.2f}" for v, rate in by.items()))
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("shortest", help="fewest actions to win each held-out placement")
+    p.add_argument(
+        "--random", type=int, default=20, help="random-action episodes per placement (default 20)"
+    )
+    p.add_argument(
+        "--runs", nargs="+", default=[], help="trained runs to set beside it (evaluated heldout)"
+    )
+    p.add_argument("--out", default="outputs/bench/shortest.json", help="JSON file to write")
+    p.add_argument("overrides", nargs="*", help="train.py overrides, after --")
+    p.set_defaults(func=cmd_shortest)
+
+
+def cmd_shortest(args) -> int:
+    from pixelreach.tools.bench import _now, machine_info
+    from pixelreach.training.files import write_json
+    from pixelreach.training.preflight import Refused, config_of, refuse
+
+    try:
+        cfg = config_of(args.overrides)
+    except Refused as err:
+        refuse(err)
+    if (why := check(cfg)) is not None:
+        refuse(Refused(f"bad config: {why}"))
+    if args.random < 0:
+        refuse(Refused(f"--random={args.random} must be >= 0"))
+    try:
+        runs = {run: heldout_episodes(run) for run in args.runs}
+        report = search(cfg, args.random, runs)
+    except ValueError as err:
+        refuse(Refused(str(err)))
+    report = {"benchmark": "shortest", "when": _now(), "overrides": args.overrides, **report}
+    print_search(report)
+    print(f"  wrote {write_json({**report, 'machine': machine_info()}, args.out)}")
+    return 0
