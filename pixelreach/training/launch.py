@@ -70,7 +70,7 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
     except Interrupted as err:
         if in_sweep:
             sweep.stop(sweep_dir, signal.SIGINT)
-        return _fail(run_dir, str(err), in_sweep, code=130)
+        return _fail(run_dir, str(err), in_sweep, code=sweep.INTERRUPTED)
     except KeyboardInterrupt as err:  # before the loop's handler was up, or after it
         resumable = (run_dir / checkpoint.FILENAME).exists()
         return _fail(
@@ -78,7 +78,7 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
             f"interrupted ({err or 'SIGINT'}) "
             + (f"; resume with train.resume={run_dir}" if resumable else "before training started"),
             in_sweep,
-            code=130,
+            code=sweep.INTERRUPTED,
         )
     except NonFiniteError as err:
         return _fail(run_dir, str(err), in_sweep, code=1)

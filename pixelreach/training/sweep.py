@@ -26,6 +26,7 @@ from pixelreach.training.files import write_json, write_text
 
 FLAG = "stopped"
 NOT_STARTED = "not_started.json"
+INTERRUPTED = 130  # the exit status of a run stopped by a signal, as a shell gives Ctrl-C
 
 
 def stop(sweep_dir: Path, signum: int) -> None:
@@ -87,18 +88,23 @@ def children() -> list[int]:
 
 
 def summary(sweep_dir: Path) -> str | None:
-    """``N of M jobs failed: ...`` when a job failed or did not start, else None."""
+    """One line naming the jobs that did not finish, by why (failed, stopped with a checkpoint
+    to resume from, not started), or None when every job finished."""
     jobs = sorted(p for p in sweep_dir.iterdir() if (p / ".hydra").is_dir())
-    problems = []
+    unfinished: dict[str, list[str]] = {"failed": [], "stopped": [], "not started": []}
     for job in jobs:
         if (job / NOT_STARTED).is_file():
-            problems.append(f"{job.name} (not started)")
+            unfinished["not started"].append(job.name)
         elif (job / "failed.json").is_file():
-            error = json.loads((job / "failed.json").read_text()).get("error", "failed")
-            problems.append(f"{job.name} ({error})")
-    if not problems:
-        return None
-    return f"{len(problems)} of {len(jobs)} jobs failed: " + "; ".join(problems)
+            failure = json.loads((job / "failed.json").read_text())
+            why = "stopped" if failure.get("exit_code") == INTERRUPTED else "failed"
+            unfinished[why].append(f"{job.name} ({failure.get('error', why)})")
+    parts = [
+        f"{len(names)} of {len(jobs)} jobs {why}: " + "; ".join(names)
+        for why, names in unfinished.items()
+        if names
+    ]
+    return ". ".join(parts) or None
 
 
 class SweepEnd(Callback):
@@ -127,7 +133,7 @@ class SweepEnd(Callback):
         line = summary(sweep_dir)
         if stopped(sweep_dir):
             print(f"error: sweep stopped; {line or 'no job failed'}", file=sys.stderr)
-            sys.exit(130)
+            sys.exit(INTERRUPTED)
         if line:
             print(f"error: {line}", file=sys.stderr)
             sys.exit(1)

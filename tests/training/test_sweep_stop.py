@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 
 from pixelreach.tools.study import summarise
+from pixelreach.training import sweep as sweeps
 
 ROOT = Path(__file__).resolve().parents[2]
 # Four jobs two at a time, each long enough to be running when the signal comes.
@@ -51,7 +52,8 @@ def test_a_signal_stops_the_whole_sweep(how, tmp_path):
     _, err = proc.communicate(timeout=180)
     assert proc.returncode == 130, err
     lines = [line for line in err.splitlines() if line.startswith("error: ")]
-    assert lines == [lines[0]] and "4 of 4 jobs failed" in lines[0], err
+    assert lines == [lines[0]] and "jobs failed" not in lines[0], err
+    assert "2 of 4 jobs stopped" in lines[0] and "2 of 4 jobs not started" in lines[0], err
     assert "Traceback" not in err
 
     jobs = sorted(p for p in sweep.iterdir() if p.is_dir())
@@ -64,3 +66,21 @@ def test_a_signal_stops_the_whole_sweep(how, tmp_path):
     assert all((j / "not_started.json").is_file() for j in waiting) and len(waiting) == 2
     statuses = sorted(j.status for j in summarise(sweep)["jobs"])
     assert statuses == ["failed", "failed", "not started", "not started"]
+
+
+def test_the_summary_names_each_unfinished_job_by_why(tmp_path):
+    def job(name: str, **files: dict) -> None:
+        (tmp_path / name / ".hydra").mkdir(parents=True)
+        for stem, body in files.items():
+            (tmp_path / name / f"{stem}.json").write_text(json.dumps(body))
+
+    job("0_seed=0", results={"episodes": 5})
+    assert sweeps.summary(tmp_path) is None
+    job("1_seed=1", failed={"error": "agent.lr=-1.0 must be > 0", "exit_code": 2})
+    job("2_seed=2", failed={"error": "interrupted; resume with x", "exit_code": 130})
+    job("3_seed=3", not_started={"reason": "stopped"})
+    assert sweeps.summary(tmp_path) == (
+        "1 of 4 jobs failed: 1_seed=1 (agent.lr=-1.0 must be > 0). "
+        "1 of 4 jobs stopped: 2_seed=2 (interrupted; resume with x). "
+        "1 of 4 jobs not started: 3_seed=3"
+    )
