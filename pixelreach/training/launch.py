@@ -61,9 +61,11 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
     try:
         startup.check()  # a Ctrl-C while Hydra composed the config
         lock.hold(run_dir)
-        if typed.train.resume:
-            resume.record(run_dir)
         named = resume.named_train_keys(list(HydraConfig.get().overrides.task))
+        if typed.train.resume:
+            if in_sweep:  # outside a sweep, preflight checked it before Hydra started
+                resume.check(typed.train.resume, "cpu", typed.train, named)
+            resume.record(run_dir)  # only a resume that will run is logged
         results = train_repeats(typed, run_dir, in_sweep, named)
     except lock.LockedError as err:
         return _fail(run_dir, str(err), in_sweep, code=2)

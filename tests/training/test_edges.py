@@ -131,6 +131,12 @@ def test_a_resume_keeps_its_train_settings_but_those_the_command_line_names(tmp_
     assert refused.returncode == 2
     assert cli.error(refused).startswith("error: bad config: train.curriculum=True needs")
     assert cli.tree(run) == before
+    # inside a sweep whose job is the run itself, the same resume fails that job, unlogged
+    resumes = (run / ".hydra" / "resumes.log").read_text()
+    in_sweep = [f"hydra.sweep.dir={tmp_path}", "hydra.sweep.subdir=run"]
+    swept = cli.run("train.py", "-m", f"train.resume={run}", "train.eval_every=0", *in_sweep)
+    assert "1 of 1 jobs failed: run (bad config: train.curriculum=True" in swept.stderr
+    assert (run / ".hydra" / "resumes.log").read_text() == resumes
     # named keys win over the run's own
     off_keys = ["train.eval_every=0", "train.curriculum=false"]
     off = cli.run("train.py", f"train.resume={run}", "train.episodes=6", *off_keys)
