@@ -3,6 +3,7 @@ line named, what it ran with, how it ended, and its episodes' wins."""
 
 from __future__ import annotations
 
+import copy
 import functools
 import json
 import math
@@ -36,6 +37,23 @@ class Job:
         if self.recorded is None:
             self.recorded = recorded_config(self.path)
         return composed_value(*self.recorded, key)
+
+    def ran_with(self, leave_out: tuple[str, ...]) -> str | None:
+        """The config it ran with (.hydra/config.yaml) less the dotted ``leave_out`` keys, as
+        one comparable string; None where it recorded none."""
+        if self.recorded is None:
+            self.recorded = recorded_config(self.path)
+        if not self.recorded[1]:
+            return None
+        config = copy.deepcopy(self.recorded[1])
+        for key in leave_out:
+            *parents, last = key.split(".")
+            node = config
+            for part in parents:
+                node = node.get(part) if isinstance(node, dict) else None
+            if isinstance(node, dict):
+                node.pop(last, None)
+        return json.dumps(config, sort_keys=True, default=str)
 
 
 @functools.cache  # ~1 ms a parse, and a study reads each override several times

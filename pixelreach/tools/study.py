@@ -2,12 +2,13 @@
 
     pixelreach-study outputs/multirun/2026-12-13_20-00-00
     pixelreach-study latest            # the newest sweep under outputs/multirun
-    pixelreach-study DIR --ignore learner   # not grouped by a key (runs that spelled a preset out)
+    pixelreach-study DIR --ignore train.episodes   # not grouped by a key
 
 Reads every job directory (results.json, the TensorBoard events, .hydra/overrides.yaml: the
 job's own overrides, which a resume leaves as they were), groups the jobs by the swept keys other
 than the seed, train.progress/train.resume and any --ignore'd (a job that did not name one by the
-value it ran with), and writes study.md,
+value it ran with; a key without which no group mixes runs of different configs, such as a
+preset some runs named and others spelled out, is dropped), and writes study.md,
 study.csv, accuracy_last100.png and success_ma50.png into the sweep directory, and
 eval_reach_rate.png with the eval columns when the runs evaluated on held-out targets
 (train.eval_every). Failed, unfinished and missing jobs are named, never fatal.
@@ -60,6 +61,26 @@ def swept_keys(jobs: list[Job]) -> list[str]:
     return [k for k in keys if len({j.value(k) for j in jobs}) > 1]
 
 
+def needless_keys(jobs: list[Job], keys: list[str], leave_out: tuple[str, ...]) -> set[str]:
+    """The keys the grouping can do without: grouped by the others alone, no group would hold
+    runs that ran with different configs (but for the ``leave_out`` keys). Such a key is a
+    preset that some runs named and others spelled out value by value, or one that goes with
+    another key's values. Keys with fewer values are tried first; nothing is dropped where a
+    run recorded no config."""
+    configs = [job.ran_with(leave_out) for job in jobs]
+    if None in configs:
+        return set()
+    kept = list(keys)
+    for key in sorted(keys, key=lambda k: (len({j.value(k) for j in jobs}), k)):
+        trial = [k for k in kept if k != key]
+        groups: dict[tuple, set[str]] = {}
+        for job, config in zip(jobs, configs, strict=True):
+            groups.setdefault(tuple(job.value(k) for k in trial), set()).add(config)
+        if all(len(ran) == 1 for ran in groups.values()):
+            kept = trial
+    return set(keys) - set(kept)
+
+
 def summarise(sweep_dir: Path, ignore: tuple[str, ...] = ()) -> dict:
     """The jobs grouped by their swept keys, less ``ignore``d ones (a preset some runs named and
     others spelled out value by value)."""
@@ -67,6 +88,7 @@ def summarise(sweep_dir: Path, ignore: tuple[str, ...] = ()) -> dict:
     jobs = [read_job(p) for p in dirs]
     skip = REPLICATE_KEYS + BOOKKEEPING_KEYS + tuple(ignore)
     keys = [k for k in swept_keys(jobs) if k not in skip]
+    keys = [k for k in keys if k not in needless_keys(jobs, keys, skip)]
     groups: dict[tuple, list[Job]] = {}
     for job in jobs:
         groups.setdefault(tuple(job.value(k) for k in keys), []).append(job)

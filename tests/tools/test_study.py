@@ -190,3 +190,24 @@ def test_a_job_that_named_no_value_is_grouped_by_the_one_it_ran_with(tmp_path):
     summary = summarise(sweep)  # and the figures' curves are drawn over the same groups
     members = _members(summary, ("false", "side_top"))  # keys: agent.dueling, cameras
     assert sorted(j.path.name for j in members) == ["b", "c"]
+
+
+def test_runs_that_ran_with_the_same_config_are_one_group_however_they_named_it(tmp_path):
+    """A preset named by some runs and spelled out value by value by others is one setting, as
+    their recorded configs show (the seed aside): no column for the preset's name. A key whose
+    values changed the config keeps its column."""
+    side = "agent: {gamma: 0.95, dueling: true}\nenv: {cameras: [side]}\nseed: %d"
+    top = "agent: {gamma: 0.95, dueling: true}\nenv: {cameras: [side, top]}\nseed: 0"
+    strong = "learner: strong\n      cameras: "
+    jobs = {
+        "a": ("- agent.gamma=0.95\n- agent.dueling=true\n- seed=0\n", "cameras: side", side % 0),
+        "b": ("- +learner=strong\n- seed=1\n", strong + "side", side % 1),
+        "c": ("- +learner=strong\n- cameras=side_top\n- seed=0\n", strong + "side_top", top),
+    }
+    rows = study_of(tmp_path / "sweep", jobs, default_config="")
+    assert [(r["cameras"], r["runs"]) for r in rows] == [("side", "2"), ("side_top", "1")]
+    assert not {"learner", "agent.gamma", "agent.dueling"} & set(rows[0])
+    # where the preset's values differ from those spelled out, its name keeps its column
+    jobs["b"] = (jobs["b"][0], jobs["b"][1], side.replace("0.95", "0.9") % 1)
+    rows = study_of(tmp_path / "sweep2", jobs, default_config="")
+    assert len(rows) == 3 and "learner" in rows[0]
