@@ -82,8 +82,7 @@ def needless_keys(jobs: list[Job], keys: list[str], leave_out: tuple[str, ...]) 
 
 
 def summarise(sweep_dir: Path, ignore: tuple[str, ...] = ()) -> dict:
-    """The jobs grouped by their swept keys, less ``ignore``d ones (a preset some runs named and
-    others spelled out value by value)."""
+    """The jobs grouped by their swept keys, less the needless ones and the ``ignore``d."""
     dirs = sorted((p for p in sweep_dir.iterdir() if (p / ".hydra").is_dir()), key=_job_number)
     jobs = [read_job(p) for p in dirs]
     skip = REPLICATE_KEYS + BOOKKEEPING_KEYS + tuple(ignore)
