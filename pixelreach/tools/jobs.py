@@ -3,7 +3,6 @@ line named, what it ran with, how it ended, and its episodes' wins."""
 
 from __future__ import annotations
 
-import copy
 import functools
 import json
 import math
@@ -34,26 +33,31 @@ class Job:
         if key in self.overrides:
             text = self.overrides[key]
             return spelled(_parsed(text), text)
-        if self.recorded is None:
-            self.recorded = recorded_config(self.path)
-        return composed_value(*self.recorded, key)
+        return composed_value(*self._recorded(), key)
 
     def ran_with(self, leave_out: tuple[str, ...]) -> str | None:
-        """The config it ran with (.hydra/config.yaml) less the dotted ``leave_out`` keys, as
-        one comparable string; None where it recorded none."""
+        """The config it ran with (.hydra/config.yaml) less the dotted ``leave_out`` keys and
+        what lies under them, as one comparable string; None where it recorded none."""
+        config = self._recorded()[1]
+        if not config:
+            return None
+        under = tuple(f"{key}." for key in leave_out)
+        kept = {k: v for k, v in _leaves(config) if k not in leave_out and not k.startswith(under)}
+        return json.dumps(kept, sort_keys=True, default=str)
+
+    def _recorded(self) -> tuple[dict, dict]:
         if self.recorded is None:
             self.recorded = recorded_config(self.path)
-        if not self.recorded[1]:
-            return None
-        config = copy.deepcopy(self.recorded[1])
-        for key in leave_out:
-            *parents, last = key.split(".")
-            node = config
-            for part in parents:
-                node = node.get(part) if isinstance(node, dict) else None
-            if isinstance(node, dict):
-                node.pop(last, None)
-        return json.dumps(config, sort_keys=True, default=str)
+        return self.recorded
+
+
+def _leaves(node: dict, prefix: str = ""):
+    """(dotted key, value) for every leaf of a nested config."""
+    for key, value in node.items():
+        if isinstance(value, dict):
+            yield from _leaves(value, f"{prefix}{key}.")
+        else:
+            yield f"{prefix}{key}", value
 
 
 @functools.cache  # ~1 ms a parse, and a study reads each override several times
