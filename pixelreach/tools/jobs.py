@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from pixelreach.training.sweep import NOT_STARTED
+from pixelreach.training.sweep import NOT_STARTED, REFUSED
 
 
 @dataclass
@@ -118,9 +118,11 @@ def read_job(path: Path) -> Job:
             key, _, value = item.partition("=")
             overrides[key.lstrip("+~")] = value
     failed, results = path / "failed.json", path / "results.json"
-    if failed.is_file() and not _newer(results, failed):  # a resume may have finished it since
-        err = json.loads(failed.read_text()).get("error", "unknown error")
-        return Job(path, overrides, "failed", error=err)
+    # a resume may have finished it since; a refused resume of a finished run changed nothing
+    if failed.is_file() and not _newer(results, failed):
+        failure = json.loads(failed.read_text())
+        if not (results.is_file() and failure.get("exit_code") == REFUSED):
+            return Job(path, overrides, "failed", error=failure.get("error", "unknown error"))
     if (path / NOT_STARTED).is_file():
         return Job(path, overrides, "not started", error="the sweep was stopped first")
     if results.is_file():

@@ -53,7 +53,7 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
     try:
         typed = validate(cfg)
     except ValueError as err:
-        return _fail(run_dir, f"bad config: {err}", in_sweep, code=2, keep=not new)
+        return _fail(run_dir, f"bad config: {err}", in_sweep, code=sweep.REFUSED, keep=not new)
     if typed.train.resume:  # against where the command ran, whatever hydra.job.chdir did
         typed = replace(
             typed, train=replace(typed.train, resume=to_absolute_path(typed.train.resume))
@@ -68,7 +68,7 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
             resume.record(run_dir)  # only a resume that will run is logged
         results = train_repeats(typed, run_dir, in_sweep, named)
     except lock.LockedError as err:
-        return _fail(run_dir, str(err), in_sweep, code=2)
+        return _fail(run_dir, str(err), in_sweep, code=sweep.REFUSED)
     except Interrupted as err:
         if in_sweep:
             sweep.stop(sweep_dir, signal.SIGINT)
@@ -85,9 +85,9 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
     except NonFiniteError as err:
         return _fail(run_dir, str(err), in_sweep, code=1)
     except (FileNotFoundError, CheckpointError) as err:  # train.resume: none, or not one of ours
-        return _fail(run_dir, str(err), in_sweep, code=2, keep=not new)
+        return _fail(run_dir, str(err), in_sweep, code=sweep.REFUSED, keep=not new)
     except ConfigError as err:  # a resume's own train.* with those the command line named
-        return _fail(run_dir, f"bad config: {err}", in_sweep, code=2, keep=not new)
+        return _fail(run_dir, f"bad config: {err}", in_sweep, code=sweep.REFUSED, keep=not new)
     except OSError as err:  # a full disk, a read-only directory: the last checkpoint stays
         where = f" {err.filename}" if err.filename else ""
         return _fail(run_dir, f"cannot write{where}: {err.strerror or err}", in_sweep, code=1)

@@ -27,6 +27,7 @@ from pixelreach.training.files import write_json, write_text
 FLAG = "stopped"
 NOT_STARTED = "not_started.json"
 INTERRUPTED = 130  # the exit status of a run stopped by a signal, as a shell gives Ctrl-C
+REFUSED = 2  # the exit status of a job refused before it ran (bad input, a locked run)
 
 
 def stop(sweep_dir: Path, signum: int) -> None:

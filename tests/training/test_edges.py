@@ -137,6 +137,7 @@ def test_a_resume_keeps_its_train_settings_but_those_the_command_line_names(tmp_
     swept = cli.run("train.py", "-m", f"train.resume={run}", "train.eval_every=0", *in_sweep)
     assert "1 of 1 jobs failed: run (bad config: train.curriculum=True" in swept.stderr
     assert (run / ".hydra" / "resumes.log").read_text() == resumes
+    assert read_job(run).status == "finished"  # the refusal changed nothing the study reads
     # named keys win over the run's own
     off_keys = ["train.eval_every=0", "train.curriculum=false"]
     off = cli.run("train.py", f"train.resume={run}", "train.episodes=6", *off_keys)
