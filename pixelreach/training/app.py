@@ -47,7 +47,11 @@ def evaluate_main() -> None:
     """``pixelreach-evaluate checkpoint=<run dir> [episodes=100] [sim_gap=true]``."""
     import hydra
 
-    from pixelreach.training import evaluate
+    from pixelreach.training import evaluate, preflight
 
     evaluate.register()
+    try:
+        preflight.check_evaluate(sys.argv[1:])
+    except preflight.Refused as err:
+        preflight.refuse(err)
     hydra.main(version_base="1.3", config_path=CONFIGS, config_name="evaluate")(evaluate.cli)()

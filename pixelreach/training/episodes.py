@@ -1,5 +1,6 @@
 """One greedy episode (no exploration, nothing stored or learned), the unit of every evaluation:
-training's end-of-run videos and evaluate.py both play their episodes with this."""
+training's end-of-run videos and evaluate.py both play their episodes with this (evaluate.py
+with epsilon=... mixes in random actions)."""
 
 from __future__ import annotations
 
@@ -42,20 +43,28 @@ def play_greedy(
     views: bool = False,
     realtime: float = 0.0,
     trace: tuple[str, ...] = (),
+    epsilon: float = 0.0,
 ) -> Played:
     """Reset ``env`` (with ``seed``/``options``) and run ``agent``'s greedy policy to the end.
 
     ``frames`` keeps the observations, ``views`` the env's render() images, ``trace`` those info
     keys (the ones present) after the reset and each step; ``realtime`` sleeps that many seconds
-    per step (the pybullet GUI at real speed)."""
+    per step (the pybullet GUI at real speed). With ``epsilon`` > 0 (discrete actions), each
+    step takes a uniformly random action with that probability, drawn from ``seed``: the agent
+    still acts on every frame, so its frame stack and LSTM state advance as in training."""
     obs, info = env.reset(seed=seed, options=options)
     agent.reset_hidden()
     seen = [obs] if frames else []
     shown = [env.render()] if views else []
     kept = [{k: info[k] for k in trace if k in info}] if trace else []
     ret, top_speed, done = 0.0, 0.0, False
+    # a stream apart from the env's own, which the same seed starts
+    nudge = np.random.default_rng(None if seed is None else [seed, 1]) if epsilon else None
     while not done:
-        obs, reward, terminated, truncated, info = env.step(agent.act(obs, greedy=True))
+        action = agent.act(obs, greedy=True)
+        if nudge is not None and nudge.random() < epsilon:
+            action = int(nudge.integers(env.action_space.n))
+        obs, reward, terminated, truncated, info = env.step(action)
         ret += reward
         top_speed = max(top_speed, info["tip_speed"])
         done = terminated or truncated

@@ -50,6 +50,9 @@ class EvalConfig:
     file of reset-options dicts."""
     sim_gap: Any = False
     """false (clean arm) | true (the default preset) | a preset: none, mild, default, harsh."""
+    epsilon: float = 0.0
+    """Probability of a uniformly random action per step, in [0, 1] (0 = greedy; DQN's Atari
+    evaluations used 0.05): does the policy fail for want of a nudge, in loops or stuck poses?"""
     video: bool = False
     """Write an mp4 of the first episodes' frames, and the same frames to TensorBoard (eval/)."""
     render: str = "none"
@@ -84,6 +87,8 @@ def check(args: EvalConfig) -> str | None:
     """The sim-gap preset (None = clean), after checking every argument."""
     if args.episodes < 1:
         raise EvalError(f"episodes={args.episodes} must be >= 1")
+    if not 0.0 <= args.epsilon <= 1.0:
+        raise EvalError(f"epsilon={args.epsilon} must lie within [0, 1]")
     if args.render not in RENDERS:
         raise EvalError(f"render={args.render!r} is not one of {', '.join(RENDERS)}")
     if args.device not in ("auto", "cpu", "cuda"):
@@ -130,6 +135,8 @@ def evaluate(args: EvalConfig) -> dict:
         raise EvalError(str(err)) from None
     run_dir, bundle, cfg = load(args.checkpoint)
     check_writable(run_dir)
+    if args.epsilon and cfg.env.control != "position":
+        raise EvalError(f"epsilon={args.epsilon} needs discrete actions (env.control=position)")
     kwargs = env_kwargs(cfg) | {"sim_gap": gap, "domain_randomization": False}
     # A state observation is no picture: its videos show the env's rendered view instead.
     mode = "rgb_array" if args.video and cfg.env.obs == "state" else None
@@ -152,12 +159,15 @@ def evaluate(args: EvalConfig) -> dict:
     tag = gap or "clean"
     if args.placements != "none":  # eval_clean_heldout.json, eval_mild_<file>.json, ...
         tag += "_" + ("heldout" if args.placements == "heldout" else Path(args.placements).stem)
+    if args.epsilon:  # eval_clean_heldout_epsilon0.05.json beside the greedy one
+        tag += f"_epsilon{args.epsilon:g}"
     results = summarize(episodes) | {
         "sim_gap": gap or "none",
         "sim_gap_values": simgap.PRESETS[gap or "none"].to_dict(),
         "checkpoint": str(run_dir / ckpt.FILENAME),
         "episodes": len(episodes),
         "placements": args.placements,
+        "epsilon": args.epsilon,
         "seed": seed,
         "trained_episodes": bundle["progress"]["episode"],
         "trained_with": {
@@ -208,6 +218,7 @@ def run_episodes(
             frames=keep and not views,
             views=keep and views,
             realtime=realtime,
+            epsilon=args.epsilon,
         )
         episodes.append({"seed": seed, "placement": options, **played.figures()})
         if keep:
@@ -255,7 +266,7 @@ def write_videos(frames, run_dir: Path, tag: str, results: dict, step: int) -> l
 def print_results(r: dict) -> None:
     counts = ", ".join(f"{k} {v}" for k, v in r["outcomes"].items())
     print(
-        f"{r['episodes']} greedy episodes of {r['checkpoint']} on the "
+        f"{r['episodes']} {_policy(r['epsilon'])} episodes of {r['checkpoint']} on the "
         f"{'clean arm' if r['sim_gap'] == 'none' else repr(r['sim_gap']) + ' sim gap'}"
     )
     print(f"  reach rate {r['reach_rate']:.1%}  ({counts})")
@@ -267,3 +278,7 @@ def print_results(r: dict) -> None:
     for path in r.get("videos", []):
         print(f"  video {path}")
     print(f"  wrote {r['json']}")
+
+
+def _policy(epsilon: float) -> str:
+    return f"epsilon-greedy ({epsilon:g})" if epsilon else "greedy"

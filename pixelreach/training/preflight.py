@@ -65,6 +65,18 @@ def config_of(overrides: list[str]) -> Config:
     return validated(composed(overrides))
 
 
+def check_evaluate(argv: list[str]) -> None:
+    """evaluate.py's overrides compose (a type, an unknown key), or Refused in one line where
+    Hydra's own message spans several. Its schema must be registered first."""
+    if any(a.startswith("-") for a in argv):
+        return  # --help, --cfg ...: Hydra's own options
+    try:
+        with initialize_config_module("pixelreach.conf", version_base="1.3"):
+            compose("evaluate", overrides=argv)
+    except HydraException as err:
+        raise Refused(f"bad config: {one_line(err)}") from None
+
+
 def validated(cfg: DictConfig) -> Config:
     with open_dict(cfg):
         del cfg["hydra"]

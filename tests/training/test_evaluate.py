@@ -82,6 +82,19 @@ def test_bad_preset_is_one_line_and_nonzero(run_dir):
     assert not (run_dir / "eval_bogus.json").exists()
 
 
+@pytest.mark.parametrize(
+    "arg, named",
+    [("epsilon=abc", "epsilon=abc"), ("episodes=1.5", "episodes=1.5"), ("bogus=1", "'bogus'")],
+)
+def test_a_bad_override_is_one_line_before_hydra_starts(run_dir, arg, named):
+    before = sorted(p.name for p in run_dir.iterdir())
+    proc = run("evaluate.py", f"checkpoint={run_dir}", arg)
+    assert proc.returncode == 2
+    assert proc.stderr.startswith("error: bad config: ") and proc.stderr.count("\n") == 1
+    assert named in proc.stderr
+    assert sorted(p.name for p in run_dir.iterdir()) == before
+
+
 def test_bad_checkpoint_path_is_named(tmp_path, capsys):
     missing = tmp_path / "no_such_run"
     with pytest.raises(SystemExit) as exc:

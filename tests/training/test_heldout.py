@@ -7,6 +7,7 @@ import pytest
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
 from pixelreach.env import PixelReachEnv
+from pixelreach.training.episodes import play_greedy
 from pixelreach.training.evaluate import EvalConfig, EvalError, evaluate
 from pixelreach.training.heldout import EvalRecord
 from pixelreach.training.loop import train
@@ -73,3 +74,51 @@ def test_evaluate_plays_the_runs_heldout_set_or_a_file(tmp_path):
     (tmp_path / "bad.json").write_text("[1, 2]")
     with pytest.raises(EvalError, match="list of reset-options dicts"):
         evaluate(EvalConfig(checkpoint=str(run), placements=str(tmp_path / "bad.json")))
+
+
+class FirstAction:
+    """A policy that always takes action 0 and counts the frames it was shown."""
+
+    def __init__(self):
+        self.calls = 0
+
+    def reset_hidden(self):
+        pass
+
+    def act(self, obs, greedy=False):
+        self.calls += 1
+        return 0
+
+
+class Recorded(PixelReachEnv):
+    def step(self, action):
+        self.actions.append(action)
+        return super().step(action)
+
+
+def test_epsilon_nudges_the_greedy_policy_with_seeded_random_actions():
+    env = Recorded(max_steps=40)
+    try:
+        runs = {}
+        for epsilon in (0.0, 0.5, 0.5, 1.0):
+            env.actions, agent = [], FirstAction()
+            play_greedy(env, agent, seed=7, epsilon=epsilon)
+            assert agent.calls == len(env.actions)  # it saw every frame, nudged or not
+            runs.setdefault(epsilon, []).append(env.actions)
+    finally:
+        env.close()
+    assert set(runs[0.0][0]) == {0}
+    assert runs[0.5][0] == runs[0.5][1]  # the same seed, the same nudges
+    assert 0 < runs[0.5][0].count(0) < len(runs[0.5][0])
+    assert len(set(runs[1.0][0])) > 2  # all random: several of the arm's actions
+
+
+def test_evaluate_with_epsilon_writes_its_own_file_and_refuses_a_probability_past_one(tmp_path):
+    run = tmp_path / "run"
+    train(line_cfg(), run)
+    nudged = evaluate(EvalConfig(checkpoint=str(run), episodes=2, epsilon=0.05))
+    assert nudged["epsilon"] == 0.05 and (run / "eval_clean_epsilon0.05.json").is_file()
+    before = sorted(p.name for p in run.iterdir())
+    with pytest.raises(EvalError, match=r"^epsilon=1.5 must lie within \[0, 1\]$"):
+        evaluate(EvalConfig(checkpoint=str(run), epsilon=1.5))
+    assert sorted(p.name for p in run.iterdir()) == before
