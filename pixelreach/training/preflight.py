@@ -4,7 +4,8 @@ nothing behind, not even an empty directory, and must not touch the directory it
 
 For one run (no ``-m``) the config is composed and validated here, the run directory and any
 ``train.resume`` target are checked, the directory is created and locked, and its path is pinned
-on the command line so Hydra uses exactly that one. Every refusal is one line and exit 2.
+on the command line so Hydra uses exactly that one. evaluate.py's overrides are composed here
+too. Every refusal is one line and exit 2.
 """
 
 from __future__ import annotations
