@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
+from pixelreach.tools.jobs import read_job
 from pixelreach.tools.study import _members, summarise
 from pixelreach.tools.study import main as study_main
 
@@ -211,3 +213,20 @@ def test_runs_that_ran_with_the_same_config_are_one_group_however_they_named_it(
     jobs["b"] = (jobs["b"][0], jobs["b"][1], side.replace("0.95", "0.9") % 1)
     rows = study_of(tmp_path / "sweep2", jobs, default_config="")
     assert len(rows) == 3 and "learner" in rows[0]
+
+
+@pytest.mark.parametrize(
+    "exit_code, status", [(2, "finished"), (1, "failed"), (130, "failed")], ids=str
+)
+def test_a_refused_resume_leaves_a_finished_run_finished(tmp_path, exit_code, status):
+    """A newer failed.json hides the results, unless the job was refused before it ran (exit 2,
+    bad input or a locked run): then the run it named is as it was."""
+    run = tmp_path / "run"
+    (run / ".hydra").mkdir(parents=True)
+    (run / "results.json").write_text(json.dumps({"episodes": 3, "accuracy_last100": 1.0}))
+    failure = {"error": "bad config: ...", "exit_code": exit_code}
+    (run / "failed.json").write_text(json.dumps(failure))
+    os.utime(run / "results.json", (1, 1))  # the failure came after the results
+    job = read_job(run)
+    assert job.status == status
+    assert (job.results is not None) == (status == "finished")

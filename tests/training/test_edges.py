@@ -111,6 +111,7 @@ def test_a_resume_keeps_the_record_and_logs_itself(tmp_path, cli):
     assert cli.tree(run) == before
 
 
+@pytest.mark.slow  # five CLI runs: the default suite's longest test
 def test_a_resume_keeps_its_train_settings_but_those_the_command_line_names(tmp_path, cli):
     run = tmp_path / "run"
     evals = ["train.eval_every=2", "train.eval_episodes=2", "train.curriculum=true"]
