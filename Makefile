@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 # machines; elsewhere pick your own, e.g. `make install TORCH=torch`.
 TORCH  ?= torch==2.13.0
 
-.PHONY: help install test test-slow test-wheel lint format bench bench-learn study reproduce clean
+.PHONY: help install test test-slow test-wheel golden lint format bench bench-learn study reproduce clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-12s %s\n", $$1, $$2}'
@@ -24,6 +24,9 @@ test-slow:  ## the slow tests only: learning on the real arm, long CLI scenarios
 
 test-wheel:  ## build the wheel, install it in a fresh venv, train/evaluate/study from elsewhere
 	TORCH="$(TORCH)" $(BIN)/python -m pytest -q -m wheel tests/test_wheel.py
+
+golden:  ## record this machine's golden digests from the reference commit (tests/golden/sets.json)
+	$(BIN)/python -m tests.golden.record
 
 lint:  ## ruff check and format check
 	$(BIN)/ruff check .

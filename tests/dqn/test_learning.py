@@ -54,18 +54,27 @@ def test_fake_env_passes_the_gymnasium_checker():
     assert np.array_equal(a, b)
 
 
+SEEDS = range(5)
+
+
 @pytest.mark.parametrize(
-    "cfg, steps, threshold",
+    "cfg, steps",
     [  # the report's hyperparameters, feed-forward and recurrent
-        (AgentConfig(replay_memory=3000), 1800, 0.9),
-        (AgentConfig(replay_memory=3000, batch_norm=False), 1800, 0.9),
-        pytest.param(
-            AgentConfig(replay_memory=3000, use_lstm=True), 1200, 0.9, marks=pytest.mark.slow
-        ),
+        (AgentConfig(replay_memory=3000), 1800),
+        (AgentConfig(replay_memory=3000, batch_norm=False), 1800),
+        pytest.param(AgentConfig(replay_memory=3000, use_lstm=True), 1200, marks=pytest.mark.slow),
     ],
     ids=["report-defaults", "no-batch-norm", "report-defaults-lstm"],
 )
-def test_dqn_learns_the_fake_env_far_beyond_random(cfg, steps, threshold):
+def test_dqn_learns_the_fake_env_far_beyond_random(cfg, steps):
+    """The median greedy success of 5 seeds is at least 0.85; no fixed policy passes 0.6.
+
+    One seed is not a claim: another machine's kernels round differently and so train another
+    run, equally valid. Measured on an AMD EPYC (Zen 5), seeds 0-14: report-defaults reached
+    >= 0.9 on 13 of 15 (the others 0.65, 0.90), no-batch-norm on 12 of 15 (0.44, 0.63, 0.90),
+    the LSTM 1.0 on seeds 0-4;
+    seed 0 gave 1.0 for both under five OpenBLAS and torch kernel settings. The median of 5 falls
+    below 0.85 only if 3 of 5 seeds do."""
     env = DotLineEnv()
     rng = np.random.default_rng(0)
     baselines = {
@@ -74,7 +83,9 @@ def test_dqn_learns_the_fake_env_far_beyond_random(cfg, steps, threshold):
         "always left": success_rate(env, Fixed(lambda: 1)),
     }
     assert max(baselines.values()) <= 0.6, baselines
-    agent = DQNAgent(env.observation_space, env.action_space, cfg, seed=0)
-    run(agent, env, steps, seed=1)
-    learned = success_rate(env, Greedy(agent))
-    assert learned >= threshold, (learned, baselines)
+    learned = []
+    for seed in SEEDS:
+        agent = DQNAgent(env.observation_space, env.action_space, cfg, seed=seed)
+        run(agent, env, steps, seed=seed + 1)
+        learned.append(success_rate(env, Greedy(agent)))
+    assert np.median(learned) >= 0.85, (learned, baselines)

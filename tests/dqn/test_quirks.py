@@ -1,7 +1,6 @@
 """The original agent's quirks as AgentConfig switches, each off by default."""
 
 import copy
-import hashlib
 import math
 
 import numpy as np
@@ -10,36 +9,11 @@ import torch
 
 from pixelreach.dqn import AgentConfig, DQNAgent
 from pixelreach.dqn.config import QUIRKS
-from tests.cpu import cpu_family
+from tests.golden.trajectories import AGENT_CONFIGS
 
 from .fake_env import DotLineEnv
 from .test_agent import hand_batch, make_agent, run
 from .test_checkpoint import lockstep
-
-# Digests of trajectory() computed with the code as it was before the quirk switches existed:
-# the default agent must stay bit-for-bit what it was. Losses are rounded to 5 significant
-# digits; even so the bits depend on the CPU family (tests/cpu.py).
-GOLDEN_CONFIGS = {
-    "dqn": {},
-    "lstm": {"use_lstm": True, "lstm_size": 8},
-    "target-double-adam": {"target_update": 5, "double_dqn": True, "optimizer": "Adam"},
-}
-GOLDEN = {
-    # an Intel Xeon (Sapphire Rapids), AVX-512: recorded before the quirk switches
-    "avx512": {
-        "dqn": "68b2169cdd535166",
-        "lstm": "154dd4aa4ee137a2",
-        "target-double-adam": "f7621b797c1402a2",
-    },
-    # an AMD EPYC (Zen 1), AVX2: recorded later (at the SAC/TD3 hand-written gradients). On
-    # this CPU the code before the switches already gave other bits (the AVX-512 digests could
-    # not tell them apart), so these guard only against later changes.
-    "avx2": {
-        "dqn": "00ac8f0942c09805",
-        "lstm": "82b66dbdeb1d1811",
-        "target-double-adam": "b453d2f8e13a0f89",
-    },
-}
 
 
 def seeded_run(steps: int = 14, **cfg) -> tuple[list[int], list, DQNAgent]:
@@ -53,19 +27,10 @@ def seeded_run(steps: int = 14, **cfg) -> tuple[list[int], list, DQNAgent]:
     return actions, results, agent
 
 
-def trajectory(**cfg) -> str:
-    """Actions, losses, mean Q and the final parameter sum of 14 seeded training steps."""
-    actions, results, agent = seeded_run(**cfg)
-    losses = [f"{r['loss']:.5g},{r['q_mean']:.5g}" for r in results if r is not None]
-    total = sum(p.double().sum().item() for p in agent.online.parameters())
-    return f"{actions}|{losses}|{total:.5g}"
-
-
-@pytest.mark.parametrize("name", list(GOLDEN_CONFIGS))
-def test_default_agent_trajectory_is_unchanged(name):
-    cfg, digest = GOLDEN_CONFIGS[name], GOLDEN[cpu_family()][name]
-    assert hashlib.sha256(trajectory(**cfg).encode()).hexdigest()[:16] == digest
-    # Bit for bit: the quirks spelled out as off change nothing either.
+@pytest.mark.parametrize("name", list(AGENT_CONFIGS))
+def test_quirks_spelled_out_as_off_change_nothing(name):
+    """Bit for bit, on one machine: the switches' defaults are the code without them."""
+    cfg = AGENT_CONFIGS[name]
     actions, results, agent = seeded_run(**cfg)
     off_actions, off_results, off_agent = seeded_run(**cfg, **dict.fromkeys(QUIRKS, False))
     assert (actions, results) == (off_actions, off_results)

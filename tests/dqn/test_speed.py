@@ -6,11 +6,12 @@ import torch
 from pixelreach.dqn import AgentConfig
 from pixelreach.dqn.config import SPEED_SWITCHES
 from pixelreach.dqn.network import QNetwork
+from tests.golden.trajectories import AGENT_CONFIGS
 
 from .fake_env import DotLineEnv
 from .test_agent import make_agent, run, sequence_loss_by_hand
 from .test_learning import Greedy, success_rate
-from .test_quirks import GOLDEN_CONFIGS, seeded_run
+from .test_quirks import seeded_run
 
 
 def test_only_the_exact_speed_switch_is_on_by_default_and_all_must_be_bools():
@@ -37,7 +38,7 @@ def test_validate_rejects_bad_speed_settings(cfg, match):
 
 
 EXACT_CASES = {
-    **GOLDEN_CONFIGS,
+    **AGENT_CONFIGS,
     "lstm-burn-in": {"use_lstm": True, "lstm_size": 8, "burn_in": 1},  # sliced frames
     "stack-dueling": {"frame_stack": 2, "dueling": True},
 }

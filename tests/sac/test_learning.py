@@ -29,6 +29,9 @@ def test_point_env_rewards_the_distance_and_terminates_at_the_goal():
 
 @pytest.mark.parametrize("kind", sorted(AGENTS))
 def test_learns_to_reach_far_beyond_random(kind):
+    """One seed, with a bar far from what any run measured: on an AMD EPYC (Zen 5), seeds 0-4
+    ended 0.07-0.10 from the goal (SAC) and 0.03-0.07 (TD3), and seed 0 stayed in that range
+    under five OpenBLAS and torch kernel settings; staying still or acting at random ends > 0.7."""
     env = PointGoalEnv()
     rng = np.random.default_rng(0)
     baselines = {

@@ -16,6 +16,8 @@ ROOT = Path(__file__).resolve().parents[2]
 
 @pytest.mark.slow
 def test_defaults_reach_the_arm_rubric_from_pixels(tmp_path):
+    """Seed 0, bar 150 episodes: each of `make bench-learn`'s 5 seeds reached 90 % at episode
+    100, the first episode the 100-episode window allows, so other kernels have 50 to spare."""
     register()
     overrides = ["objective=arm", "train.episodes=150", "train.video_episodes=0"]
     with initialize_config_dir(config_dir=str(ROOT / "pixelreach" / "conf"), version_base="1.3"):
