@@ -12,30 +12,40 @@ from __future__ import annotations
 
 import copy
 import dataclasses
-from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 import torch
 
+from pixelreach import checks
+from pixelreach.agent import Agent, register
 from pixelreach.dqn import build
 from pixelreach.dqn.config import AgentConfig
 from pixelreach.dqn.loss import TDLoss, to_input
 from pixelreach.dqn.network import Hidden, QNetwork
 from pixelreach.dqn.per import PrioritizedReplay
 from pixelreach.dqn.quirks import LateTransitions
-from pixelreach.dqn.replay import ReplayMemory
+from pixelreach.dqn.replay import ReplayMemory, available_memory_bytes, slots_for
 from pixelreach.dqn.sampling import component_batch, stack_frames
 from pixelreach.dqn.schedule import epsilon_at
 
+MIN_FRAME = 29  # pixels: three 5x5 stride-2 convolutions need at least this much
 
-class DQNAgent:
+
+@register("dqn")
+class DQNAgent(Agent):
     """DQN (optionally DRQN) on any Box(0, 255, (H, W, C), uint8) / Discrete environment.
 
     Loop: ``begin_episode(obs)``; then per step ``a = act(obs)``, env.step(a),
     ``observe(a, r, obs', terminated, truncated)``, ``learn()``.
     """
+
+    config_cls = AgentConfig
+    actions = "discrete"  # 2·dof moves: a joint up or down (env.control=position, velocity)
+    observations = ("pixels",)
+    divergence_knobs = ("lr", "agent.grad_clip")
+    exploration_tag = "epsilon"
 
     def __init__(
         self,
@@ -80,6 +90,10 @@ class DQNAgent:
         self._recent: np.ndarray | None = None  # frame_stack > 1: (k, H, W, C), newest last
 
     # ---------------------------------------------------------------- acting
+
+    @property
+    def exploration(self) -> float:
+        return self.epsilon
 
     @property
     def epsilon(self) -> float:
@@ -220,6 +234,42 @@ class DQNAgent:
         c = self.cfg
         return c.per_beta + (1.0 - c.per_beta) * min(1.0, self.steps / c.per_beta_steps)
 
+    @classmethod
+    def check_env(cls, cfg: AgentConfig, env: Any) -> None:
+        cam = env.camera
+        for key in ("width", "height"):
+            checks.require(
+                f"env.camera.{key}",
+                getattr(cam, key),
+                getattr(cam, key) >= MIN_FRAME,
+                f"must be >= {MIN_FRAME} pixels for the DQN's three convolutions",
+            )
+        checks.require(
+            "agent.seq_len",
+            cfg.seq_len,
+            cfg.seq_len <= env.max_steps,
+            f"must be <= env.max_steps={env.max_steps} (a sequence lies within an episode)",
+        )
+        channels = 3 * (1 if env.camera2 is None else 2)  # a second camera stacks 3 more
+        need = slots_for(cfg.replay_memory) * cam.width * cam.height * channels
+        have = available_memory_bytes()
+        checks.require(
+            "agent.replay_memory",
+            cfg.replay_memory,
+            have is None or need <= have,
+            f"of {cam.width}x{cam.height} frames needs {need / 2**30:.1f} GiB, "
+            f"more than the {(have or 0) / 2**30:.1f} GiB available",
+        )
+
+    @classmethod
+    def divergence_causes(cls, cfg: AgentConfig) -> list[str]:
+        causes = []
+        if cfg.grad_clip == "none":
+            causes.append("gradients are not clipped (agent.grad_clip=none)")
+        if not cfg.scale_input:
+            causes.append("the network sees 0-255 pixels (agent.scale_input=false)")
+        return causes
+
     def sync_target(self) -> None:
         """Hard copy of the online network (weights and BatchNorm buffers) into the target."""
         if self.target is not None:
@@ -265,24 +315,3 @@ class DQNAgent:
         self.replay.load_state_dict(state["replay"])
         if self._late is not None:
             self._late.load_state_dict(state["late"])
-
-    def save(self, path: str | Path) -> None:
-        torch.save(self.state_dict(), Path(path))
-
-    @classmethod
-    def load(
-        cls,
-        path: str | Path,
-        obs_space: gym.spaces.Box,
-        action_space: gym.spaces.Discrete,
-        cfg: AgentConfig | None = None,
-        device: str | torch.device = "cpu",
-    ) -> DQNAgent:
-        """Rebuild an agent from save(); ``cfg`` None uses the saved config."""
-        # On the CPU: load_state_dict moves the network state to the device, and the replay
-        # stays in host memory rather than passing through the accelerator's.
-        state = torch.load(Path(path), map_location="cpu", weights_only=True)
-        cfg = cfg or AgentConfig(**state["cfg"])
-        agent = cls(obs_space, action_space, cfg, device=device, seed=state["seed"])
-        agent.load_state_dict(state)
-        return agent

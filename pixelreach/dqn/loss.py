@@ -12,13 +12,7 @@ import torch.nn.functional as F
 
 from pixelreach.dqn.config import AgentConfig
 from pixelreach.dqn.network import QNetwork
-
-
-def td_target(
-    reward: torch.Tensor, terminated: torch.Tensor, next_value: torch.Tensor, gamma: float
-) -> torch.Tensor:
-    """r + γ·(1 − terminated)·V(s'): terminated transitions don't bootstrap, truncated do."""
-    return reward + gamma * (~terminated.bool()).to(reward.dtype) * next_value
+from pixelreach.rl import td_target
 
 
 def to_input(frames: np.ndarray, device: torch.device, scale: bool) -> torch.Tensor:

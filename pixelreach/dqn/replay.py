@@ -21,7 +21,8 @@ import warnings
 from typing import Any
 
 import numpy as np
-import torch
+
+from pixelreach.rl import arrays_state, load_arrays
 
 
 def available_memory_bytes() -> int | None:
@@ -194,17 +195,14 @@ class ReplayMemory:
         torch.load(weights_only=True) reads it; the rng belongs to the owner."""
         # Only the slots written so far: an early checkpoint stays small and quick to write.
         used = min(self._written, self.n_slots)
-        state: dict[str, Any] = {
-            name: torch.from_numpy(getattr(self, name)[:used].copy()) for name in self._ARRAYS
-        }
+        state: dict[str, Any] = arrays_state(self, self._ARRAYS, used)
         state.update({name.lstrip("_"): getattr(self, name) for name in self._SCALARS})
         state["capacity"], state["n_slots"] = self.capacity, self.n_slots
         return state
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         """Load state_dict(); older bundles held numpy arrays, which load too."""
-        state = {k: v.cpu().numpy() if torch.is_tensor(v) else v for k, v in state.items()}
-        fits = state["frames"].shape[1:] == self.frames.shape[1:]
+        fits = tuple(state["frames"].shape[1:]) == self.frames.shape[1:]
         n_slots = state.get("n_slots", len(state["frames"]))  # older bundles kept every slot
         if state["capacity"] != self.capacity or n_slots != self.n_slots or not fits:
             raise ValueError(
@@ -212,10 +210,6 @@ class ReplayMemory:
                 f"{state['frames'].shape[1:]} does not fit capacity {self.capacity}, frames "
                 f"{self.frames.shape[1:]}"
             )
-        used = len(state["frames"])
-        for name in self._ARRAYS:
-            array = getattr(self, name)
-            array[used:] = -1 if name == "episode" else 0
-            np.copyto(array[:used], state[name])
+        load_arrays(self, self._ARRAYS, state, len(state["frames"]), fill={"episode": -1})
         for name in self._SCALARS:
             setattr(self, name, type(getattr(self, name))(state[name.lstrip("_")]))

@@ -1,19 +1,20 @@
 """How an action moves the arm through one agent step (step_seconds), one class per control mode.
 
 Each actuator also carries the sim gap's actuation error: a gain and a bias on every commanded
-increment, and a latency queue that makes actions act some steps late. Adding a control mode
-means adding a class here and naming it in ``ACTUATORS``.
+increment, and a latency queue that makes actions act some steps late. A control mode is an
+Actuator subclass decorated with ``@CONTROLS.register("<name>")``, in any file.
 """
 
 from __future__ import annotations
 
 from collections import deque
-from typing import Any
+from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
 
 from pixelreach.env.config import EnvConfig
+from pixelreach.env.registry import CONTROLS
 from pixelreach.env.simgap import NOMINAL, SimGap
 from pixelreach.sim import (
     Touch,
@@ -26,6 +27,14 @@ from pixelreach.sim import (
 
 class Actuator:
     """The common part: the sim gap's error and latency around a mode's ``drive``."""
+
+    actions: ClassVar[str] = "discrete"  # or "continuous": which agents can drive it
+    dynamic: ClassVar[bool] = False  # pybullet's dynamics carry the joints on between steps
+
+    @classmethod
+    def sim_timestep(cls, cfg: EnvConfig) -> float | None:
+        """The physics step (s) this mode needs, or None for pybullet's default."""
+        return None
 
     def __init__(
         self, world: World, cfg: EnvConfig, stop_links: frozenset[str], stop_on_ground: bool
@@ -101,6 +110,7 @@ class _Kinematic(Actuator):
         raise NotImplementedError
 
 
+@CONTROLS.register("position")
 class PositionControl(_Kinematic):
     """Each action nudges one joint's absolute target by ±joint_delta rad (clamped)."""
 
@@ -123,6 +133,7 @@ class PositionControl(_Kinematic):
         self._targets = np.array(state["targets"], dtype=np.float64)
 
 
+@CONTROLS.register("velocity")
 class VelocityControl(_Kinematic):
     """Each action nudges one joint's velocity by ±velocity_delta rad/step (clamped to
     ±velocity_max); every joint then moves by its velocity and stops at a limit."""
@@ -147,10 +158,18 @@ class VelocityControl(_Kinematic):
         self._velocity = np.array(state["velocity"], dtype=np.float64)
 
 
+@CONTROLS.register("torque")
 class TorqueControl(Actuator):
     """The lesson's: a Box in [-1, 1] per joint, the torque as a fraction of max_torque N·m,
     integrated by pybullet's dynamics (motors off, optional gravity compensation). The joint
     limits are pybullet's soft constraint, or hard end stops with hard_joint_limits."""
+
+    actions = "continuous"
+    dynamic = True
+
+    @classmethod
+    def sim_timestep(cls, cfg: EnvConfig) -> float | None:
+        return cfg.step_seconds / cfg.torque_substeps
 
     def __init__(
         self, world: World, cfg: EnvConfig, stop_links: frozenset[str], stop_on_ground: bool
@@ -182,10 +201,3 @@ class TorqueControl(Actuator):
             c.gravity_compensation,
             c.hard_joint_limits,
         )
-
-
-ACTUATORS: dict[str, type[Actuator]] = {
-    "position": PositionControl,
-    "velocity": VelocityControl,
-    "torque": TorqueControl,
-}

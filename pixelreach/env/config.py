@@ -9,14 +9,16 @@ from dataclasses import dataclass, field
 
 from pixelreach import checks
 from pixelreach.camera import CameraSpec, TopCameraSpec
-from pixelreach.env import workspace
+from pixelreach.env import (
+    rewards,  # noqa: F401  (registers the reward modes)
+    workspace,
+)
 from pixelreach.env.objective import OBJECTIVES
-from pixelreach.env.rewards import POINT_REWARDS, REWARDS
+from pixelreach.env.registry import CONTROLS, REWARDS, TASKS
 from pixelreach.env.simgap import PRESETS, SimGap, resolve
-from pixelreach.sim import ARM_LINKS, CONTROLS
+from pixelreach.sim import ARM_LINKS
 
 OBSERVATIONS = ("pixels", "state")
-TASKS = ("tube", "point")
 PLACEMENTS = ("line", "annulus")
 STEP_SECONDS = 0.1  # step_seconds' default: one frame of the original's 10 Hz camera
 # Where the tube can stand and still be touched: the arm (joint1 at 0.3 m, 0.71 m to joint2,
@@ -166,8 +168,8 @@ class EnvConfig:
         """Raise ConfigError ``<prefix><key>=<value> <bound>`` for the first bad field."""
         p = prefix
         checks.choice(f"{p}objective", self.objective, OBJECTIVES)
-        checks.choice(f"{p}reward", self.reward, REWARDS)
-        checks.choice(f"{p}control", self.control, CONTROLS)
+        checks.choice(f"{p}reward", self.reward, REWARDS.names())
+        checks.choice(f"{p}control", self.control, CONTROLS.names())
         checks.choice(f"{p}obs", self.obs, OBSERVATIONS)
         checks.choice(f"{p}renderer", self.renderer, ("tiny", "egl"))
         checks.choice(f"{p}wrong_contact", self.wrong_contact, ("loss", "ignore"))
@@ -191,10 +193,10 @@ class EnvConfig:
             f"is outside the arm's reach: must be in [{low}, {high}] m",
         )
         _span(f"{p}target_x_range", self.target_x_range, TUBE_X_REACH, "m")
-        checks.choice(f"{p}task", self.task, TASKS)
+        checks.choice(f"{p}task", self.task, TASKS.names())
         checks.positive(f"{p}step_seconds", self.step_seconds, 10.0)
-        if self.control == "torque":
-            dt = self.step_seconds / self.torque_substeps
+        dt = CONTROLS[self.control].sim_timestep(self)
+        if dt is not None:  # a mode integrated by pybullet's dynamics
             checks.require(
                 f"{p}step_seconds",
                 self.step_seconds,
@@ -204,6 +206,7 @@ class EnvConfig:
             )
         self._check_tube_placement(p)
         self._check_point_task(p)
+        TASKS[self.task].check_config(self, p)
         checks.within(f"{p}action_penalty", self.action_penalty, 0.0, 1e6)
         if self.win_links is not None:
             checks.require(
@@ -275,20 +278,10 @@ class EnvConfig:
         _span(f"{p}goal_radius_range", self.goal_radius_range, workspace.RADIUS_REACH, "m")
         reach = workspace.angle_reach(*self.goal_radius_range)
         _span(f"{p}goal_angle_range", self.goal_angle_range, reach, "rad at those radii")
-        if self.task != "point":
-            return
+        modes = [m for m, mode in REWARDS.items() if mode.suits(TASKS[self.task])]
         checks.require(
             f"{p}reward",
             self.reward,
-            self.reward in POINT_REWARDS,
-            f"is the tube task's: task=point takes {', '.join(POINT_REWARDS)}",
-        )
-        floor = self.ground_z + self.goal_tolerance + workspace.PROBE_CLEARANCE
-        low = workspace.lowest_z(self.goal_radius_range, self.goal_angle_range)
-        checks.require(
-            f"{p}goal_angle_range",
-            list(self.goal_angle_range),
-            low >= floor,
-            f"puts goals as low as z={low:.3f} m, below ground_z + goal_tolerance + "
-            f"{workspace.PROBE_CLEARANCE} m = {floor:.3f} m (lower the high end)",
+            self.reward in modes,
+            f"is not for task={self.task}: it takes {', '.join(modes)}",
         )

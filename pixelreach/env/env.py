@@ -16,17 +16,13 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from pixelreach.env import simgap
-from pixelreach.env.actuation import ACTUATORS
+from pixelreach.env import actuation, point_reach, simgap, task  # noqa: F401  (they register)
 from pixelreach.env.config import STEP_SECONDS, EnvConfig
 from pixelreach.env.observation import Camera, Pixels, State
-from pixelreach.env.point_reach import PointReach
-from pixelreach.env.task import Task, TubeTouch
+from pixelreach.env.registry import CONTROLS, TASKS
 from pixelreach.sim import BulletSim, TubeSpec, World
 
-__all__ = ["PixelReachEnv", "STEP_SECONDS", "TASKS"]
-
-TASKS: dict[str, type[Task]] = {"tube": TubeTouch, "point": PointReach}
+__all__ = ["PixelReachEnv", "STEP_SECONDS"]
 
 
 class PixelReachEnv(gym.Env):
@@ -49,18 +45,16 @@ class PixelReachEnv(gym.Env):
         self.cfg = cfg = EnvConfig(**kwargs).validate()
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": 1.0 / cfg.step_seconds}
-        sim_kw = {}
-        if cfg.control == "torque":
-            sim_kw = {"timestep": cfg.step_seconds / cfg.torque_substeps}
+        actuator = CONTROLS[cfg.control]
+        timestep = actuator.sim_timestep(cfg)
+        sim_kw = {} if timestep is None else {"timestep": timestep}
         self.sim = BulletSim(gui=render_mode == "human", renderer=cfg.renderer, **sim_kw)
-        task = TASKS[cfg.task]
-        tube = TubeSpec(x=cfg.target_x) if task.uses_tube else None
+        task_cls = TASKS[cfg.task]
+        tube = TubeSpec(x=cfg.target_x) if task_cls.uses_tube else None
         self.world = World(self.sim, cfg.dof, tube, cfg.ground_z, base_limit=cfg.base_limit)
         self.arm = self.world.arm
-        self.task = task(self.world, cfg)
-        self.actuator = ACTUATORS[cfg.control](
-            self.world, cfg, self.task.stop_links, self.task.stop_on_ground
-        )
+        self.task = task_cls(self.world, cfg)
+        self.actuator = actuator(self.world, cfg, self.task.stop_links, self.task.stop_on_ground)
         self.camera = Camera(self.sim, cfg.camera, cfg.render_size)
         self.camera2 = (
             None if cfg.camera2 is None else Camera(self.sim, cfg.camera2, cfg.render_size)
@@ -159,7 +153,7 @@ class PixelReachEnv(gym.Env):
         gap = state["gap"]
         self._set_gap(simgap.NOMINAL if gap is None else simgap.SimGap.from_dict(gap))
         self.actuator.set_state(state["actuator"])
-        if self.cfg.control == "torque":  # the physics carries the velocities on
+        if self.actuator.dynamic:  # the physics carries the velocities on
             self.arm.set_state(state["angles"], state["joint_velocities"])
         else:  # kinematic: the joints rest, the observation remembers the last step's motion
             self.arm.set_angles(state["angles"])

@@ -16,9 +16,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from pixelreach import checks
 from pixelreach.env import placement, workspace
 from pixelreach.env.placement import Span
-from pixelreach.env.rewards import PointReward
+from pixelreach.env.registry import TASKS
+from pixelreach.env.rewards import Reward
 from pixelreach.env.task import TERMINAL, Task
 from pixelreach.sim import Touch, World
 
@@ -28,9 +30,22 @@ if TYPE_CHECKING:
 GOAL_RGBA = (0.1, 0.85, 0.1, 1.0)  # green: unlike any arm part or the ground
 
 
+@TASKS.register("point")
 class PointReach(Task):
     uses_tube = False
     stop_on_ground = False
+
+    @classmethod
+    def check_config(cls, cfg: EnvConfig, p: str) -> None:
+        floor = cfg.ground_z + cfg.goal_tolerance + workspace.PROBE_CLEARANCE
+        low = workspace.lowest_z(cfg.goal_radius_range, cfg.goal_angle_range)
+        checks.require(
+            f"{p}goal_angle_range",
+            list(cfg.goal_angle_range),
+            low >= floor,
+            f"puts goals as low as z={low:.3f} m, below ground_z + goal_tolerance + "
+            f"{workspace.PROBE_CLEARANCE} m = {floor:.3f} m (lower the high end)",
+        )
 
     def __init__(self, world: World, cfg: EnvConfig):
         super().__init__(world, cfg)
@@ -40,7 +55,7 @@ class PointReach(Task):
             Span("goal_radius", *cfg.goal_radius_range, radial=True),
             Span("goal_angle", *cfg.goal_angle_range),
         )
-        self.reward_fn = PointReward(mode=cfg.reward, gamma=cfg.gamma)
+        self.reward_fn = Reward(mode=cfg.reward, gamma=cfg.gamma)
         self.marker = world.add_marker(cfg.goal_tolerance, GOAL_RGBA)
         self.goal = np.zeros(3)
         self.polar = (0.0, 0.0)  # this episode's (radius m, tilt rad)
@@ -76,7 +91,7 @@ class PointReach(Task):
         return "timeout" if step >= self.cfg.max_steps else None
 
     def _reward(self, outcome: str | None, distance: float, step: int) -> tuple[float, dict]:
-        return self.reward_fn(outcome, distance, outcome in self.terminal)
+        return self.reward_fn(outcome, distance, step, absorbing=outcome in self.terminal)
 
     def info(self) -> dict[str, Any]:
         goal = self.goal.tolist()

@@ -2,19 +2,21 @@
 
 ``report`` is the report's (its section 3.a); ``linear`` is the project template's, which the
 other student ports of the project tuned (constant win and loss, an interim reward linear in the
-low-passed approach); the other four are the course page's, for the tube (``Reward``) and for
-the point-reach task (``PointReward``). Every mode returns its terms as a dict that sums to the
-reward, so a test can recompute it; ``action_penalty`` is an optional extra term for every task
-and mode.
+low-passed approach); the other four are the course page's, for the tube and the point alike.
+A mode is one RewardMode subclass, registered by name (``@REWARDS.register``): it turns a Step
+into terms, a dict that sums to the reward, so a test can recompute it. ``Reward`` holds the
+parameters and the per-episode state every mode reads. ``action_penalty`` is an optional extra
+term for every task and mode.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
-REWARDS = ("report", "linear", "sparse", "shaped", "misshaped", "potential")
-POINT_REWARDS = ("sparse", "shaped", "misshaped", "potential")  # report is the tube's
+from pixelreach.env.registry import REWARDS
+
 OUTCOMES = ("win", "wrong_contact", "ground", "timeout")
 
 # Table 1 of the report: the continuous reward's parameters per objective.
@@ -45,9 +47,112 @@ def exponential_reward(avg_delta: float, alpha1: float, beta: float, epsilon: fl
     return beta * (1.0 - math.exp(alpha1 * avg_delta) - epsilon)
 
 
+@dataclass(frozen=True)
+class Step:
+    """What a reward mode sees of one agent step."""
+
+    outcome: str | None  # win | wrong_contact | ground | timeout, None while it goes on
+    distance: float  # metres to the target after the step
+    prev_distance: float  # ... and before it
+    t: int  # the step's number in the episode, 1-based
+    absorbing: bool  # the outcome ends the episode in a terminal state (not a truncation)
+
+
+class RewardMode:
+    """One reward mode: ``terms(r, step)`` reads the parameters and low-pass state of ``r``, a
+    Reward. ``needs_tube``: defined only for tasks with the tube (its contacts and losses)."""
+
+    needs_tube: ClassVar[bool] = False
+
+    @classmethod
+    def suits(cls, task) -> bool:
+        """Whether the mode is defined for ``task`` (a Task class)."""
+        return task.uses_tube or not cls.needs_tube
+
+    @staticmethod
+    def terms(r: Reward, s: Step) -> dict[str, float]:
+        raise NotImplementedError
+
+
+@REWARDS.register("report")
+class ReportReward(RewardMode):
+    """The report's: a win worth K (1 + (1 - t / t_max)), -K for a ground or wrong contact,
+    -2K for a timeout, and the exponential of the low-passed approach in between."""
+
+    needs_tube = True
+
+    @staticmethod
+    def terms(r: Reward, s: Step) -> dict[str, float]:
+        if s.outcome == "win":
+            return {"win": win_reward(r.k, s.t, r.max_steps)}
+        if s.outcome in ("ground", "wrong_contact"):
+            return {"loss": -r.k}
+        if s.outcome == "timeout":
+            return {"timeout": -2.0 * r.k}
+        return {"progress": exponential_reward(r.avg_delta, r.alpha1, r.beta, r.epsilon)}
+
+
+@REWARDS.register("linear")
+class LinearReward(RewardMode):
+    """The template's: +k on a win, -loss on any loss (timeout included), otherwise
+    scale <d> + offset."""
+
+    needs_tube = True
+
+    @staticmethod
+    def terms(r: Reward, s: Step) -> dict[str, float]:
+        if s.outcome == "win":
+            return {"win": r.k}
+        if s.outcome is not None:
+            return {s.outcome: -(r.k if r.loss is None else r.loss)}
+        return {"progress": r.scale * r.avg_delta + r.offset}
+
+
+@REWARDS.register("sparse")
+class SparseReward(RewardMode):
+    """1 on a winning step, 0 otherwise."""
+
+    @staticmethod
+    def terms(r: Reward, s: Step) -> dict[str, float]:
+        return {"win": 1.0 if s.outcome == "win" else 0.0}
+
+
+@REWARDS.register("shaped")
+class ShapedReward(RewardMode):
+    """-d: the distance after the step."""
+
+    @staticmethod
+    def terms(r: Reward, s: Step) -> dict[str, float]:
+        return {"distance": -s.distance}
+
+
+@REWARDS.register("misshaped")
+class MisshapedReward(RewardMode):
+    """misshape_gain (d_{t-1} - d_t): approach speed, the lesson's trap (circling pays)."""
+
+    @staticmethod
+    def terms(r: Reward, s: Step) -> dict[str, float]:
+        return {"approach_speed": r.misshape_gain * (s.prev_distance - s.distance)}
+
+
+@REWARDS.register("potential")
+class PotentialReward(RewardMode):
+    """sparse + gamma Phi(s') - Phi(s) with Phi = -d, and Phi = 0 in an absorbing state."""
+
+    @staticmethod
+    def terms(r: Reward, s: Step) -> dict[str, float]:
+        phi_next = 0.0 if s.absorbing else -s.distance
+        win = 1.0 if s.outcome == "win" else 0.0
+        return {"win": win, "shaping": r.gamma * phi_next - (-s.prev_distance)}
+
+
+ABSORBING = frozenset({"win", "wrong_contact", "ground"})  # the tube's terminal outcomes
+
+
 @dataclass
 class Reward:
-    """One episode's reward bookkeeping (the low-pass state and the previous distance)."""
+    """One episode's reward: the parameters every mode reads, and the low-pass state and the
+    previous distance. Instance attributes are plain data (a checkpoint saves them)."""
 
     mode: str = "report"
     k: float = 10.0  # REWARD_WIN; losses are -K (ground, wrong contact) and -2K (timeout)
@@ -64,7 +169,7 @@ class Reward:
 
     def __post_init__(self):
         if self.mode not in REWARDS:
-            raise ValueError(f"reward must be one of {REWARDS}, got {self.mode!r}")
+            raise ValueError(f"reward must be one of {REWARDS.names()}, got {self.mode!r}")
         checks = {
             "k": self.k > 0,
             "alpha": 0.0 <= self.alpha <= 1.0,
@@ -83,82 +188,15 @@ class Reward:
         self.prev_distance = distance
         self.avg_delta = 0.0
 
-    def __call__(self, outcome: str | None, distance: float, t: int) -> tuple[float, dict]:
+    def __call__(
+        self, outcome: str | None, distance: float, t: int, absorbing: bool | None = None
+    ) -> tuple[float, dict]:
         """Reward of step ``t`` (1-based, the winning step included) that ended ``distance``
-        metres from the tube with ``outcome`` (None while the episode goes on)."""
+        metres from the target with ``outcome`` (None while the episode goes on);
+        ``absorbing``: whether that outcome is terminal (default: the tube's, ABSORBING)."""
         delta = self.prev_distance - distance  # > 0 when approaching
         self.avg_delta = low_pass(self.avg_delta, delta, self.alpha)
         prev, self.prev_distance = self.prev_distance, distance
-        win = 1.0 if outcome == "win" else 0.0
-        if self.mode == "report":
-            terms = self._report_terms(outcome, t)
-        elif self.mode == "linear":
-            terms = self._linear_terms(outcome)
-        elif self.mode == "sparse":
-            terms = {"win": win}
-        elif self.mode == "shaped":
-            terms = {"distance": -distance}
-        elif self.mode == "misshaped":
-            terms = {"approach_speed": self.misshape_gain * (prev - distance)}
-        else:  # potential: Phi = -distance, and an absorbing state's potential is 0
-            phi_next = 0.0 if outcome in ("win", "wrong_contact", "ground") else -distance
-            terms = {"win": win, "shaping": self.gamma * phi_next - (-prev)}
-        return float(sum(terms.values())), terms
-
-    def _linear_terms(self, outcome: str | None) -> dict:
-        """The template's: +k on a win, -loss on any loss (timeout included), otherwise
-        scale <d> + offset."""
-        if outcome == "win":
-            return {"win": self.k}
-        if outcome is not None:
-            return {outcome: -(self.k if self.loss is None else self.loss)}
-        return {"progress": self.scale * self.avg_delta + self.offset}
-
-    def _report_terms(self, outcome: str | None, t: int) -> dict:
-        if outcome == "win":
-            return {"win": win_reward(self.k, t, self.max_steps)}
-        if outcome in ("ground", "wrong_contact"):
-            return {"loss": -self.k}
-        if outcome == "timeout":
-            return {"timeout": -2.0 * self.k}
-        return {
-            "progress": exponential_reward(self.avg_delta, self.alpha1, self.beta, self.epsilon)
-        }
-
-
-@dataclass
-class PointReward:
-    """The lesson's four rewards for reaching a point, with the previous distance as state.
-
-    sparse: 1 on the steps that end within the tolerance ("win"); shaped: -d; misshaped:
-    6 (d_{t-1} - d_t); potential: sparse + gamma Phi(s') - Phi(s) with Phi = -d and Phi = 0 in an
-    absorbing (terminal) state.
-    """
-
-    mode: str = "sparse"
-    gamma: float = 0.9  # discount of the potential-based shaping term
-    misshape_gain: float = 6.0  # the lesson's approach-speed multiplier
-
-    def __post_init__(self):
-        if self.mode not in POINT_REWARDS:
-            raise ValueError(f"point reward must be one of {POINT_REWARDS}, got {self.mode!r}")
-        self.reset(0.0)
-
-    def reset(self, distance: float) -> None:
-        self.prev_distance = distance
-
-    def __call__(self, outcome: str | None, distance: float, absorbing: bool) -> tuple[float, dict]:
-        """Reward of a step that ended ``distance`` metres from the goal with ``outcome``;
-        ``absorbing`` when that outcome ends the episode (terminated, not truncated)."""
-        prev, self.prev_distance = self.prev_distance, distance
-        win = 1.0 if outcome == "win" else 0.0
-        if self.mode == "sparse":
-            terms = {"win": win}
-        elif self.mode == "shaped":
-            terms = {"distance": -distance}
-        elif self.mode == "misshaped":
-            terms = {"approach_speed": self.misshape_gain * (prev - distance)}
-        else:
-            phi_next = 0.0 if absorbing else -distance
-            terms = {"win": win, "shaping": self.gamma * phi_next - (-prev)}
+        absorbing = outcome in ABSORBING if absorbing is None else absorbing
+        terms = REWARDS[self.mode].terms(self, Step(outcome, distance, prev, t, absorbing))
         return float(sum(terms.values())), terms

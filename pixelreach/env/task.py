@@ -4,7 +4,8 @@
 grounding the gripper, within ``max_steps``. Its tube stands still at target_x, is drawn per
 episode along x (``target_randomize``), slides back and forth (``target_speed``) or stands
 anywhere in an annulus around the base (``target_placement="annulus"``). ``PointReach``
-(point_reach.py) is the lesson's. A new task is a subclass of ``Task`` named in env.TASKS.
+(point_reach.py) is the lesson's. A new task is a subclass of ``Task`` decorated with
+``@TASKS.register("<name>")``, in any file.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from pixelreach import checks
 from pixelreach.env import placement
 from pixelreach.env.objective import WIN_LINKS, classify
 from pixelreach.env.placement import Span
+from pixelreach.env.registry import TASKS
 from pixelreach.env.rewards import TABLE1, Reward, action_penalty
 from pixelreach.sim import Touch, World, box_distance
 
@@ -37,6 +39,11 @@ class Task:
     win_links: frozenset[str] = frozenset()
     stop_links: frozenset[str] = frozenset()  # contacts that end a move
     stop_on_ground = True  # a ground contact ends a move (and, as an outcome, the episode)
+
+    @classmethod
+    def check_config(cls, cfg: EnvConfig, p: str) -> None:
+        """Refuse (checks.ConfigError) settings this task cannot run with; ``p`` prefixes keys."""
+        return None
 
     def __init__(self, world: World, cfg: EnvConfig):
         self.world, self.arm, self.cfg = world, world.arm, cfg
@@ -84,6 +91,7 @@ class Task:
         raise NotImplementedError
 
 
+@TASKS.register("tube")
 class TubeTouch(Task):
     def __init__(self, world: World, cfg: EnvConfig):
         super().__init__(world, cfg)

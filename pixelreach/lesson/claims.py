@@ -117,8 +117,7 @@ def greedy_traces(run_dir: Path, episodes: int) -> dict:
     import torch
 
     from pixelreach.env import PixelReachEnv
-    from pixelreach.training import checkpoint
-    from pixelreach.training.agents import make_agent
+    from pixelreach.training import agents, checkpoint
     from pixelreach.training.config import Config, env_kwargs
     from pixelreach.training.episodes import play_greedy
 
@@ -127,8 +126,7 @@ def greedy_traces(run_dir: Path, episodes: int) -> dict:
     cfg = Config.from_dict(bundle["config"])
     env = PixelReachEnv(**(env_kwargs(cfg) | {"reach_ends_episode": False}))
     try:
-        agent = make_agent(cfg.agent, env, "cpu", cfg.seed)
-        agent.load_state_dict(bundle["agent"])
+        agent = agents.restore(bundle, cfg.agent, env, "cpu", cfg.seed)
         tol = cfg.env.goal_tolerance
         traces = [
             play_greedy(env, agent, seed=10_000 + k, trace=TRACE).trace for k in range(episodes)

@@ -29,9 +29,10 @@ from pathlib import Path
 import numpy as np
 
 from pixelreach.env import PixelReachEnv, simgap
+from pixelreach.env.registry import REWARDS
 from pixelreach.training.files import write_json
 
-MODES = ("sparse", "shaped", "misshaped", "potential")
+MODES = ("sparse", "shaped", "misshaped", "potential")  # the course page's four: the default
 HAND = ("gripperbase", "gripper_middle", "gripper_left", "gripper_right")
 WINDOW = 30  # the widget's "reach rate (last 30)"
 # Two-link geometry in the arm's plane (pixelreach/sim/assets/arm.urdf), metres.
@@ -249,8 +250,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(str(err))
     modes = args.modes.split(",")
     for m in modes:
-        if m not in MODES:
-            parser.error(f"unknown mode {m!r}; choose from {', '.join(MODES)}")
+        if m not in REWARDS:  # any registered mode runs; the default compares the lesson's
+            parser.error(f"unknown mode {m!r}; choose from {', '.join(REWARDS)}")
     if args.episodes < WINDOW or args.seeds < 1:
         parser.error(f"--episodes must be >= {WINDOW} and --seeds >= 1")
     seeds = list(range(args.seed, args.seed + args.seeds))

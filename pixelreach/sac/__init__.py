@@ -1,4 +1,5 @@
-"""SAC and TD3 for float Box observations and Box(-1, 1) actions; no other pixelreach imports."""
+"""SAC and TD3 for float Box observations and Box(-1, 1) actions; imports only the shared
+agent contract and RL math (pixelreach.agent, pixelreach.rl)."""
 
 from pixelreach.sac.config import OffPolicyConfig, SACConfig, TD3Config
 from pixelreach.sac.sac import SACAgent

@@ -6,32 +6,17 @@ from __future__ import annotations
 import copy
 import dataclasses
 import math
-from pathlib import Path
 from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
 import torch
-from torch import nn
 
+from pixelreach.agent import Agent
 from pixelreach.sac.config import OffPolicyConfig
 from pixelreach.sac.replay import ReplayBuffer
 
 Batch = dict[str, torch.Tensor]
-
-
-def polyak_update(target: nn.Module, source: nn.Module, tau: float) -> None:
-    """target <- (1 - tau) target + tau source, for every parameter."""
-    with torch.no_grad():  # one foreach call instead of a Python loop over the tensors
-        torch._foreach_lerp_(list(target.parameters()), list(source.parameters()), tau)
-
-
-def adam(params, lr: float) -> torch.optim.Adam:
-    """Adam with the fused kernel (one call per step for all tensors) where torch has it."""
-    try:
-        return torch.optim.Adam(params, lr=lr, fused=True)
-    except (RuntimeError, TypeError):  # an older torch without a fused Adam for this device
-        return torch.optim.Adam(params, lr=lr, foreach=True)
 
 
 def _check_spaces(name: str, obs_space: gym.Space, action_space: gym.Space) -> None:
@@ -43,8 +28,8 @@ def _check_spaces(name: str, obs_space: gym.Space, action_space: gym.Space) -> N
         raise ValueError(f"{name} needs a Box(-1, 1) action space, got {action_space}")
 
 
-class OffPolicyAgent:
-    """Base of SACAgent and TD3Agent, driven like DQNAgent.
+class OffPolicyAgent(Agent):
+    """Base of SACAgent and TD3Agent, driven like every Agent.
 
     Loop: ``begin_episode(obs)``; then per step ``a = act(obs)``, env.step(a),
     ``observe(a, r, obs', terminated, truncated)``, ``learn()``.
@@ -53,8 +38,9 @@ class OffPolicyAgent:
     _greedy_action, _update and exploration.
     """
 
-    algorithm: ClassVar[str]
     config_cls: ClassVar[type[OffPolicyConfig]]
+    actions = "continuous"  # joint torques in [-1, 1] of each joint's limit
+    observations = ("state",)
     _NETS: ClassVar[tuple[str, ...]]  # attribute names of the nn.Modules to checkpoint
     _OPTIMIZERS: ClassVar[tuple[str, ...]]
     _TENSORS: ClassVar[tuple[str, ...]] = ()  # learned tensors outside modules (log alpha)
@@ -111,11 +97,6 @@ class OffPolicyAgent:
     def _update(self, batch: Batch, report: bool) -> dict[str, float]:
         """One gradient update on ``batch``; self.updates already counts it. Its figures
         (losses, ...) only when ``report``: learn() returns only its last update's."""
-        raise NotImplementedError
-
-    @property
-    def exploration(self) -> float:
-        """The current exploration level, for logging."""
         raise NotImplementedError
 
     # ------------------------------------------------------------------ acting
@@ -195,7 +176,7 @@ class OffPolicyAgent:
         torch.load(..., weights_only=True) reads it back.
         """
         state = {
-            "algorithm": self.algorithm,
+            "algorithm": self.name,
             "cfg": dataclasses.asdict(self.cfg),
             "seed": self.seed,
             "nets": {n: dict(getattr(self, n).state_dict()) for n in self._NETS},
@@ -212,7 +193,7 @@ class OffPolicyAgent:
         return state
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        if state["algorithm"] != self.algorithm:
+        if state["algorithm"] != self.name:
             raise ValueError(
                 f"a {state['algorithm']!r} checkpoint cannot load into {type(self).__name__}"
             )
@@ -231,21 +212,3 @@ class OffPolicyAgent:
         self.rng.bit_generator.state = state["rng"]  # the replay shares this generator
         self.generator.set_state(state["torch_rng"].cpu())
         self.replay.load_state_dict(state["replay"])
-
-    def save(self, path: str | Path) -> None:
-        torch.save(self.state_dict(), Path(path))
-
-    @classmethod
-    def load(
-        cls,
-        path: str | Path,
-        obs_space: gym.spaces.Box,
-        action_space: gym.spaces.Box,
-        device: str | torch.device = "cpu",
-    ) -> OffPolicyAgent:
-        """Rebuild an agent, its config and seed included, from save()."""
-        state = torch.load(Path(path), map_location=device, weights_only=True)
-        cfg = cls.config_cls(**state["cfg"])
-        agent = cls(obs_space, action_space, cfg, device=device, seed=state["seed"])
-        agent.load_state_dict(state)
-        return agent

@@ -9,7 +9,8 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-import torch
+
+from pixelreach.rl import arrays_state, load_arrays
 
 
 class ReplayBuffer:
@@ -69,10 +70,7 @@ class ReplayBuffer:
     def state_dict(self) -> dict[str, Any]:
         """A copy of the rows used so far (as torch tensors) and the cursor; not the rng."""
         # Rows [0, size) are exactly the written ones: the ring fills from row 0.
-        state: dict[str, Any] = {
-            name: torch.from_numpy(getattr(self, name)[: self._size].copy())
-            for name in self._ARRAYS
-        }
+        state: dict[str, Any] = arrays_state(self, self._ARRAYS, self._size)
         state.update(capacity=self.capacity, cursor=self._cursor, size=self._size)
         return state
 
@@ -90,8 +88,5 @@ class ReplayBuffer:
                 f"action {self.action_shape}"
             )
         size = int(state["size"])
-        for name in self._ARRAYS:
-            array = getattr(self, name)
-            array[size:] = 0
-            np.copyto(array[:size], state[name].numpy())
+        load_arrays(self, self._ARRAYS, state, size)
         self._cursor, self._size = int(state["cursor"]), size

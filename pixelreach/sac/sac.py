@@ -9,7 +9,8 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from pixelreach.dqn.loss import td_target
+from pixelreach.agent import register
+from pixelreach.rl import adam, polyak_update, td_target
 from pixelreach.sac.backprop import (
     adam_step,
     aten,
@@ -17,7 +18,7 @@ from pixelreach.sac.backprop import (
     squashed_sample_backward,
     twin_backward,
 )
-from pixelreach.sac.base import Batch, OffPolicyAgent, adam, polyak_update
+from pixelreach.sac.base import Batch, OffPolicyAgent
 from pixelreach.sac.config import SACConfig
 from pixelreach.sac.networks import SquashedGaussianActor, TwinQ
 
@@ -30,10 +31,11 @@ def alpha_loss(
     return -(log_alpha * (log_prob.detach() + target_entropy)).mean()
 
 
+@register("sac")
 class SACAgent(OffPolicyAgent):
     """SAC (Haarnoja et al. 2018) on a float Box observation and a Box(-1, 1) action."""
 
-    algorithm = "sac"
+    divergence_knobs = ("lr", "agent.alpha_init", "agent.log_std_max")
     config_cls = SACConfig
     cfg: SACConfig
     _NETS = ("actor", "critic", "critic_target")

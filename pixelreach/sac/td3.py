@@ -8,9 +8,10 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from pixelreach.dqn.loss import td_target
+from pixelreach.agent import register
+from pixelreach.rl import adam, polyak_update, td_target
 from pixelreach.sac.backprop import adam_step, aten, mlp_backward, twin_backward
-from pixelreach.sac.base import Batch, OffPolicyAgent, adam, polyak_update
+from pixelreach.sac.base import Batch, OffPolicyAgent
 from pixelreach.sac.config import TD3Config
 from pixelreach.sac.networks import DeterministicActor, TwinQ, mlp_activations
 
@@ -27,10 +28,11 @@ def target_policy_noise(
     return noise.clamp(-clip, clip)
 
 
+@register("td3")
 class TD3Agent(OffPolicyAgent):
     """TD3 (Fujimoto et al. 2018) on a float Box observation and a Box(-1, 1) action."""
 
-    algorithm = "td3"
+    divergence_knobs = ("lr", "agent.policy_noise", "agent.exploration_noise")
     config_cls = TD3Config
     cfg: TD3Config
     _NETS = ("actor", "actor_target", "critic", "critic_target")

@@ -11,7 +11,6 @@ from pixelreach.sim.arm import (
 )
 from pixelreach.sim.client import BulletSim
 from pixelreach.sim.control import (
-    CONTROLS,
     decode_action,
     joint_torques,
     position_targets,
@@ -29,7 +28,6 @@ __all__ = [
     "PIVOT_Z",
     "Arm",
     "BulletSim",
-    "CONTROLS",
     "decode_action",
     "joint_torques",
     "position_targets",

@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import numpy as np
 
-CONTROLS = ("position", "velocity", "torque")
-
 
 def decode_action(action: int, n_joints: int) -> tuple[int, float]:
     """Action a moves joint a // 2: even actions push it +, odd actions -."""

@@ -31,7 +31,7 @@ from typing import Any
 import torch
 
 from pixelreach.dqn import AgentConfig, DQNAgent
-from pixelreach.tools.bench import interleave
+from pixelreach.tools.bench_env import interleave
 from pixelreach.tools.bench_loops import EnvLoop, bench_lstm, bench_sb3, make_env
 from pixelreach.tools.filled import filled_agent
 
@@ -164,7 +164,7 @@ def bench_train(repeats: int, episodes: int) -> dict[str, Any]:
 def sum_of_parts(report: dict[str, Any]) -> dict[str, Any]:
     """A default training run's steps/s against what its parts cost timed alone: one update, one
     greedy act (an upper bound: exploring steps skip the forward pass) and one env.step."""
-    from pixelreach.tools.bench import bench_env
+    from pixelreach.tools.bench_env import bench_env
 
     env = bench_env(steps=500, repeats=3, warmup=100)["results"]
     parts = {
@@ -194,10 +194,10 @@ def sum_of_parts(report: dict[str, Any]) -> dict[str, Any]:
 
 # -- command line ---------------------------------------------------------------------------------
 def run_all(args) -> dict[str, Any]:
-    from pixelreach.tools.bench import _now, machine_info
+    from pixelreach.tools.bench_env import machine_info, now
 
     before = torch.get_num_threads()
-    report: dict[str, Any] = {"benchmark": "learner", "when": _now(), "machine": machine_info()}
+    report: dict[str, Any] = {"benchmark": "learner", "when": now(), "machine": machine_info()}
     try:
         torch.set_num_threads(1)  # the report's setting (train.torch_threads=0 means 1)
         report["update"] = bench_update(args.repeats, args.updates)

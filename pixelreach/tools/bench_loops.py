@@ -11,7 +11,7 @@ from typing import Any
 import torch
 
 from pixelreach.dqn import AgentConfig, DQNAgent
-from pixelreach.tools.bench import interleave
+from pixelreach.tools.bench_env import interleave
 
 # SB3's DQN defaults where they shape the cost, and what pixelreach needs to match them.
 SB3_COMMON = {"batch_size": 32, "buffer_size": 10_000, "learning_starts": 200, "gamma": 0.99}

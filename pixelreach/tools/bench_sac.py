@@ -92,12 +92,10 @@ def run_ours(cfg: Config, out: Path) -> dict:
 
 
 def trained_agent(cfg: Config, env: gym.Env, run_dir: Path):
-    from pixelreach.training import checkpoint
-    from pixelreach.training.agents import make_agent
+    from pixelreach.training import agents, checkpoint
 
-    agent = make_agent(cfg.agent, env, "cpu", cfg.seed)
-    agent.load_state_dict(checkpoint.load(run_dir / checkpoint.FILENAME)["agent"])
-    return agent
+    bundle = checkpoint.load(run_dir / checkpoint.FILENAME)
+    return agents.restore(bundle, cfg.agent, env, "cpu", cfg.seed)
 
 
 def heldout(cfg: Config, policy_for) -> float:

@@ -214,7 +214,7 @@ def add_parser(sub) -> None:
 
 
 def cmd_shortest(args) -> int:
-    from pixelreach.tools.bench import _now, machine_info
+    from pixelreach.tools.bench_env import machine_info, now
     from pixelreach.training.files import write_json
     from pixelreach.training.preflight import Refused, config_of, refuse
 
@@ -231,7 +231,7 @@ def cmd_shortest(args) -> int:
         report = search(cfg, args.random, runs)
     except ValueError as err:
         refuse(Refused(str(err)))
-    report = {"benchmark": "shortest", "when": _now(), "overrides": args.overrides, **report}
+    report = {"benchmark": "shortest", "when": now(), "overrides": args.overrides, **report}
     print_search(report)
     print(f"  wrote {write_json({**report, 'machine': machine_info()}, args.out)}")
     return 0

@@ -1,91 +1,139 @@
-"""Which agent a run trains: the ``agent`` config group's schemas and the factory.
+"""Which agent a run trains: the ``agent`` config group's schemas, the factory, and the checks
+that a saved agent state is sound, all from the registry of pixelreach.agent.
 
-Each agent's hyperparameters are declared once, in its own dataclass (pixelreach.dqn.config,
-pixelreach.sac.config). The schemas here only add ``kind``, the discriminator that names the
-agent inside a saved config, so a checkpoint rebuilds the right dataclass and agent. Hydra stores
-each schema as a typed node (group ``agent_schema``); conf/agent/<kind>.yaml places it at
-``agent`` and sets that agent's default ``lr``.
+Each agent's hyperparameters are declared once, in its own dataclass (its ``config_cls``). The
+schema of an agent only adds ``kind``, the discriminator that names the agent inside a saved
+config, so a checkpoint rebuilds the right dataclass and agent. Hydra stores each schema as a
+typed node (group ``agent_schema``); conf/agent/<kind>.yaml places it at ``agent`` and sets that
+agent's default ``lr``.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import dataclasses
+import functools
+from importlib import resources
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
 
-from pixelreach.dqn import AgentConfig, DQNAgent
-from pixelreach.sac import SACAgent, SACConfig, TD3Agent, TD3Config
+import pixelreach.dqn  # noqa: F401  (registers agent=dqn)
+import pixelreach.sac  # noqa: F401  (registers agent=sac, agent=td3)
+from pixelreach.agent import AGENTS, Agent
+from pixelreach.env.registry import CONTROLS
+from pixelreach.training.checkpoint import non_finite
+
+DEFAULT = "dqn"  # what Config() gets in Python; conf/config.yaml's defaults list picks the same
 
 
-@dataclass
-class DQNSchema(AgentConfig):
-    kind: str = "dqn"
-    """Which agent: set by the agent group (agent=dqn|sac|td3), never by hand."""
+def kinds() -> tuple[str, ...]:
+    """The registered agent names, sorted (import order must not change a message)."""
+    return tuple(sorted(AGENTS))
 
 
-@dataclass
-class SACSchema(SACConfig):
-    kind: str = "sac"
-    """Which agent: set by the agent group (agent=dqn|sac|td3), never by hand."""
+@functools.cache
+def schema(kind: str) -> type:
+    """The Hydra schema of agent ``kind``: its config dataclass plus ``kind``."""
+    cls = AGENTS[kind]
+    name = f"{kind.upper()}Schema"
+    made = dataclasses.make_dataclass(
+        name,
+        [("kind", str, dataclasses.field(default=kind))],
+        bases=(cls.config_cls,),
+        namespace={"__doc__": f"agent={kind}: {cls.__name__}'s config and its kind."},
+    )
+    made.__module__, made.__qualname__ = __name__, name
+    globals()[name] = made  # so pickle (a launcher sending a config) finds the class by name
+    return made
 
 
-@dataclass
-class TD3Schema(TD3Config):
-    kind: str = "td3"
-    """Which agent: set by the agent group (agent=dqn|sac|td3), never by hand."""
-
-
-SCHEMAS: dict[str, type] = {"dqn": DQNSchema, "sac": SACSchema, "td3": TD3Schema}
-AGENTS: dict[str, type] = {"dqn": DQNAgent, "sac": SACAgent, "td3": TD3Agent}
-KINDS = tuple(SCHEMAS)
-# What each agent can drive: the DQN picks one of 2*dof discrete moves from camera frames; SAC and
-# TD3 output joint torques from the state vector.
-FITS = {
-    "dqn": {"control": ("position", "velocity"), "obs": ("pixels",)},
-    "sac": {"control": ("torque",), "obs": ("state",)},
-    "td3": {"control": ("torque",), "obs": ("state",)},
-}
-
-
-def as_schema(agent_cfg: Any) -> Any:
-    """The schema instance for an agent config: plain dataclasses (AgentConfig, SACConfig,
-    TD3Config, made in Python) gain their ``kind``; MISSING (Config() in Python) is the DQN."""
-    if isinstance(agent_cfg, str) and agent_cfg == "???":
-        return DQNSchema()
-    if type(agent_cfg) in SCHEMAS.values():
-        return agent_cfg
-    for plain, schema in ((TD3Config, TD3Schema), (SACConfig, SACSchema), (AgentConfig, DQNSchema)):
-        if type(agent_cfg) is plain:
-            return schema(**vars(agent_cfg))
-    raise TypeError(f"not an agent config: {type(agent_cfg).__name__}")
+def __getattr__(name: str) -> type:
+    """``DQNSchema`` and the like by name, made on first use: how pickle finds a schema class
+    in a launcher's worker process."""
+    for kind in AGENTS:
+        if name == f"{kind.upper()}Schema":
+            return schema(kind)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def kind_of(agent_cfg: Any) -> str:
     """The agent kind of a schema instance (its class decides; ``kind`` must agree)."""
-    for kind, schema in SCHEMAS.items():
-        if type(agent_cfg) is schema:
+    for kind in kinds():
+        if type(agent_cfg) is schema(kind):
             return kind
     raise TypeError(f"not an agent schema: {type(agent_cfg).__name__}")
 
 
+def agent_class(agent_cfg: Any) -> type[Agent]:
+    return AGENTS[kind_of(agent_cfg)]
+
+
+def as_schema(agent_cfg: Any) -> Any:
+    """The schema instance for an agent config: a plain config dataclass (made in Python) gains
+    its ``kind``; MISSING (Config() in Python) is the DEFAULT agent."""
+    if isinstance(agent_cfg, str) and agent_cfg == "???":
+        return schema(DEFAULT)()
+    if any(type(agent_cfg) is schema(kind) for kind in AGENTS):
+        return agent_cfg
+    for kind, cls in AGENTS.items():
+        if type(agent_cfg) is cls.config_cls:
+            return schema(kind)(**vars(agent_cfg))
+    raise TypeError(f"not an agent config: {type(agent_cfg).__name__}")
+
+
 def schema_for(saved_agent: dict) -> type:
     """The schema of a saved agent config; configs from before the group are the DQN's."""
-    kind = saved_agent.get("kind", "dqn")
-    if kind not in SCHEMAS:
-        raise ValueError(f"agent.kind={kind!r} must be one of {', '.join(KINDS)}")
-    return SCHEMAS[kind]
+    kind = saved_agent.get("kind", DEFAULT)
+    if kind not in AGENTS:
+        raise ValueError(f"agent.kind={kind!r} must be one of {', '.join(kinds())}")
+    return schema(kind)
 
 
-def make_agent(agent_cfg: Any, env, device: str, seed: int):
+def node_kind(node_type: type | None) -> str:
+    """The kind whose schema a composed config's agent node has (the default when none)."""
+    return next((k for k in kinds() if schema(k) is node_type), DEFAULT)
+
+
+def make_agent(agent_cfg: Any, env, device: str, seed: int) -> Agent:
     """The agent ``agent_cfg`` describes, for ``env``'s spaces."""
-    cls = AGENTS[kind_of(agent_cfg)]
+    cls = agent_class(agent_cfg)
     return cls(env.observation_space, env.action_space, agent_cfg, device=device, seed=seed)
 
 
-def exploration(agent) -> float:
-    """epsilon for the DQN, alpha (SAC) or the acting noise std (TD3)."""
-    return agent.epsilon if isinstance(agent, DQNAgent) else agent.exploration
+def unsound(bundle: dict) -> list[str]:
+    """Paths of the non-finite tensors in a checkpoint's agent state, under what that agent
+    says must be finite (its whole state, by default)."""
+    saved = (bundle.get("config") or {}).get("agent") or {}
+    cls = AGENTS.get(saved.get("kind", DEFAULT))
+    state = bundle.get("agent") or {}
+    return non_finite(cls.checked_tensors(state) if cls is not None else state)
+
+
+def restore(bundle: dict, agent_cfg: Any, env, device: str, seed: int) -> Agent:
+    """The agent of a checkpoint bundle, rebuilt for ``env`` and loaded."""
+    agent = make_agent(agent_cfg, env, device, seed)
+    agent.load_state_dict(bundle["agent"])
+    return agent
+
+
+def _fits(cls: type[Agent], key: str, value: Any) -> bool:
+    if key == "control":  # by the kind of action the mode takes, so a new mode needs no list
+        return value in CONTROLS and CONTROLS[value].actions == cls.actions
+    return value in cls.observations
+
+
+def unfit(agent_cfg: Any, key: str, value: Any) -> str | None:
+    """Why env.<key>=<value> (control or obs) does not suit the agent, or None if it does."""
+    cls, kind = agent_class(agent_cfg), kind_of(agent_cfg)
+    if _fits(cls, key, value):
+        return None
+    others = [k for k in kinds() if _fits(AGENTS[k], key, value)]
+    if key == "control":
+        ok = [name for name in CONTROLS if _fits(cls, key, name)]
+    else:
+        ok = list(cls.observations)
+    takes = f"agent={kind} takes {' or '.join(ok)}"
+    return f"is for agent={'|'.join(others)}; {takes}" if others else takes
 
 
 def bad_agent_choice(argv: list[str]) -> str | None:
@@ -94,12 +142,19 @@ def bad_agent_choice(argv: list[str]) -> str | None:
         key, sep, value = arg.partition("=")
         if sep and key.lstrip("+~") == "agent":
             for name in value.split(","):  # a -m sweep lists several
-                if name not in KINDS:
-                    return f"agent={name!r} must be one of {', '.join(KINDS)}"
+                if name not in AGENTS:
+                    return f"agent={name!r} must be one of {', '.join(kinds())}"
     return None
 
 
 def register() -> None:
+    """The schemas, as Hydra group agent_schema; and, for an agent without a YAML of its own
+    in conf/agent (one registered outside the package), its schema as the agent=<kind> choice."""
     store = ConfigStore.instance()
-    for kind, schema in SCHEMAS.items():
-        store.store(group="agent_schema", name=kind, node=schema)
+    yamls = {
+        p.name.removesuffix(".yaml") for p in resources.files("pixelreach.conf.agent").iterdir()
+    }
+    for kind in kinds():
+        store.store(group="agent_schema", name=kind, node=schema(kind))
+        if kind not in yamls:
+            store.store(group="agent", name=kind, node=schema(kind), package="agent")

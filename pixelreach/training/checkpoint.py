@@ -113,9 +113,3 @@ def non_finite(tree: Any, path: str = "") -> list[str]:
     else:
         return []
     return [p for k, v in items for p in non_finite(v, f"{path}.{k}" if path else str(k))]
-
-
-def weights(bundle: dict[str, Any]) -> dict[str, Any]:
-    """The networks' parameters in a bundle (the replay and optimizer aside)."""
-    agent = bundle.get("agent") or {}
-    return {k: agent[k] for k in ("online", "target") if isinstance(agent, dict) and k in agent}

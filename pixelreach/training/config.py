@@ -22,11 +22,9 @@ from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, OmegaConf
 
 from pixelreach import checks
-from pixelreach.dqn.replay import available_memory_bytes, slots_for
 from pixelreach.env.config import EnvConfig
 from pixelreach.training import agents
 
-MIN_FRAME = 29  # pixels: three 5x5 stride-2 convolutions need at least this much
 SEED_MAX = 2**32 - 1  # numpy's legacy seeding takes 32-bit seeds
 
 
@@ -141,43 +139,11 @@ class Config:
         return self
 
     def _check_agent_fits_env(self) -> None:
-        env, agent = self.env, self.agent
-        kind = agents.kind_of(agent)
-        for key, ok in agents.FITS[kind].items():
-            value = getattr(env, key)
-            if kind == "dqn":
-                why = f"is for agent=sac|td3; the DQN takes {' or '.join(ok)}"
-            elif key == "control":
-                why = f"is discrete; agent={kind} outputs joint torques: set env.control=torque"
-            else:  # no image encoder yet: the actor and critics are MLPs on a state vector
-                why = f"is an image; agent={kind} takes env.obs=state until SAC from pixels exists"
-            checks.require(f"env.{key}", value, value in ok, why)
-        if kind != "dqn":
-            return
-        cam = env.camera
-        for key in ("width", "height"):
-            checks.require(
-                f"env.camera.{key}",
-                getattr(cam, key),
-                getattr(cam, key) >= MIN_FRAME,
-                f"must be >= {MIN_FRAME} pixels for the DQN's three convolutions",
-            )
-        checks.require(
-            "agent.seq_len",
-            agent.seq_len,
-            agent.seq_len <= env.max_steps,
-            f"must be <= env.max_steps={env.max_steps} (a sequence lies within an episode)",
-        )
-        channels = 3 * (1 if env.camera2 is None else 2)  # a second camera stacks 3 more
-        need = slots_for(agent.replay_memory) * cam.width * cam.height * channels
-        have = available_memory_bytes()
-        checks.require(
-            "agent.replay_memory",
-            agent.replay_memory,
-            have is None or need <= have,
-            f"of {cam.width}x{cam.height} frames needs {need / 2**30:.1f} GiB, "
-            f"more than the {(have or 0) / 2**30:.1f} GiB available",
-        )
+        for key in ("control", "obs"):
+            value = getattr(self.env, key)
+            why = agents.unfit(self.agent, key, value)
+            checks.require(f"env.{key}", value, why is None, why or "")
+        agents.agent_class(self.agent).check_env(self.agent, self.env)
 
     @staticmethod
     def from_dict(saved: dict) -> Config:
@@ -220,7 +186,7 @@ def register() -> None:
 def validate(cfg: DictConfig) -> Config:
     """The typed, range-checked config; raises ValueError naming the offending key."""
     node_type = OmegaConf.get_type(cfg, "agent") if "agent" in cfg else None
-    kind = next((k for k, t in agents.SCHEMAS.items() if t is node_type), "dqn")
+    kind = agents.node_kind(node_type)
     for key in leaf_keys(cfg):
         # `+agent.gama=0.5` adds a key past the schema's struct flag; refuse it, not ignore it
         checks.require(key, OmegaConf.select(cfg, key), is_key(key, (kind,)), UNKNOWN)
@@ -230,12 +196,13 @@ def validate(cfg: DictConfig) -> Config:
 UNKNOWN = "is not a key of the config (python train.py --cfg job lists them)"
 
 
-def is_key(key: str, kinds: tuple[str, ...] = ("dqn",)) -> bool:
+def is_key(key: str, kinds: tuple[str, ...] | None = None) -> bool:
     """Whether ``key`` (dotted) names a field: of the Config, or under agent. of any of the
     agent ``kinds`` (a sweep may choose several)."""
     head, _, rest = key.partition(".")
     if head == "agent" and rest:
-        schemas = [agents.SCHEMAS[k] for k in kinds if k in agents.SCHEMAS]
+        kinds = (agents.DEFAULT,) if kinds is None else kinds
+        schemas = [agents.schema(k) for k in kinds if k in agents.kinds()]
         return any(known_key(OmegaConf.structured(s), rest) for s in schemas)
     return known_key(OmegaConf.structured(Config), key)
 

@@ -23,9 +23,10 @@ from omegaconf import MISSING, DictConfig, OmegaConf
 
 from pixelreach.camera import side_by_side, write_mp4
 from pixelreach.env import PixelReachEnv, simgap
+from pixelreach.env.registry import CONTROLS
 from pixelreach.env.rewards import OUTCOMES
+from pixelreach.training import agents
 from pixelreach.training import checkpoint as ckpt
-from pixelreach.training.agents import make_agent
 from pixelreach.training.config import Config, env_kwargs
 from pixelreach.training.episodes import play_greedy
 from pixelreach.training.files import atomic_path, write_json
@@ -110,9 +111,9 @@ def load(location: str) -> tuple[Path, dict, Config]:
         raise EvalError(f"checkpoint={location}: {err}") from None
     except Exception as err:  # a config this version cannot rebuild
         raise EvalError(f"checkpoint={location}: cannot read it ({type(err).__name__})") from None
-    bad = ckpt.non_finite(ckpt.weights(bundle))
+    bad = agents.unsound(bundle)
     if bad:  # a run stopped on a NaN loss: its greedy policy would be argmax over NaN
-        raise EvalError(f"checkpoint={location}: its weights hold NaN or inf ({bad[0]})")
+        raise EvalError(f"checkpoint={location}: its agent state holds NaN or inf ({bad[0]})")
     return path.parent, bundle, cfg
 
 
@@ -135,8 +136,10 @@ def evaluate(args: EvalConfig) -> dict:
         raise EvalError(str(err)) from None
     run_dir, bundle, cfg = load(args.checkpoint)
     check_writable(run_dir)
-    if args.epsilon and cfg.env.control != "position":
-        raise EvalError(f"epsilon={args.epsilon} needs discrete actions (env.control=position)")
+    if args.epsilon and CONTROLS[cfg.env.control].actions != "discrete":
+        raise EvalError(
+            f"epsilon={args.epsilon} needs discrete actions, not env.control={cfg.env.control}"
+        )
     kwargs = env_kwargs(cfg) | {"sim_gap": gap, "domain_randomization": False}
     # A state observation is no picture: its videos show the env's rendered view instead.
     mode = "rgb_array" if args.video and cfg.env.obs == "state" else None
@@ -146,8 +149,7 @@ def evaluate(args: EvalConfig) -> dict:
         raise EvalError(f"render={args.render}: {err}") from None
     t0 = time.perf_counter()
     try:
-        agent = make_agent(cfg.agent, env, device, cfg.seed)
-        agent.load_state_dict(bundle["agent"])
+        agent = agents.restore(bundle, cfg.agent, env, device, cfg.seed)
         torch.set_num_threads(1)  # one 64x64 frame at a time: more threads only cost
         placements = placements_of(args, env, cfg)
         seed = cfg.train.eval_seed if args.placements == "heldout" else args.seed

@@ -19,7 +19,7 @@ from tqdm import tqdm
 from pixelreach.camera import frame_strip, write_mp4
 from pixelreach.env import PixelReachEnv
 from pixelreach.training import checkpoint, diverged, resume, startup
-from pixelreach.training.agents import exploration, make_agent
+from pixelreach.training.agents import make_agent
 from pixelreach.training.config import Config, env_kwargs
 from pixelreach.training.episodes import play_greedy
 from pixelreach.training.files import atomic_path, write_csv, write_json
@@ -131,7 +131,10 @@ def train(
         disable=not cfg.train.progress or in_sweep,
     )
 
+    saved = {"episode": prog.episode if bundle is not None else None}  # the last good one
+
     def save() -> Path:
+        saved["episode"] = prog.episode
         prog.wall_seconds = clock.total()
         bundle = {
             "agent": agent.state_dict(),
@@ -156,14 +159,15 @@ def train(
                 prog.steps += 1
                 prog.current.add(reward, info, update)
                 if update and not all(map(math.isfinite, update.values())):
+                    # Not saved: the update already wrote NaN into the networks.
                     raise NonFiniteError(
-                        f"non-finite loss or Q value at agent step {prog.steps} "
-                        f"({update}); checkpoint saved to {save()}; {diverged.advice(cfg, reward)}"
+                        f"non-finite loss or Q value at agent step {prog.steps} ({update}); "
+                        f"{kept(run_dir, saved['episode'])}; {diverged.advice(cfg, reward)}"
                     )
                 if terminated or truncated:
-                    stats = prog.end_episode(info, reward, exploration(agent))
-                    if hasattr(agent, "epsilon"):  # the DQN's exploration keeps its own tag
-                        stats["epsilon"] = agent.epsilon
+                    stats = prog.end_episode(info, reward, agent.exploration)
+                    if agent.exploration_tag:  # e.g. the DQN's epsilon keeps its own tag
+                        stats[agent.exploration_tag] = stats["exploration"]
                     end_episode(prog, stats, log, bar)
                     if heldout is not None and heldout.due(prog.episode):
                         figures = heldout.evaluate(agent, prog.episode, prog.evals)
@@ -184,6 +188,13 @@ def train(
         env.close()
         if heldout is not None:
             heldout.close()
+
+
+def kept(run_dir: Path, episode: int | None) -> str:
+    """What a diverged run leaves to resume from: its last checkpoint, written before."""
+    if episode is None:
+        return "no checkpoint was written before it"
+    return f"the last good checkpoint (episode {episode}) is kept: {run_dir / checkpoint.FILENAME}"
 
 
 def end_episode(prog: Progress, stats: dict, log: RunLog, bar: tqdm) -> None:

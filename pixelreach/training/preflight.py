@@ -92,7 +92,7 @@ def refuse_unknown_keys(parsed) -> None:
     groups = {p.name for p in resources.files("pixelreach.conf").iterdir() if p.is_dir()}
     # Without agent=, a preset (+experiment=reach_sac) may choose any agent: a key of none is
     # refused here, and the composed config checks the rest against the agent it has.
-    kinds = tuple(agents.SCHEMAS)
+    kinds = agents.kinds()
     for o in parsed:  # the agents chosen (several in a sweep): their fields are agent.<key>
         if o.key_or_group == "agent":
             kinds = tuple(

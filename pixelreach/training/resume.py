@@ -13,8 +13,7 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 from pixelreach.env import PixelReachEnv
-from pixelreach.training import checkpoint
-from pixelreach.training.agents import make_agent
+from pixelreach.training import agents, checkpoint
 from pixelreach.training.checkpoint import CheckpointError
 from pixelreach.training.config import Config, TrainConfig, env_kwargs
 from pixelreach.training.files import write_text
@@ -77,16 +76,15 @@ def check(
         ) from None
     if caller is not None:
         train_settings(cfg.train, caller, named)
-    bad = checkpoint.non_finite(checkpoint.weights(bundle))
+    bad = agents.unsound(bundle)
     if bad:
         raise CheckpointError(
-            f"train.resume={location}: its weights hold NaN or inf ({bad[0]}), "
+            f"train.resume={location}: its agent state holds NaN or inf ({bad[0]}), "
             "nothing to continue from"
         )
     env = PixelReachEnv(**env_kwargs(cfg))
     try:
-        agent = make_agent(cfg.agent, env, device, cfg.seed)
-        agent.load_state_dict(bundle["agent"])
+        agents.restore(bundle, cfg.agent, env, device, cfg.seed)
         env.set_state(bundle["env"])
         Progress.from_dict(bundle["progress"])
     except Exception as err:  # a network or camera of another shape, a part missing

@@ -4,7 +4,8 @@ import pytest
 import torch
 import torch.nn.functional as F
 
-from pixelreach.dqn import AgentConfig, DQNAgent, epsilon_at, td_target
+from pixelreach.dqn import AgentConfig, DQNAgent, epsilon_at
+from pixelreach.rl import td_target
 
 from .fake_env import DotLineEnv
 

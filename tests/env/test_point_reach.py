@@ -159,7 +159,9 @@ def test_point_rewards_recomputed_by_hand(make_env, mode, penalty):
 def test_report_reward_is_the_tubes():
     from pixelreach.env import PixelReachEnv
 
-    with pytest.raises(ValueError, match=r"^reward='report' is the tube task's") as err:
+    with pytest.raises(
+        ValueError, match=r"^reward='report' is not for task=point: it takes sparse"
+    ) as err:
         PixelReachEnv(task="point")
     assert "\n" not in str(err.value)
 

@@ -32,7 +32,7 @@ def test_check_env_passes_without_warnings(kwargs, helpers):
     ("kwargs", "key", "says"),
     [
         ({"task": "reach"}, "task", "must be one of tube, point"),
-        ({"task": "point"}, "reward", "is the tube task's"),
+        ({"task": "point"}, "reward", "is not for task=point"),
         ({"goal_tolerance": 0.0}, "goal_tolerance", "must be in (0"),
         ({"goal_tolerance": -0.1}, "goal_tolerance", "must be in (0"),
         ({"goal_radius_range": [0.5, 1.2]}, "goal_radius_range", "outside the arm's reach"),

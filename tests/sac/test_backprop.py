@@ -6,9 +6,8 @@ import pytest
 import torch
 import torch.nn.functional as F
 
-from pixelreach.dqn.loss import td_target
+from pixelreach.rl import polyak_update, td_target
 from pixelreach.sac.backprop import minimum_backward
-from pixelreach.sac.base import polyak_update
 from pixelreach.sac.sac import alpha_loss
 from pixelreach.sac.td3 import target_policy_noise
 

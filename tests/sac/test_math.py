@@ -6,8 +6,7 @@ import math
 import pytest
 import torch
 
-from pixelreach.dqn.loss import td_target
-from pixelreach.sac.base import polyak_update
+from pixelreach.rl import polyak_update, td_target
 from pixelreach.sac.networks import (
     DeterministicActor,
     SquashedGaussianActor,

@@ -86,8 +86,8 @@ def test_the_preset_for_reaching_composes():
 
 
 BAD = [
-    (["agent=sac"], "env.control='position' is discrete; agent=sac"),
-    (["agent=td3", "env.control=torque"], "env.obs='pixels' is an image; agent=td3"),
+    (["agent=sac"], "env.control='position' is for agent=dqn; agent=sac takes torque"),
+    (["agent=td3", "env.control=torque"], "env.obs='pixels' is for agent=dqn; agent=td3 takes"),
     (["agent=sac", "env.control=velocity", "env.obs=state"], "env.control='velocity'"),
     (["env.control=torque"], "env.control='torque' is for agent=sac|td3"),
     (["agent=sac", *TORQUE, "agent.tau=2"], "agent.tau=2.0 must be in (0, 1]"),

@@ -173,7 +173,7 @@ def test_same_seed_same_results(tmp_path):
     ).read_text()
 
 
-def test_non_finite_loss_stops_with_a_checkpoint(tmp_path, monkeypatch):
+def test_non_finite_loss_stops_without_writing_a_checkpoint(tmp_path, monkeypatch):
     from pixelreach.dqn import DQNAgent
 
     real = DQNAgent.learn
@@ -183,9 +183,9 @@ def test_non_finite_loss_stops_with_a_checkpoint(tmp_path, monkeypatch):
         return None if out is None else {**out, "loss": float("nan")}
 
     monkeypatch.setattr(DQNAgent, "learn", poisoned)
-    with pytest.raises(NonFiniteError, match="checkpoint saved"):
+    with pytest.raises(NonFiniteError, match="no checkpoint was written before it"):
         train(small_cfg(), tmp_path)
-    assert (tmp_path / "checkpoint.pt").is_file()
+    assert not (tmp_path / "checkpoint.pt").exists()  # the NaN state is not saved
 
 
 @pytest.mark.slow

@@ -1,0 +1,131 @@
+"""The agent contract: what training/ and tools/ may ask of any agent, and the registry of
+agents by name. An agent package defines one subclass of Agent, decorated with
+``@register("<name>")``; nothing else learns its name.
+
+Per step the loop calls ``act(obs)``, steps the env, ``observe(...)`` and ``learn()``; at an
+env reset ``begin_episode(obs)``; before a greedy evaluation episode ``reset_hidden()``. The
+whole state is data (``state_dict``), so a checkpoint is read with ``weights_only=True``."""
+
+from __future__ import annotations
+
+import abc
+from pathlib import Path
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+from pixelreach.registry import Registry
+
+AGENTS: Registry[type[Agent]] = Registry("agent")
+register = AGENTS.register  # @register("<name>") on an Agent subclass makes agent=<name>
+
+
+class Agent(abc.ABC):
+    """One learning agent on one env's spaces. Subclasses set the class attributes and write
+    the abstract methods; save/load and the soundness check of a saved state come with it."""
+
+    name: ClassVar[str]  # set by @register
+    config_cls: ClassVar[type]  # its hyperparameters: a dataclass with validate(prefix)
+    actions: ClassVar[str]  # "discrete" or "continuous": the control modes it can drive
+    observations: ClassVar[tuple[str, ...]]  # the env.obs kinds it can read
+    divergence_knobs: ClassVar[tuple[str, ...]] = ("lr",)  # what to try when it diverges
+    exploration_tag: ClassVar[str | None] = None  # its own name for exploration(), if any
+
+    cfg: Any
+    seed: int
+    steps: int  # exploring act() calls, never reset
+    updates: int  # gradient updates taken
+
+    @abc.abstractmethod
+    def __init__(
+        self,
+        obs_space: gym.Space,
+        action_space: gym.Space,
+        cfg: Any = None,
+        device: str | torch.device = "cpu",
+        seed: int = 0,
+    ) -> None: ...
+
+    # ---------------------------------------------------------------- acting
+
+    @abc.abstractmethod
+    def begin_episode(self, obs: np.ndarray) -> None:
+        """A training episode starts at ``obs`` (reset any per-episode state, start storing)."""
+
+    @abc.abstractmethod
+    def reset_hidden(self) -> None:
+        """A greedy evaluation episode starts: reset per-episode state, store nothing."""
+
+    @abc.abstractmethod
+    def act(self, obs: np.ndarray, greedy: bool = False) -> Any:
+        """An action for ``obs``: exploring (counts a step, may draw from the agent's rng) or,
+        with greedy=True, the policy's own choice with no draw and no step counted."""
+
+    @property
+    @abc.abstractmethod
+    def exploration(self) -> float:
+        """The current exploration level (ε, α, the action noise), for the logs."""
+
+    # -------------------------------------------------------------- learning
+
+    @abc.abstractmethod
+    def observe(
+        self, action: Any, reward: float, next_obs: np.ndarray, terminated: bool, truncated: bool
+    ) -> None:
+        """Store the step just taken (terminated stops bootstrapping; truncated does not)."""
+
+    @abc.abstractmethod
+    def learn(self) -> dict[str, float] | None:
+        """The update(s) due after a step; its figures ("loss", "q_mean", ...) or None when no
+        update ran. A non-finite figure stops the run (training/diverged.py says why)."""
+
+    @classmethod
+    def divergence_causes(cls, cfg: Any) -> list[str]:
+        """Settings of ``cfg`` likelier than the learning rate to make the loss non-finite."""
+        return []
+
+    @classmethod
+    def check_env(cls, cfg: Any, env: Any) -> None:
+        """Refuse (checks.ConfigError) bounds that come from this agent's config and the env's
+        config together; the env's control and obs kinds are checked already."""
+        return None
+
+    # ----------------------------------------------------------- checkpoints
+
+    @abc.abstractmethod
+    def state_dict(self) -> dict[str, Any]:
+        """A copy of everything that shapes future behaviour (networks, optimizers, replay,
+        counters, rng): tensors, numbers, strings, None and containers of them only."""
+
+    @abc.abstractmethod
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore ``state_dict()``; ValueError when it does not fit this agent."""
+
+    @classmethod
+    def checked_tensors(cls, state: dict[str, Any]) -> dict[str, Any]:
+        """The parts of a saved state that must be finite for it to be sound: all of it (the
+        networks, the optimizers' moments, the replay's rewards, the recurrent state)."""
+        return state
+
+    def save(self, path: str | Path) -> None:
+        torch.save(self.state_dict(), Path(path))
+
+    @classmethod
+    def load(
+        cls,
+        path: str | Path,
+        obs_space: gym.Space,
+        action_space: gym.Space,
+        cfg: Any = None,
+        device: str | torch.device = "cpu",
+    ) -> Agent:
+        """Rebuild an agent from save(); ``cfg`` None uses the saved config."""
+        # On the CPU: load_state_dict moves the network state to the device, and the replay
+        # stays in host memory rather than passing through the accelerator's.
+        state = torch.load(Path(path), map_location="cpu", weights_only=True)
+        cfg = cfg or cls.config_cls(**state["cfg"])
+        agent = cls(obs_space, action_space, cfg, device=device, seed=state["seed"])
+        agent.load_state_dict(state)
+        return agent

@@ -1,0 +1,49 @@
+"""RL arithmetic and storage that every agent shares: TD targets, Polyak averaging, the Adam
+they build, and the replay arrays as checkpoint data. Imports nothing of pixelreach."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
+import torch
+from torch import nn
+
+
+def td_target(
+    reward: torch.Tensor, terminated: torch.Tensor, next_value: torch.Tensor, gamma: float
+) -> torch.Tensor:
+    """r + γ·(1 − terminated)·V(s'): terminated transitions don't bootstrap, truncated do."""
+    return reward + gamma * (~terminated.bool()).to(reward.dtype) * next_value
+
+
+def polyak_update(target: nn.Module, source: nn.Module, tau: float) -> None:
+    """target <- (1 - tau) target + tau source, for every parameter."""
+    with torch.no_grad():  # one foreach call instead of a Python loop over the tensors
+        torch._foreach_lerp_(list(target.parameters()), list(source.parameters()), tau)
+
+
+def adam(params, lr: float) -> torch.optim.Adam:
+    """Adam with the fused kernel (one call per step for all tensors) where torch has it."""
+    try:
+        return torch.optim.Adam(params, lr=lr, fused=True)
+    except (RuntimeError, TypeError):  # an older torch without a fused Adam for this device
+        return torch.optim.Adam(params, lr=lr, foreach=True)
+
+
+def arrays_state(owner: Any, names: Iterable[str], used: int) -> dict[str, torch.Tensor]:
+    """Copies of the first ``used`` rows of ``owner``'s numpy arrays ``names``, as CPU tensors:
+    a replay's written rows as checkpoint data (an early checkpoint stays small)."""
+    return {name: torch.from_numpy(getattr(owner, name)[:used].copy()) for name in names}
+
+
+def load_arrays(
+    owner: Any, names: Iterable[str], state: dict[str, Any], used: int, fill: dict | None = None
+) -> None:
+    """Write ``state``'s rows back into ``owner``'s arrays, and the rest of each array with its
+    ``fill`` value (0 unless named): the inverse of arrays_state. Tensors or numpy arrays."""
+    for name in names:
+        array, rows = getattr(owner, name), state[name]
+        array[used:] = (fill or {}).get(name, 0)
+        np.copyto(array[:used], rows.cpu().numpy() if torch.is_tensor(rows) else rows)

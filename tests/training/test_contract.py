@@ -1,0 +1,152 @@
+"""The failure paths every registered agent gets through the agent contract: a divergence stops
+in one line naming the agent's own knobs and keeps the last good checkpoint; a checkpoint with
+NaN anywhere in the agent's state is refused by evaluate and by resume. Parametrized over the
+registry, so a new agent inherits them without an edit here."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import shutil
+from pathlib import Path
+
+import pytest
+import torch
+from hydra import compose, initialize_config_module
+
+from pixelreach.agent import AGENTS
+from pixelreach.env.registry import CONTROLS
+from pixelreach.training import agents, checkpoint, resume
+from pixelreach.training.config import register, validate
+from pixelreach.training.evaluate import EvalError
+from pixelreach.training.evaluate import load as eval_load
+from pixelreach.training.loop import NonFiniteError, train
+
+KINDS = agents.kinds()
+# Smaller than the defaults, where the agent has such a field: a few seconds a run.
+SMALL = {
+    "replay_memory": 300,
+    "replay_size": 300,
+    "batch_size": 8,
+    "learning_starts": 8,
+    "hidden_sizes": "[16,16]",
+}
+
+
+def tiny_overrides(kind: str, episodes: int = 3) -> list[str]:
+    cls = AGENTS[kind]
+    fields = {f.name for f in dataclasses.fields(cls.config_cls)}
+    return [
+        f"agent={kind}",
+        f"env.control={next(c for c in CONTROLS if CONTROLS[c].actions == cls.actions)}",
+        f"env.obs={cls.observations[0]}",
+        "env.max_steps=8",
+        f"train.episodes={episodes}",
+        "train.checkpoint_every=1",
+        "train.video_episodes=0",
+        "train.progress=false",
+        *(f"agent.{k}={v}" for k, v in SMALL.items() if k in fields),
+    ]
+
+
+def tiny_cfg(kind: str, episodes: int = 3):
+    register()
+    with initialize_config_module("pixelreach.conf", version_base="1.3"):
+        return validate(compose("config", overrides=tiny_overrides(kind, episodes)))
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory) -> dict[str, Path]:
+    """A finished tiny run of each agent."""
+    root = tmp_path_factory.mktemp("finished")
+    for kind in KINDS:
+        train(tiny_cfg(kind), root / kind)
+    return {kind: root / kind for kind in KINDS}
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_a_divergence_is_one_line_naming_the_agents_knobs_and_keeps_the_last_checkpoint(
+    kind, tmp_path, monkeypatch
+):
+    cls = AGENTS[kind]
+    real = cls.learn
+
+    def diverging(self):  # the loss turns NaN in the third episode
+        out = real(self)
+        return {"loss": math.nan, "q_mean": 0.0} if self.steps > 16 else out
+
+    monkeypatch.setattr(cls, "learn", diverging)
+    with pytest.raises(NonFiniteError) as err:
+        train(tiny_cfg(kind), tmp_path)
+    message = str(err.value)
+    assert "\n" not in message
+    assert "the last good checkpoint (episode 2) is kept" in message, message
+    assert all(knob in message for knob in cls.divergence_knobs), message
+    bundle = checkpoint.load(tmp_path)
+    assert bundle["progress"]["episode"] == 2 and agents.unsound(bundle) == []
+
+
+def _float_tensors(tree, keys=()):
+    """The key paths of every floating-point tensor in a nested state."""
+    if isinstance(tree, torch.Tensor):
+        return [keys] if tree.is_floating_point() and tree.numel() else []
+    if not isinstance(tree, (dict, list, tuple)):
+        return []
+    items = tree.items() if isinstance(tree, dict) else enumerate(tree)
+    return [p for k, v in items for p in _float_tensors(v, (*keys, k))]
+
+
+def _spoilt_parts(kind: str, finished: dict[str, Path]) -> list[tuple]:
+    """One float tensor under each top-level part of the agent's state: networks, optimizers,
+    replay, recurrent state, whatever the agent keeps."""
+    state = checkpoint.load(finished[kind])["agent"]
+    first = {}
+    for keys in _float_tensors(state):
+        first.setdefault(keys[0], keys)
+    return list(first.values())
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_nan_anywhere_in_the_agent_state_is_refused_by_evaluate_and_resume(
+    kind, finished, tmp_path
+):
+    parts = _spoilt_parts(kind, finished)
+    tops = {keys[0] for keys in parts}
+    assert "replay" in tops and len(tops) >= 3, parts  # networks, optimizers and replay at least
+    for n, keys in enumerate(parts):
+        run = tmp_path / str(n)
+        shutil.copytree(finished[kind], run)
+        bundle = checkpoint.load(run)
+        tensor = bundle["agent"]
+        for key in keys:
+            tensor = tensor[key]
+        tensor[(0,) * tensor.dim()] = float("nan")  # any layout (conv weights are NHWC)
+        path = ".".join(map(str, keys))
+        checkpoint.save({k: v for k, v in bundle.items() if k != "format"}, run / "checkpoint.pt")
+        before = (run / "checkpoint.pt").read_bytes()
+        with pytest.raises(EvalError, match="NaN or inf") as err:
+            eval_load(str(run))
+        assert path in str(err.value) and "\n" not in str(err.value)
+        with pytest.raises(checkpoint.CheckpointError, match="NaN or inf") as err:
+            resume.check(run)
+        assert path in str(err.value) and "\n" not in str(err.value)
+        assert (run / "checkpoint.pt").read_bytes() == before
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_a_sound_checkpoint_of_every_agent_passes_both(kind, finished):
+    eval_load(str(finished[kind]))
+    resume.check(finished[kind])
+
+
+@pytest.mark.parametrize("kind", ["sac", "td3"])
+def test_a_real_divergence_of_sac_and_td3_is_one_line_with_their_knobs(kind, tmp_path):
+    """lr=1e9 diverges for real, within the first updates (this once ended in a traceback)."""
+    from tests.training.conftest import one_line_error, run_cli
+
+    args = ["+experiment=debug_sac", f"agent={kind}", "lr=1e9", "train.episodes=20"]
+    proc = run_cli("train.py", *args, f"hydra.run.dir={tmp_path / 'run'}")
+    assert proc.returncode == 1
+    line = one_line_error(proc)
+    assert "non-finite loss" in line and f"agent={kind}'s knobs" in line, line
+    assert all(knob in line for knob in AGENTS[kind].divergence_knobs[1:]), line
