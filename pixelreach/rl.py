@@ -32,6 +32,14 @@ def adam(params, lr: float) -> torch.optim.Adam:
         return torch.optim.Adam(params, lr=lr, foreach=True)
 
 
+def descend(optimizer: torch.optim.Optimizer, loss: torch.Tensor) -> None:
+    """One optimizer step on ``loss``'s gradient in that optimizer's own parameters only (an
+    actor's loss leaves the critic's gradients alone)."""
+    optimizer.zero_grad(set_to_none=True)
+    loss.backward(inputs=[p for group in optimizer.param_groups for p in group["params"]])
+    optimizer.step()
+
+
 def arrays_state(owner: Any, names: Iterable[str], used: int) -> dict[str, torch.Tensor]:
     """Copies of the first ``used`` rows of ``owner``'s numpy arrays ``names``, as CPU tensors:
     a replay's written rows as checkpoint data (an early checkpoint stays small)."""

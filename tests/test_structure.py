@@ -95,3 +95,11 @@ def test_every_module_is_imported_or_an_entry_point():
     # A package counts as used when any module under it is.
     used |= {p for m in used for p in known if m.startswith(p + ".")}
     assert sorted(set(known) - used) == []
+
+
+def test_the_training_loop_reads_on_one_screen():
+    import inspect
+
+    from pixelreach.training.loop import train
+
+    assert len(inspect.getsource(train).splitlines()) <= 40

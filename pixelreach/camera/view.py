@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+MIN_PIXELS = 8  # per side: smaller frames show nothing of the arm
 MAX_PIXELS = 1024  # per side: TinyRenderer's cost grows with the area (a 1024^2 frame takes ~0.1 s)
 MAX_METRES = 100.0  # eye and look-at within this box around the origin; the world is ~2 m across
 
@@ -58,8 +59,8 @@ class CameraSpec:
             ok = isinstance(value, int) and not isinstance(value, bool)
             require(
                 name,
-                ok and 8 <= value <= MAX_PIXELS,
-                f"must be a whole number in [8, {MAX_PIXELS}]",
+                ok and MIN_PIXELS <= value <= MAX_PIXELS,
+                f"must be a whole number in [{MIN_PIXELS}, {MAX_PIXELS}]",
             )
         for name in ("eye", "target", "up"):
             v = np.asarray(getattr(self, name), dtype=object)

@@ -1,6 +1,6 @@
 # pixelreach: `python train.py` with these defaults; any key is an override (see README).
 # Groups later in the list override earlier ones; +experiment=... comes last of all.
-# The agent group comes before _self_: it sets its own default lr, and _self_ ties agent.lr to it.
+# The agent group comes before _self_, which ties agent.lr to the one top-level lr.
 defaults:
   - schema
   - agent: dqn  # dqn | sac | td3 (conf/agent)
@@ -10,8 +10,7 @@ defaults:
   - cameras: side  # side | side_top (conf/cameras)
   - override hydra/launcher: cores  # joblib, one job per core; or submitit_slurm, ray, ...
 
-seed: 0
-device: auto
+lr: ${agent_default:lr}  # the chosen agent's own default (its config dataclass), unless set
 
 agent:
   lr: ${lr}  # one key: set lr (validation refuses an agent.lr that differs)

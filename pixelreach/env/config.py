@@ -9,12 +9,11 @@ from dataclasses import dataclass, field
 
 from pixelreach import checks
 from pixelreach.camera import CameraSpec, TopCameraSpec
-from pixelreach.env import (
-    rewards,  # noqa: F401  (registers the reward modes)
-    workspace,
-)
+from pixelreach.camera.view import MAX_PIXELS, MIN_PIXELS
+from pixelreach.env import workspace
 from pixelreach.env.objective import OBJECTIVES
 from pixelreach.env.registry import CONTROLS, REWARDS, TASKS
+from pixelreach.env.rewards import Reward  # importing it registers the reward modes
 from pixelreach.env.simgap import PRESETS, SimGap, resolve
 from pixelreach.sim import ARM_LINKS
 
@@ -123,7 +122,7 @@ class EnvConfig:
     """reward=linear: interim reward per metre of low-passed approach per step (> 0)."""
     reward_offset: float = 0.0
     """reward=linear: added to every interim reward (reward per step; < 0 makes idling cost)."""
-    gamma: float = 0.9
+    gamma: float = Reward.gamma  # declared once, beside the shaping that uses it
     """Discount of the potential-based shaping term; training sets it from agent.gamma."""
     action_penalty: float = 0.0
     """Energy cost per step: an "action" reward term -action_penalty * ||a||^2 (reward per
@@ -175,7 +174,7 @@ class EnvConfig:
         checks.choice(f"{p}wrong_contact", self.wrong_contact, ("loss", "ignore"))
         checks.integer(f"{p}dof", self.dof, 2, 3)
         checks.integer(f"{p}max_steps", self.max_steps, 1, 100_000)
-        checks.integer(f"{p}render_size", self.render_size, 8, 2048)
+        checks.integer(f"{p}render_size", self.render_size, MIN_PIXELS, MAX_PIXELS)
         checks.integer(f"{p}substeps", self.substeps, 1, 64)
         checks.integer(f"{p}torque_substeps", self.torque_substeps, 1, 1000)
         # One increment may sweep at most a joint's whole range (2.75 rad).

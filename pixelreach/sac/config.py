@@ -38,6 +38,9 @@ class OffPolicyConfig:
     """Agent steps of uniform random actions before learning starts (agent steps); TD3: 10^4."""
     updates_per_step: int = 1
     """Gradient updates per learn() call, i.e. per agent step (count); 1 in both papers."""
+    backward: str = "manual"
+    """How an update's gradients are computed: "manual" (sac/backprop.py, the fast default) or
+    "autograd" (the losses as the papers write them; the same numbers, bit for bit)."""
 
     def validate(self, prefix: str = "") -> OffPolicyConfig:
         """Raise ConfigError naming the first bad field; return self for chaining."""
@@ -61,6 +64,7 @@ class OffPolicyConfig:
         checks.require(f"{p}hidden_sizes", sizes, ok, bound)
         checks.integer(f"{p}learning_starts", self.learning_starts, 0)
         checks.integer(f"{p}updates_per_step", self.updates_per_step, 1)
+        checks.choice(f"{p}backward", self.backward, ("manual", "autograd"))
         return self
 
 

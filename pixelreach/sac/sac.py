@@ -10,7 +10,7 @@ import torch
 import torch.nn.functional as F
 
 from pixelreach.agent import register
-from pixelreach.rl import adam, polyak_update, td_target
+from pixelreach.rl import adam, descend, polyak_update, td_target
 from pixelreach.sac.backprop import (
     adam_step,
     aten,
@@ -72,6 +72,8 @@ class SACAgent(OffPolicyAgent):
         return self.actor.deterministic(obs)
 
     def _update(self, b: Batch, report: bool) -> dict[str, float]:
+        if self.cfg.backward == "autograd":
+            return self._update_autograd(b, report)
         # Gradients by hand (sac/backprop.py): the losses are written as their forward values;
         # their derivatives follow each one.
         c, n = self.cfg, b["reward"].shape[0]
@@ -120,5 +122,33 @@ class SACAgent(OffPolicyAgent):
                 alpha,
                 -log_prob.mean(),
             ]
+        ).tolist()
+        return dict(zip(("loss", "q_mean", "actor_loss", "alpha", "entropy"), figures, strict=True))
+
+    def _update_autograd(self, b: Batch, report: bool) -> dict[str, float]:
+        """The same update as the paper writes it, differentiated by autograd: the readable
+        reference of _update (equal to it bit for bit, tests/sac/test_backprop.py)."""
+        c = self.cfg
+        alpha = self.log_alpha.detach().exp()
+        next_action, next_log_prob = self.actor.sample(b["next_obs"], self.generator)
+        next_q = torch.min(*self.critic_target(b["next_obs"], next_action))
+        target = td_target(b["reward"], b["terminated"], next_q - alpha * next_log_prob, c.gamma)
+        with torch.enable_grad():
+            q1, q2 = self.critic(b["obs"], b["action"])
+            critic_loss = 0.5 * (F.mse_loss(q1, target) + F.mse_loss(q2, target))
+            descend(self.critic_optimizer, critic_loss)
+            action, log_prob = self.actor.sample(b["obs"], self.generator)
+            q_pi = torch.min(*self.critic(b["obs"], action))
+            actor_loss = (alpha * log_prob - q_pi).mean()
+            descend(self.actor_optimizer, actor_loss)
+            if c.autotune:
+                descend(
+                    self.alpha_optimizer, alpha_loss(self.log_alpha, log_prob, self.target_entropy)
+                )
+        polyak_update(self.critic_target, self.critic, c.tau)
+        if not report:
+            return {}
+        figures = torch.stack(
+            [critic_loss, 0.5 * (q1.mean() + q2.mean()), actor_loss, alpha, -log_prob.mean()]
         ).tolist()
         return dict(zip(("loss", "q_mean", "actor_loss", "alpha", "entropy"), figures, strict=True))

@@ -9,7 +9,7 @@ import torch
 import torch.nn.functional as F
 
 from pixelreach.agent import register
-from pixelreach.rl import adam, polyak_update, td_target
+from pixelreach.rl import adam, descend, polyak_update, td_target
 from pixelreach.sac.backprop import adam_step, aten, mlp_backward, twin_backward
 from pixelreach.sac.base import Batch, OffPolicyAgent
 from pixelreach.sac.config import TD3Config
@@ -61,6 +61,8 @@ class TD3Agent(OffPolicyAgent):
         return self.actor(obs)
 
     def _update(self, b: Batch, report: bool) -> dict[str, float]:
+        if self.cfg.backward == "autograd":
+            return self._update_autograd(b, report)
         # Gradients by hand, as SACAgent's (sac/backprop.py).
         c, n = self.cfg, b["reward"].shape[0]
         # smoothing: a clipped-noise neighbourhood of the target action
@@ -94,4 +96,31 @@ class TD3Agent(OffPolicyAgent):
             polyak_update(self.critic_target, self.critic, c.tau)
             if report:
                 metrics["actor_loss"] = -layers[-1].squeeze(-1)[0].mean().item()
+        return metrics
+
+    def _update_autograd(self, b: Batch, report: bool) -> dict[str, float]:
+        """The same update as the paper writes it, differentiated by autograd: the readable
+        reference of _update (equal to it bit for bit, tests/sac/test_backprop.py)."""
+        c = self.cfg
+        noise = target_policy_noise(
+            b["action"].shape, c.policy_noise, c.noise_clip, self.generator, self.device
+        )
+        next_action = (self.actor_target(b["next_obs"]) + noise).clamp(-1.0, 1.0)
+        next_q = torch.min(*self.critic_target(b["next_obs"], next_action))
+        target = td_target(b["reward"], b["terminated"], next_q, c.gamma)
+        metrics = {}
+        with torch.enable_grad():
+            q1, q2 = self.critic(b["obs"], b["action"])
+            critic_loss = F.mse_loss(q1, target) + F.mse_loss(q2, target)
+            descend(self.critic_optimizer, critic_loss)
+            if report:
+                metrics["loss"] = critic_loss.item()
+                metrics["q_mean"] = 0.5 * (q1.mean() + q2.mean()).item()
+            if self.updates % c.policy_delay == 0:
+                actor_loss = -self.critic.first(b["obs"], self.actor(b["obs"])).mean()
+                descend(self.actor_optimizer, actor_loss)
+                polyak_update(self.actor_target, self.actor, c.tau)
+                polyak_update(self.critic_target, self.critic, c.tau)
+                if report:
+                    metrics["actor_loss"] = actor_loss.item()
         return metrics

@@ -4,6 +4,7 @@
     pixelreach-bench learn [--seeds ...] [--jobs 2] [-- train.py overrides]
     pixelreach-bench sac [--seeds ...] [--episodes 300] [-- train.py overrides]
     pixelreach-bench learner [--repeats 5] [--no-sb3] [--no-lstm]   (see bench_learner.py)
+    pixelreach-bench backward [--repeats 7] [--updates 200]          (see bench_backward.py)
     pixelreach-bench shortest [--random 20] [--runs RUN ...] [-- train.py overrides]
 
 ``env`` is bench_env.py's; each subcommand is a ``cmd_*`` function registered in
@@ -136,9 +137,10 @@ def build_parser() -> argparse.ArgumentParser:
     sac.add_argument("overrides", nargs="*", help="train.py overrides after +experiment=reach_sac")
     sac.set_defaults(func=cmd_sac)
 
-    from pixelreach.tools import bench_learner, shortest
+    from pixelreach.tools import bench_backward, bench_learner, shortest
 
     bench_learner.add_parser(sub)
+    bench_backward.add_parser(sub)
     shortest.add_parser(sub)
     return parser
 

@@ -56,6 +56,14 @@ def __getattr__(name: str) -> type:
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
+def default_of(agent: Any, key: str) -> Any:
+    """The declared default of field ``key`` of an agent config (an instance or its class; a
+    plain config class or its schema)."""
+    cls = agent if isinstance(agent, type) else type(agent)
+    field = {f.name: f for f in dataclasses.fields(cls)}[key]
+    return field.default_factory() if field.default is dataclasses.MISSING else field.default
+
+
 def kind_of(agent_cfg: Any) -> str:
     """The agent kind of a schema instance (its class decides; ``kind`` must agree)."""
     for kind in kinds():

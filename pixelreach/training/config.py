@@ -90,9 +90,9 @@ class TrainConfig:
 class Config:
     seed: int = 0
     """Seeds torch, numpy, the env and the agent."""
-    lr: float = 0.01
-    """Learning rate (per optimizer step); agent.lr follows it (set lr, not agent.lr). Each agent
-    group sets its own default: dqn 0.01 (the report's LEARNING_RATE), sac and td3 3e-4."""
+    lr: float | None = None
+    """Learning rate (per optimizer step); agent.lr follows it (set lr, not agent.lr). Unset, it
+    is the chosen agent's own default, declared once in its config dataclass."""
     device: str = "auto"
     """"auto" (cuda when available), "cpu" or "cuda"."""
     env: EnvConfig = field(default_factory=EnvConfig)
@@ -103,6 +103,10 @@ class Config:
 
     def __post_init__(self):
         self.agent = agents.as_schema(self.agent)
+        if self.lr is None:  # Config() in Python: the agent's own default, as the YAML's resolver
+            self.lr = self.agent.lr
+        elif self.agent.lr == agents.default_of(self.agent, "lr"):
+            self.agent.lr = self.lr  # lr set, agent.lr left at its default: it follows
         self.validate()
 
     def validate(self) -> Config:
@@ -167,6 +171,12 @@ def output_subdir_of(resume: str | None) -> str | None:
     return None if resume else ".hydra"
 
 
+def agent_default(key: str, *, _root_: DictConfig) -> Any:
+    """``${agent_default:lr}``: the chosen agent's own default of ``key``, read from its schema,
+    so the top-level lr repeats no number of an agent's."""
+    return agents.default_of(OmegaConf.get_type(_root_, "agent"), key)
+
+
 def stamp() -> str:
     """A run or sweep directory name: the time to the microsecond and the process id, so two
     runs started in the same second never share a directory."""
@@ -176,7 +186,12 @@ def stamp() -> str:
 def register() -> None:
     ConfigStore.instance().store(name="schema", node=Config)
     agents.register()
-    for name, fn in (("run_dir", run_dir_of), ("output_subdir", output_subdir_of)):
+    resolvers = (
+        ("run_dir", run_dir_of),
+        ("output_subdir", output_subdir_of),
+        ("agent_default", agent_default),
+    )
+    for name, fn in resolvers:
         if not OmegaConf.has_resolver(name):
             OmegaConf.register_new_resolver(name, fn)
     if not OmegaConf.has_resolver("stamp"):  # cached: every reader of one config sees one name

@@ -90,104 +90,131 @@ def train(
     """Train (or resume, with cfg.train.resume) one run; its results.json figures. A resume
     keeps the run's own config, but for the device and the train.* keys in ``named`` (all of
     cfg.train when None)."""
-    bundle = None
-    if cfg.train.resume:
-        try:
-            bundle = checkpoint.load(cfg.train.resume)
-        except checkpoint.CheckpointError as err:
-            raise checkpoint.CheckpointError(f"train.resume={cfg.train.resume}: {err}") from None
-    if bundle is not None:
-        saved = Config.from_dict(bundle["config"])
-        settings = resume.train_settings(saved.train, cfg.train, named)
-        cfg = replace(saved, train=settings, device=cfg.device)
-    torch.set_num_threads(cfg.train.torch_threads or 1)
-    device = pick_device(cfg.device)
-    random.seed(cfg.seed)
-    np.random.seed(cfg.seed)
-    torch.manual_seed(cfg.seed)
-    env = PixelReachEnv(**env_kwargs(cfg))
-    agent = make_agent(cfg.agent, env, device, cfg.seed)
-    prog = Progress(tally=Tally(win_reward=cfg.env.reward_k))
-    heldout = HeldOut(env_kwargs(cfg), env, cfg.train) if cfg.train.eval_every else None
-    if cfg.train.curriculum:
-        env.set_difficulty(cfg.train.curriculum_start)  # a resume restores its own level
-    if bundle is not None:
-        agent.load_state_dict(bundle["agent"])
-        prog = Progress.from_dict(bundle["progress"])
-        obs = env.set_state(bundle["env"])
-        checkpoint.restore_rng(bundle["rng"])
-    clock = Clock(prog.wall_seconds)
-    log = RunLog(
-        run_dir,
-        purge_step=prog.episode + 1 if bundle else None,
-        purge_agent_step=prog.steps + 1 if bundle else None,
-    )
-    log.hyperparameters(flat_config(cfg))
-    bar = tqdm(
-        total=cfg.train.episodes,
-        initial=prog.episode,
-        unit="ep",
-        dynamic_ncols=True,
-        disable=not cfg.train.progress or in_sweep,
-    )
-
-    saved = {"episode": prog.episode if bundle is not None else None}  # the last good one
-
-    def save() -> Path:
-        saved["episode"] = prog.episode
-        prog.wall_seconds = clock.total()
-        bundle = {
-            "agent": agent.state_dict(),
-            "env": env.get_state(),
-            "progress": prog.to_dict(),
-            "rng": checkpoint.rng_states(),
-            "config": asdict(cfg),
-        }
-        return checkpoint.save(bundle, run_dir / checkpoint.FILENAME)
-
+    cfg, bundle = resumed(cfg, named)
+    run = Run(cfg, run_dir, bundle, quiet=in_sweep)
     try:
         with StopFlag() as stop:
-            while prog.episode < cfg.train.episodes:
-                if not prog.in_episode:
-                    obs, info = env.reset(seed=cfg.seed if prog.episode == 0 else None)
-                    agent.begin_episode(obs)
-                    prog.in_episode, prog.current = True, Episode()
-                action = agent.act(obs)
-                obs, reward, terminated, truncated, info = env.step(action)
-                agent.observe(action, reward, obs, terminated, truncated)
-                update = agent.learn()
-                prog.steps += 1
-                prog.current.add(reward, info, update)
-                if update and not all(map(math.isfinite, update.values())):
-                    # Not saved: the update already wrote NaN into the networks.
-                    raise NonFiniteError(
-                        f"non-finite loss or Q value at agent step {prog.steps} ({update}); "
-                        f"{kept(run_dir, saved['episode'])}; {diverged.advice(cfg, reward)}"
-                    )
-                if terminated or truncated:
-                    stats = prog.end_episode(info, reward, agent.exploration)
-                    if agent.exploration_tag:  # e.g. the DQN's epsilon keeps its own tag
-                        stats[agent.exploration_tag] = stats["exploration"]
-                    end_episode(prog, stats, log, bar)
-                    if heldout is not None and heldout.due(prog.episode):
-                        figures = heldout.evaluate(agent, prog.episode, prog.evals)
-                        log.evaluation(prog.episode, figures, prog.steps)
-                    if prog.episode % cfg.train.checkpoint_every == 0:
-                        save()
+            while run.prog.episode < cfg.train.episodes:
+                run.step()
                 if stop.raised:
                     raise Interrupted(
-                        f"interrupted at episode {prog.episode}, step {prog.steps}; "
-                        f"resume with train.resume={save().parent}"
+                        f"interrupted at episode {run.prog.episode}, step {run.prog.steps}; "
+                        f"resume with train.resume={run.save().parent}"
                     )
-        save()
+        run.save()
         with StopFlag() as stop:
-            return finish(cfg, run_dir, prog, agent, log, stop)
+            return finish(cfg, run_dir, run.prog, run.agent, run.log, stop)
     finally:
-        bar.close()
-        log.close()
-        env.close()
-        if heldout is not None:
-            heldout.close()
+        run.close()
+
+
+def resumed(cfg: Config, named: frozenset[str] | None) -> tuple[Config, dict | None]:
+    """The config to run and, for train.resume, the checkpoint bundle to continue from."""
+    if not cfg.train.resume:
+        return cfg, None
+    try:
+        bundle = checkpoint.load(cfg.train.resume)
+    except checkpoint.CheckpointError as err:
+        raise checkpoint.CheckpointError(f"train.resume={cfg.train.resume}: {err}") from None
+    saved = Config.from_dict(bundle["config"])
+    settings = resume.train_settings(saved.train, cfg.train, named)
+    return replace(saved, train=settings, device=cfg.device), bundle
+
+
+class Run:
+    """One run's parts (env, agent, progress, held-out evaluation, logs) and its agent step."""
+
+    def __init__(self, cfg: Config, run_dir: Path, bundle: dict | None, quiet: bool = False):
+        self.cfg, self.run_dir = cfg, run_dir
+        torch.set_num_threads(cfg.train.torch_threads or 1)
+        device = pick_device(cfg.device)
+        random.seed(cfg.seed)
+        np.random.seed(cfg.seed)
+        torch.manual_seed(cfg.seed)
+        self.env = env = PixelReachEnv(**env_kwargs(cfg))
+        self.agent = make_agent(cfg.agent, env, device, cfg.seed)
+        self.prog = Progress(tally=Tally(win_reward=cfg.env.reward_k))
+        self.heldout = HeldOut(env_kwargs(cfg), env, cfg.train) if cfg.train.eval_every else None
+        if cfg.train.curriculum:
+            env.set_difficulty(cfg.train.curriculum_start)  # a resume restores its own level
+        self.obs = None
+        self.saved_at = None  # the episode of the last good checkpoint
+        if bundle is not None:
+            self.agent.load_state_dict(bundle["agent"])
+            self.prog = Progress.from_dict(bundle["progress"])
+            self.obs = env.set_state(bundle["env"])
+            checkpoint.restore_rng(bundle["rng"])
+            self.saved_at = self.prog.episode
+        prog = self.prog
+        self.clock = Clock(prog.wall_seconds)
+        self.log = RunLog(
+            run_dir,
+            purge_step=prog.episode + 1 if bundle else None,
+            purge_agent_step=prog.steps + 1 if bundle else None,
+        )
+        self.log.hyperparameters(flat_config(cfg))
+        self.bar = tqdm(
+            total=cfg.train.episodes,
+            initial=prog.episode,
+            unit="ep",
+            dynamic_ncols=True,
+            disable=not cfg.train.progress or quiet,
+        )
+
+    def step(self) -> None:
+        """One agent step: act, env step, store, learn; and the episode's end when it ends."""
+        env, agent, prog = self.env, self.agent, self.prog
+        if not prog.in_episode:
+            self.obs, _ = env.reset(seed=self.cfg.seed if prog.episode == 0 else None)
+            agent.begin_episode(self.obs)
+            prog.in_episode, prog.current = True, Episode()
+        action = agent.act(self.obs)
+        self.obs, reward, terminated, truncated, info = env.step(action)
+        agent.observe(action, reward, self.obs, terminated, truncated)
+        update = agent.learn()
+        prog.steps += 1
+        prog.current.add(reward, info, update)
+        if update and not all(map(math.isfinite, update.values())):
+            # Not saved: the update already wrote NaN into the networks.
+            raise NonFiniteError(
+                f"non-finite loss or Q value at agent step {prog.steps} ({update}); "
+                f"{kept(self.run_dir, self.saved_at)}; {diverged.advice(self.cfg, reward)}"
+            )
+        if terminated or truncated:
+            self.episode_ended(info, reward)
+
+    def episode_ended(self, info: dict, reward: float) -> None:
+        """Log the episode; held-out evaluation and checkpoint when due."""
+        prog, agent = self.prog, self.agent
+        stats = prog.end_episode(info, reward, agent.exploration)
+        if agent.exploration_tag:  # e.g. the DQN's epsilon keeps its own tag
+            stats[agent.exploration_tag] = stats["exploration"]
+        end_episode(prog, stats, self.log, self.bar)
+        if self.heldout is not None and self.heldout.due(prog.episode):
+            figures = self.heldout.evaluate(agent, prog.episode, prog.evals)
+            self.log.evaluation(prog.episode, figures, prog.steps)
+        if prog.episode % self.cfg.train.checkpoint_every == 0:
+            self.save()
+
+    def save(self) -> Path:
+        """The whole run as a data-only checkpoint, written atomically."""
+        self.saved_at = self.prog.episode
+        self.prog.wall_seconds = self.clock.total()
+        bundle = {
+            "agent": self.agent.state_dict(),
+            "env": self.env.get_state(),
+            "progress": self.prog.to_dict(),
+            "rng": checkpoint.rng_states(),
+            "config": asdict(self.cfg),
+        }
+        return checkpoint.save(bundle, self.run_dir / checkpoint.FILENAME)
+
+    def close(self) -> None:
+        self.bar.close()
+        self.log.close()
+        self.env.close()
+        if self.heldout is not None:
+            self.heldout.close()
 
 
 def kept(run_dir: Path, episode: int | None) -> str:
