@@ -13,13 +13,12 @@ the median over the repeats, so a drift in the machine's load hits every variant
 from __future__ import annotations
 
 import statistics
-import time
 
 import numpy as np
 import torch
 
 from pixelreach.sac import SACAgent, SACConfig, TD3Agent, TD3Config
-from pixelreach.tools.bench_env import interleave, machine_info, now
+from pixelreach.tools.bench_env import interleave, machine_info, now, timed_calls
 
 AGENTS = {"sac": (SACAgent, SACConfig), "td3": (TD3Agent, TD3Config)}
 SIZES = {"reach_sac": ((64, 64), 128), "papers": ((256, 256), 256)}  # (hidden, batch)
@@ -60,18 +59,10 @@ def bench_backward(repeats: int = 7, updates: int = 200) -> dict:
         for backward in ("manual", "autograd")
     }
 
-    def block(agent):
-        def timed() -> float:
-            t0 = time.perf_counter()
-            for _ in range(updates):
-                agent.learn()
-            return (time.perf_counter() - t0) / updates
-
-        return timed
-
     for agent in variants.values():  # warm-up: first calls allocate
         agent.learn()
-    times = interleave({name: block(agent) for name, agent in variants.items()}, repeats)
+    blocks = {name: timed_calls(agent.learn, updates) for name, agent in variants.items()}
+    times = interleave(blocks, repeats)
     ms = {name: round(statistics.median(t) * 1e3, 4) for name, t in times.items()}
     ratios = {}
     for name in ms:

@@ -54,6 +54,18 @@ def interleave(blocks: dict[str, Callable[[], float]], repeats: int) -> dict[str
     return out
 
 
+def timed_calls(call: Callable[[], object], n: int) -> Callable[[], float]:
+    """A block for interleave(): ``n`` calls of ``call``; it returns the seconds per call."""
+
+    def run() -> float:
+        t0 = time.perf_counter()
+        for _ in range(n):
+            call()
+        return (time.perf_counter() - t0) / n
+
+    return run
+
+
 def now() -> str:
     return datetime.now(timezone.utc).isoformat(timespec="seconds")
 

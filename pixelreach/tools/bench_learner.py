@@ -31,7 +31,7 @@ from typing import Any
 import torch
 
 from pixelreach.dqn import AgentConfig, DQNAgent
-from pixelreach.tools.bench_env import interleave
+from pixelreach.tools.bench_env import interleave, timed_calls
 from pixelreach.tools.bench_loops import EnvLoop, bench_lstm, bench_sb3, make_env
 from pixelreach.tools.filled import filled_agent
 
@@ -69,13 +69,7 @@ def bench_update(repeats: int, updates: int = 30, batch: int = 8) -> dict[str, A
     agents = {name: _variant_agent(kw, batch) for name, kw in UPDATE_VARIANTS.items()}
 
     def block(agent: DQNAgent) -> Callable[[], float]:
-        def run() -> float:
-            t0 = time.perf_counter()
-            for _ in range(updates):
-                agent.learn()
-            return (time.perf_counter() - t0) / updates
-
-        return run
+        return timed_calls(agent.learn, updates)
 
     for agent in agents.values():  # warm-up: allocator, oneDNN primitive caches
         block(agent)()
