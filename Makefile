@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 # machines; elsewhere pick your own, e.g. `make install TORCH=torch`.
 TORCH  ?= torch==2.13.0
 
-.PHONY: help install test test-slow test-wheel golden lint format bench bench-learn study reproduce clean
+.PHONY: help install test test-slow test-wheel package golden lint format docs docs-serve bench bench-learn study reproduce clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-12s %s\n", $$1, $$2}'
@@ -14,7 +14,7 @@ help:  ## list the targets
 install:  ## create .venv and install pixelreach (editable) with the dev tools
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet "$(TORCH)" || $(BIN)/pip install --quiet "torch>=2.2"
-	$(BIN)/pip install --quiet -e ".[dev]"
+	$(BIN)/pip install --quiet -e ".[dev,docs]"
 
 test:  ## the default test suite, one worker per core (a few minutes on 2 cores)
 	$(BIN)/python -m pytest -q -n auto
@@ -24,6 +24,18 @@ test-slow:  ## the slow tests only: learning on the real arm, long CLI scenarios
 
 test-wheel:  ## build the wheel, install it in a fresh venv, train/evaluate/study from elsewhere
 	TORCH="$(TORCH)" $(BIN)/python -m pytest -q -m wheel tests/test_wheel.py
+
+package:  ## build the sdist and wheel into dist/ and check their metadata (twine check)
+	rm -rf dist
+	$(BIN)/python -m build --outdir dist . > /dev/null
+	$(BIN)/twine check --strict dist/*
+
+docs:  ## regenerate the config reference, then build the site strictly -> site/
+	$(BIN)/python -m pixelreach.tools.config_reference docs/config-reference.md
+	$(BIN)/mkdocs build --strict
+
+docs-serve:  ## serve the site with live reload on http://127.0.0.1:8000
+	$(BIN)/mkdocs serve
 
 golden:  ## record this machine's golden digests from the reference commit (tests/golden/sets.json)
 	$(BIN)/python -m tests.golden.record

@@ -4,12 +4,26 @@ from __future__ import annotations
 
 import sys
 
-COMMANDS = ("train", "evaluate", "study", "bench", "reproduce", "lesson")
+COMMANDS = {
+    "train": "train an agent (pixelreach-train; Hydra overrides, e.g. lr=0.01 objective=gripper)",
+    "evaluate": "play a trained run's policy (pixelreach-evaluate checkpoint=<run dir>)",
+    "study": "tables and figures of a sweep (pixelreach-study latest)",
+    "bench": "speed and learning benchmarks (pixelreach-bench env|learn|sac|learner|...)",
+    "reproduce": "the report's sessions, lr study and original agent (pixelreach-reproduce)",
+    "lesson": "the course page's hill climber and claims (python -m pixelreach.lesson)",
+}
+USAGE = f"usage: python -m pixelreach {{{','.join(COMMANDS)}}} [arguments]"
 
 
 def main() -> int:
+    if len(sys.argv) >= 2 and sys.argv[1] in ("-h", "--help"):
+        print(USAGE + "\n\ncommands:")
+        for name, what in COMMANDS.items():
+            print(f"  {name:<10} {what}")
+        print("\n`python -m pixelreach <command> --help` shows a command's own options.")
+        return 0
     if len(sys.argv) < 2 or sys.argv[1] not in COMMANDS:
-        print(f"usage: python -m pixelreach {{{','.join(COMMANDS)}}} [arguments]", file=sys.stderr)
+        print(USAGE + " (--help lists them)", file=sys.stderr)
         return 2
     command = sys.argv.pop(1)
     sys.argv[0] = f"pixelreach-{command}"

@@ -45,9 +45,7 @@ def schema_for(path: Path) -> type:
     return Top
 
 
-@pytest.mark.parametrize(
-    "path", [CONF / "config.yaml", *sorted((CONF / "agent").glob("*.yaml"))], ids=lambda p: p.name
-)
+@pytest.mark.parametrize("path", [CONF / "config.yaml"], ids=lambda p: p.name)
 def test_the_files_that_compose_the_defaults_repeat_none(path):
     data = OmegaConf.to_container(OmegaConf.load(path), resolve=False)
     data.pop("defaults", None)

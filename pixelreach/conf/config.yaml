@@ -3,7 +3,7 @@
 # The agent group comes before _self_, which ties agent.lr to the one top-level lr.
 defaults:
   - schema
-  - agent: dqn  # dqn | sac | td3 (conf/agent)
+  - agent: dqn  # any registered agent (python train.py --help lists them)
   - _self_
   - objective: arm
   - reward: report

@@ -47,15 +47,16 @@ class EnvConfig:
     objective: str = "arm"
     """Which parts may touch the tube: "arm" (any link) or "gripper" (the gripper base only)."""
     reward: str = "report"
-    """report | sparse | shaped | misshaped | potential (pixelreach.env.rewards); report is the
-    tube task's only."""
+    """A registered reward mode (one class each, env/rewards.py); the default, report, is the
+    report's, defined for the tube."""
     control: str = "position"
-    """"position" (target ±joint_delta), "velocity" (velocity ±velocity_delta) or "torque"."""
+    """A registered control mode (one class each, env/actuation.py); the default, position,
+    nudges one joint's target by ±joint_delta per action."""
     dof: int = 2
     """Controlled joints: 2 (base locked, the original) or 3 (base unlocked)."""
     task: str = "tube"
-    """"tube" (touch the tube, the original's) or "point" (bring the tip to a goal point, the
-    lesson's torque-arm task; pixelreach.env.point_reach)."""
+    """A registered task (env/task.py, env/point_reach.py); the default, tube, is the original's:
+    touch the tube."""
     max_steps: int = 100
     """Timeout (agent steps of step_seconds)."""
     step_seconds: float = STEP_SECONDS

@@ -76,13 +76,20 @@ def cmd_learn(args: argparse.Namespace) -> int:
         args.seeds,
         args.jobs,
         {o: episodes[o] for o in args.objectives},
-        Path(args.out).with_suffix(""),
+        Path(args.out).with_suffix("") / now().replace(":", "-"),  # a fresh directory per bench
         args.overrides,
     )
     report = {"benchmark": "learn", "when": now(), "machine": machine_info(), **report}
     print_learn(report)
     print(f"  wrote {write_json(report, args.out)}")
-    return 0 if all("error" not in r for r in report["runs"]) else 1
+    failed = [r for r in report["runs"] if "error" in r]
+    if args.docs and failed:
+        print(f"  not written to docs/: {len(failed)} runs failed", file=sys.stderr)
+    elif args.docs:  # the committed data, and every table rendered from it
+        from pixelreach.tools import tables
+
+        print(f"  wrote {tables.save('learn', report)} and re-rendered its tables")
+    return 1 if failed else 0
 
 
 def cmd_sac(args: argparse.Namespace) -> int:
@@ -125,6 +132,9 @@ def build_parser() -> argparse.ArgumentParser:
     learn.add_argument("--episodes-gripper", type=int, default=300)
     learn.add_argument("--objectives", nargs="+", default=["arm", "gripper"])
     learn.add_argument("--out", default="outputs/bench/learn.json", help="JSON file to write")
+    learn.add_argument(
+        "--docs", action="store_true", help="also write docs/data/learn.json and its tables"
+    )
     learn.add_argument("overrides", nargs="*", help="extra train.py overrides, after --")
     learn.set_defaults(func=cmd_learn)
 

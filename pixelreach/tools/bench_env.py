@@ -16,6 +16,7 @@ import sys
 import time
 from collections.abc import Callable
 from datetime import datetime, timezone
+from pathlib import Path
 from typing import Any
 
 ENV_TARGETS = {
@@ -37,12 +38,32 @@ def machine_info() -> dict[str, Any]:
     return {
         "platform": platform.platform(),
         "processor": platform.processor() or platform.machine(),
+        "cpu": cpu_name(),
         "cpu_count": os.cpu_count(),
         "affinity_cpus": len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None,
         "python": sys.version.split()[0],
         "pybullet": of("pybullet"),
         "torch": of("torch"),
     }
+
+
+def cpu_name() -> str:
+    """The CPU's model name and its widest vector units (what decides the kernels' rounding):
+    "AMD EPYC (AVX-512)", "Intel Xeon ... (AVX-512, AMX)"; the platform's name elsewhere."""
+    name, flags = platform.processor() or platform.machine(), set()
+    try:
+        lines = Path("/proc/cpuinfo").read_text(errors="replace").splitlines()
+    except OSError:
+        lines = []
+    for line in lines:
+        if line.startswith("model name"):
+            name = line.split(":", 1)[1].strip()
+        elif line.startswith("flags"):
+            flags = set(line.split(":", 1)[1].split())
+            break
+    units = [label for flag, label in (("avx512f", "AVX-512"), ("avx2", "AVX2")) if flag in flags]
+    units = units[:1] + (["AMX"] if "amx_tile" in flags else [])
+    return f"{name} ({', '.join(units)})" if units else name
 
 
 def interleave(blocks: dict[str, Callable[[], float]], repeats: int) -> dict[str, list[float]]:

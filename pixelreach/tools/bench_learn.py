@@ -3,7 +3,8 @@
     pixelreach-bench learn [--seeds 0 1 2 3 4] [--jobs 2] [-- extra overrides]
 
 Each run is ``python -m pixelreach train objective=<o> seed=<s> train.episodes=<n>`` in its own
-directory under outputs/bench/learn/; the figures come from its results.json and episodes.csv.
+directory under outputs/bench/learn/<time>/; the figures come from its results.json and
+episodes.csv.
 """
 
 from __future__ import annotations

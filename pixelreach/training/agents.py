@@ -3,16 +3,15 @@ that a saved agent state is sound, all from the registry of pixelreach.agent.
 
 Each agent's hyperparameters are declared once, in its own dataclass (its ``config_cls``). The
 schema of an agent only adds ``kind``, the discriminator that names the agent inside a saved
-config, so a checkpoint rebuilds the right dataclass and agent. Hydra stores each schema as a
-typed node (group ``agent_schema``); conf/agent/<kind>.yaml places it at ``agent`` and sets that
-agent's default ``lr``.
+config, so a checkpoint rebuilds the right dataclass and agent. Hydra stores each schema as the
+typed node of its ``agent=<kind>`` choice; the top-level ``lr`` takes the agent's own default
+through the ``agent_default`` resolver (training/config.py).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import functools
-from importlib import resources
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
@@ -156,13 +155,8 @@ def bad_agent_choice(argv: list[str]) -> str | None:
 
 
 def register() -> None:
-    """The schemas, as Hydra group agent_schema; and, for an agent without a YAML of its own
-    in conf/agent (one registered outside the package), its schema as the agent=<kind> choice."""
+    """Every registered agent as a choice of Hydra's ``agent`` group: its schema, placed at
+    ``agent``. The registry is the only list of them (no YAML per agent)."""
     store = ConfigStore.instance()
-    yamls = {
-        p.name.removesuffix(".yaml") for p in resources.files("pixelreach.conf.agent").iterdir()
-    }
     for kind in kinds():
-        store.store(group="agent_schema", name=kind, node=schema(kind))
-        if kind not in yamls:
-            store.store(group="agent", name=kind, node=schema(kind), package="agent")
+        store.store(group="agent", name=kind, node=schema(kind), package="agent")

@@ -90,6 +90,7 @@ def validated(cfg: DictConfig) -> Config:
 def refuse_unknown_keys(parsed) -> None:
     """A key the schema lacks, however it is spelled (``agent.gama=``, ``+agent.gama=``)."""
     groups = {p.name for p in resources.files("pixelreach.conf").iterdir() if p.is_dir()}
+    groups.add("agent")  # its choices are the agent registry's, stored by agents.register
     # Without agent=, a preset (+experiment=reach_sac) may choose any agent: a key of none is
     # refused here, and the composed config checks the rest against the agent it has.
     kinds = agents.kinds()

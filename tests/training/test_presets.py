@@ -6,6 +6,8 @@ import pytest
 from hydra import compose, initialize_config_module
 from omegaconf import open_dict
 
+from pixelreach.env.registry import CONTROLS, REWARDS
+from pixelreach.training import agents
 from pixelreach.training.config import Config, register, validate
 
 CONF = resources.files("pixelreach.conf")
@@ -15,6 +17,13 @@ def presets(group: str) -> list[str]:
     return sorted(
         p.name.removesuffix(".yaml") for p in (CONF / group).iterdir() if p.name.endswith(".yaml")
     )
+
+
+def agent_choice(kind: str) -> str:
+    """``agent=<kind>`` with a control mode and an observation that agent takes."""
+    cls = agents.AGENTS[kind]
+    control = next(c for c in CONTROLS if CONTROLS[c].actions == cls.actions)
+    return f"agent={kind} env.control={control} env.obs={cls.observations[0]}"
 
 
 def compose_cfg(*overrides: str):
@@ -29,8 +38,7 @@ def compose_cfg(*overrides: str):
     + [f"objective={n}" for n in presets("objective")]
     + [f"reward={n}" for n in presets("reward")]
     + [f"cameras={n}" for n in presets("cameras")]
-    + [f"agent={n}" for n in presets("agent") if n == "dqn"]
-    + [f"agent={n} env.control=torque env.obs=state" for n in presets("agent") if n != "dqn"]
+    + [agent_choice(n) for n in agents.kinds()]
     + [f"+quirks={n}" for n in presets("quirks")]
     + [f"+components={n}" for n in presets("components")]
     + [f"+learner={n}" for n in presets("learner")]
@@ -60,18 +68,11 @@ def test_every_preset_composes_and_validates(override):
 def test_the_groups_are_all_there():
     assert presets("objective") == ["arm", "gripper"]
     assert sorted(presets("cameras")) == ["side", "side_top"]
-    assert set(presets("reward")) == {
-        "report",
-        "linear",
-        "sparse",
-        "shaped",
-        "misshaped",
-        "potential",
-    }
+    assert set(presets("reward")) == set(REWARDS)  # a YAML per registered mode, no other
     assert {"debug", "report", "lr_study", "tune", "original", "quirks"} <= set(
         presets("experiment")
     )
-    assert presets("agent") == ["dqn", "sac", "td3"]
+    assert agents.kinds() == ("dqn", "sac", "td3")  # the agent group: the registry, no YAML
     assert presets("learner") == ["adam_ddqn"]
     assert {"all", "none"} <= set(presets("quirks")) and {"all", "none"} <= set(
         presets("components")

@@ -1,0 +1,38 @@
+"""Help as a Python and Hydra user expects it: every entry point answers --help with exit 0,
+and lists only what can be chosen."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, *args], cwd=ROOT, capture_output=True, text=True, timeout=120
+    )
+
+
+def test_python_m_pixelreach_help_lists_the_commands():
+    from pixelreach.__main__ import COMMANDS
+
+    proc = run("-m", "pixelreach", "--help")
+    assert proc.returncode == 0, proc.stderr
+    assert all(f"  {name}" in proc.stdout for name in COMMANDS)
+
+
+def test_an_unknown_command_is_one_line_and_exit_2():
+    proc = run("-m", "pixelreach", "nope")
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "--help" in proc.stderr
+
+
+def test_train_help_lists_only_groups_a_user_can_choose():
+    proc = run("train.py", "--help")
+    assert proc.returncode == 0, proc.stderr
+    groups = proc.stdout.split("== Configuration groups ==", 1)[1].split("== Config ==", 1)[0]
+    listed = {line.split(":", 1)[0] for line in groups.splitlines() if ": " in line}
+    assert "agent" in listed and "agent_schema" not in listed
+    assert "agent: dqn, sac, td3" in groups  # the registry's names
