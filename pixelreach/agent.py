@@ -31,7 +31,6 @@ class Agent(abc.ABC):
     actions: ClassVar[str]  # "discrete" or "continuous": the control modes it can drive
     observations: ClassVar[tuple[str, ...]]  # the env.obs kinds it can read
     divergence_knobs: ClassVar[tuple[str, ...]] = ("lr",)  # what to try when it diverges
-    exploration_tag: ClassVar[str | None] = None  # its own name for exploration(), if any
 
     cfg: Any
     seed: int

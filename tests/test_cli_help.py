@@ -36,3 +36,24 @@ def test_train_help_lists_only_groups_a_user_can_choose():
     listed = {line.split(":", 1)[0] for line in groups.splitlines() if ": " in line}
     assert "agent" in listed and "agent_schema" not in listed
     assert "agent: dqn, sac, td3" in groups  # the registry's names
+
+
+def test_evaluate_help_lists_its_own_keys_not_trains_groups():
+    from omegaconf import OmegaConf
+
+    from pixelreach.training.evaluate import EvalConfig
+
+    proc = run("evaluate.py", "--help")
+    assert proc.returncode == 0, proc.stderr
+    assert "Configuration groups" not in proc.stdout and "objective:" not in proc.stdout
+    assert all(f"{key}:" in proc.stdout for key in OmegaConf.structured(EvalConfig))
+
+
+def test_into_a_log_file_the_progress_is_a_line_per_checkpoint_not_redraws(tmp_path):
+    proc = run(
+        "train.py", "+experiment=debug", "train.progress=true", f"hydra.run.dir={tmp_path / 'r'}"
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "\r" not in proc.stderr and "\r" not in proc.stdout  # no bar redraws
+    lines = [line for line in proc.stdout.splitlines() if line.startswith("episode ")]
+    assert [line.split(":")[0] for line in lines] == ["episode 3/6", "episode 6/6"]

@@ -35,17 +35,24 @@ def declared(schema: type, dotted: str):
 
 
 def schema_for(path: Path) -> type:
-    """The top-level schema a file's keys are under: an agent file's own agent, else the DQN's."""
-    kind = path.stem if path.parent.name == "agent" else agents.DEFAULT
+    """The schema a file's keys are under: evaluate's, or train's with the default agent."""
+    if path.name == "evaluate.yaml":
+        from pixelreach.training.evaluate import EvalConfig
+
+        return EvalConfig
 
     @dataclasses.dataclass
     class Top(Config):
-        agent: agents.schema(kind) = dataclasses.field(default_factory=agents.schema(kind))
+        agent: agents.schema(agents.DEFAULT) = dataclasses.field(
+            default_factory=agents.schema(agents.DEFAULT)
+        )
 
     return Top
 
 
-@pytest.mark.parametrize("path", [CONF / "config.yaml"], ids=lambda p: p.name)
+@pytest.mark.parametrize(
+    "path", [CONF / "config.yaml", CONF / "evaluate.yaml"], ids=lambda p: p.name
+)
 def test_the_files_that_compose_the_defaults_repeat_none(path):
     data = OmegaConf.to_container(OmegaConf.load(path), resolve=False)
     data.pop("defaults", None)

@@ -45,7 +45,6 @@ class DQNAgent(Agent):
     actions = "discrete"  # 2·dof moves: a joint up or down (env.control=position, velocity)
     observations = ("pixels",)
     divergence_knobs = ("lr", "agent.grad_clip")
-    exploration_tag = "epsilon"
 
     def __init__(
         self,

@@ -30,10 +30,13 @@ def kinds() -> tuple[str, ...]:
     return tuple(sorted(AGENTS))
 
 
-@functools.cache
 def schema(kind: str) -> type:
     """The Hydra schema of agent ``kind``: its config dataclass plus ``kind``."""
-    cls = AGENTS[kind]
+    return _schema(kind, AGENTS[kind])
+
+
+@functools.cache  # per class: a name registered again (a test's toy) gets its own schema
+def _schema(kind: str, cls: type[Agent]) -> type:
     name = f"{kind.upper()}Schema"
     made = dataclasses.make_dataclass(
         name,

@@ -41,7 +41,8 @@ class TrainConfig:
     torch_threads: int = 0
     """torch intra-op threads; 0 = 1 (fastest for this small net, and safe in parallel sweeps)."""
     progress: bool = True
-    """Show a progress bar."""
+    """Show a progress bar on a terminal; into a log file (stderr not a terminal), one line per
+    checkpoint instead of the bar's redraws."""
     eval_every: int = 0
     """Held-out evaluation period (episodes; 0 = none): greedy episodes on a fixed set of target
     placements spanning the task's range, logged as eval/reach_rate and in results.json."""

@@ -40,14 +40,15 @@ RENDERS = ("none", "human")
 class EvalConfig:
     checkpoint: str = MISSING
     """A run directory or its checkpoint.pt."""
-    episodes: int = 100
-    """Greedy episodes to run."""
+    episodes: int | None = None
+    """Greedy episodes to run; unset: 100, or every placement of a placement set (with one, at
+    most that many: its first ones)."""
     seed: int = 0
     """Env seed of the first episode; episode k is reset with seed + k (placements=heldout:
     the run's train.eval_seed, as its evaluations were)."""
     placements: str = "none"
     """"none" (episode k reset with seed + k), "heldout" (the run's held-out set, played as
-    training played it: its train.eval_episodes placements, episodes and seed ignored) or a JSON
+    training played it: its train.eval_episodes placements, the seed ignored) or a JSON
     file of reset-options dicts."""
     sim_gap: Any = False
     """false (clean arm) | true (the default preset) | a preset: none, mild, default, harsh."""
@@ -60,6 +61,9 @@ class EvalConfig:
     """"none" or "human" (watch in the pybullet GUI; needs a display)."""
     device: str = "cpu"
     """"cpu", "cuda" or "auto"."""
+
+
+DEFAULT_EPISODES = 100  # episodes=null without placements
 
 
 class EvalError(Exception):
@@ -86,7 +90,7 @@ def cli(cfg: DictConfig) -> dict:
 
 def check(args: EvalConfig) -> str | None:
     """The sim-gap preset (None = clean), after checking every argument."""
-    if args.episodes < 1:
+    if args.episodes is not None and args.episodes < 1:
         raise EvalError(f"episodes={args.episodes} must be >= 1")
     if not 0.0 <= args.epsilon <= 1.0:
         raise EvalError(f"epsilon={args.epsilon} must lie within [0, 1]")
@@ -189,16 +193,24 @@ def evaluate(args: EvalConfig) -> dict:
 def placements_of(args: EvalConfig, env: PixelReachEnv, cfg: Config) -> list[dict | None]:
     """Reset options per episode: None (seeded resets), the held-out set, or a file's."""
     if args.placements == "none":
-        return [None] * args.episodes
+        return [None] * (DEFAULT_EPISODES if args.episodes is None else args.episodes)
     if args.placements == "heldout":
-        return env.evaluation_placements(cfg.train.eval_episodes, cfg.train.eval_seed)
-    try:
-        chosen = json.loads(Path(args.placements).read_text())
-    except (OSError, ValueError) as err:
-        raise EvalError(f"placements={args.placements}: {err}") from None
-    if not isinstance(chosen, list) or not chosen or not all(isinstance(p, dict) for p in chosen):
-        raise EvalError(f"placements={args.placements}: must hold a list of reset-options dicts")
-    return chosen
+        chosen = env.evaluation_placements(cfg.train.eval_episodes, cfg.train.eval_seed)
+    else:
+        try:
+            chosen = json.loads(Path(args.placements).read_text())
+        except (OSError, ValueError) as err:
+            raise EvalError(f"placements={args.placements}: {err}") from None
+        ok = isinstance(chosen, list) and chosen and all(isinstance(p, dict) for p in chosen)
+        if not ok:
+            why = "must hold a list of reset-options dicts"
+            raise EvalError(f"placements={args.placements}: {why}")
+    if args.episodes is not None and args.episodes > len(chosen):
+        raise EvalError(
+            f"episodes={args.episodes} exceeds the {len(chosen)} placements of "
+            f"placements={args.placements}: leave episodes unset to play each once"
+        )
+    return chosen if args.episodes is None else chosen[: args.episodes]
 
 
 def run_episodes(

@@ -8,6 +8,7 @@ import json
 import math
 import random
 import signal
+import sys
 import time
 from dataclasses import asdict, replace
 from pathlib import Path
@@ -153,12 +154,14 @@ class Run:
             purge_agent_step=prog.steps + 1 if bundle else None,
         )
         self.log.hyperparameters(flat_config(cfg))
+        shown = cfg.train.progress and not quiet
+        self.lines = shown and not sys.stderr.isatty()  # a log file: a line per checkpoint
         self.bar = tqdm(
             total=cfg.train.episodes,
             initial=prog.episode,
             unit="ep",
             dynamic_ncols=True,
-            disable=not cfg.train.progress or quiet,
+            disable=not shown or self.lines,
         )
 
     def step(self) -> None:
@@ -187,14 +190,19 @@ class Run:
         """Log the episode; held-out evaluation and checkpoint when due."""
         prog, agent = self.prog, self.agent
         stats = prog.end_episode(info, reward, agent.exploration)
-        if agent.exploration_tag:  # e.g. the DQN's epsilon keeps its own tag
-            stats[agent.exploration_tag] = stats["exploration"]
         end_episode(prog, stats, self.log, self.bar)
         if self.heldout is not None and self.heldout.due(prog.episode):
             figures = self.heldout.evaluate(agent, prog.episode, prog.evals)
             self.log.evaluation(prog.episode, figures, prog.steps)
         if prog.episode % self.cfg.train.checkpoint_every == 0:
             self.save()
+            if self.lines:
+                accuracy = prog.tally.summary()["accuracy_last100"]
+                print(
+                    f"episode {prog.episode}/{self.cfg.train.episodes}: accuracy_last100 "
+                    f"{accuracy:.2f}, exploration {stats['exploration']:.3f}, steps {prog.steps}",
+                    flush=True,
+                )
 
     def save(self) -> Path:
         """The whole run as a data-only checkpoint, written atomically."""

@@ -63,7 +63,6 @@ class RunLog:
             ("episode/length", "length"),
             ("episode/final_distance", "final_distance"),
             ("episode/max_tip_speed", "max_tip_speed"),
-            ("train/epsilon", "epsilon"),
             ("train/exploration", "exploration"),
             ("train/loss", "loss"),
             ("train/q_mean", "q_mean"),

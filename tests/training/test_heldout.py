@@ -122,3 +122,17 @@ def test_evaluate_with_epsilon_writes_its_own_file_and_refuses_a_probability_pas
     with pytest.raises(EvalError, match=r"^epsilon=1.5 must lie within \[0, 1\]$"):
         evaluate(EvalConfig(checkpoint=str(run), epsilon=1.5))
     assert sorted(p.name for p in run.iterdir()) == before
+
+
+def test_evaluate_on_the_heldout_set_honours_episodes_or_refuses_more_than_it_has(tmp_path):
+    run = tmp_path / "run"
+    train(line_cfg(eval_every=2, eval_episodes=3), run)
+    whole = evaluate(EvalConfig(checkpoint=str(run), placements="heldout"))
+    assert whole["episodes"] == 3  # unset: every placement once
+    first = evaluate(EvalConfig(checkpoint=str(run), placements="heldout", episodes=2))
+    assert first["episodes"] == 2
+    assert [e["placement"] for e in first["per_episode"]] == [
+        e["placement"] for e in whole["per_episode"][:2]
+    ]
+    with pytest.raises(EvalError, match=r"^episodes=5 exceeds the 3 placements of placements="):
+        evaluate(EvalConfig(checkpoint=str(run), placements="heldout", episodes=5))

@@ -31,7 +31,7 @@ TAGS = [
     "episode/outcome_timeout",
     "episode/outcome_ground",
     "episode/outcome_wrong_contact",
-    "train/epsilon",
+    "train/exploration",
     "train/loss",
     "train/q_mean",
     "episode/final_distance",
