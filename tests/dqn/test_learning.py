@@ -61,7 +61,9 @@ SEEDS = range(5)
     "cfg, steps",
     [  # the report's hyperparameters, feed-forward and recurrent
         (AgentConfig(replay_memory=3000), 1800),
-        (AgentConfig(replay_memory=3000, batch_norm=False), 1800),
+        pytest.param(
+            AgentConfig(replay_memory=3000, batch_norm=False), 1800, marks=pytest.mark.slow
+        ),
         pytest.param(AgentConfig(replay_memory=3000, use_lstm=True), 1200, marks=pytest.mark.slow),
     ],
     ids=["report-defaults", "no-batch-norm", "report-defaults-lstm"],

@@ -139,6 +139,7 @@ def test_a_sound_checkpoint_of_every_agent_passes_both(kind, finished):
     resume.check(finished[kind])
 
 
+@pytest.mark.slow  # two CLI runs; the in-process divergence test above covers every agent
 @pytest.mark.parametrize("kind", ["sac", "td3"])
 def test_a_real_divergence_of_sac_and_td3_is_one_line_with_their_knobs(kind, tmp_path):
     """lr=1e9 diverges for real, within the first updates (this once ended in a traceback)."""
