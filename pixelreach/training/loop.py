@@ -3,11 +3,8 @@ every agent step."""
 
 from __future__ import annotations
 
-import contextlib
-import json
 import math
 import random
-import signal
 import sys
 import time
 from dataclasses import asdict, replace
@@ -17,54 +14,22 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-from pixelreach.camera import frame_strip, write_mp4
 from pixelreach.env import PixelReachEnv
-from pixelreach.training import checkpoint, diverged, resume, startup
+from pixelreach.training import checkpoint, diverged, resume
 from pixelreach.training.agents import make_agent
 from pixelreach.training.config import Config, env_kwargs
-from pixelreach.training.episodes import play_greedy
-from pixelreach.training.files import atomic_path, write_csv, write_json
+from pixelreach.training.finish import finish
 from pixelreach.training.heldout import HeldOut
 from pixelreach.training.metrics import Tally
 from pixelreach.training.progress import Episode, Progress
 from pixelreach.training.runlog import RunLog
+from pixelreach.training.stop import Interrupted, StopFlag
+
+__all__ = ["Interrupted", "NonFiniteError", "StopFlag", "train"]
 
 
 class NonFiniteError(RuntimeError):
     """The loss or a Q value became NaN or infinite."""
-
-
-class Interrupted(Exception):
-    """Ctrl-C or SIGTERM: the run stopped after writing a checkpoint."""
-
-
-class StopFlag:
-    """Turns SIGINT/SIGTERM into a flag the loop checks between steps, so a checkpoint is never
-    taken halfway through an update. A signal recorded while the run was being set up
-    (training/startup.py) is raised as KeyboardInterrupt on entry, once this handler is up."""
-
-    def __init__(self):
-        self.raised = False
-        self._old = {}
-
-    def __enter__(self):
-        for sig in startup.SIGNALS:
-            # Outside the main thread (a threaded launcher) no handler can be installed.
-            with contextlib.suppress(ValueError):
-                self._old[sig] = signal.signal(sig, self._set)
-        try:
-            startup.check()
-        except KeyboardInterrupt:
-            self.__exit__()
-            raise
-        return self
-
-    def _set(self, signum, frame):
-        self.raised = True
-
-    def __exit__(self, *exc):
-        for sig, old in self._old.items():
-            signal.signal(sig, old)
 
 
 def pick_device(name: str) -> str:
@@ -241,73 +206,6 @@ def end_episode(prog: Progress, stats: dict, log: RunLog, bar: tqdm) -> None:
         expl=f"{stats['exploration']:.3f}",
         refresh=False,
     )
-
-
-def finish(cfg: Config, run_dir: Path, prog: Progress, agent, log: RunLog, stop: StopFlag) -> dict:
-    """episodes.csv, a few greedy episodes as video and frame strips, then results.json: a run
-    with results.json is complete, and finishing it again (a resume) records nothing twice."""
-    results = {
-        "episodes": prog.episode,
-        "steps": prog.steps,
-        "wall_seconds": round(prog.wall_seconds, 3),
-        "steps_per_second": round(prog.steps / max(prog.wall_seconds, 1e-9), 1),
-        **prog.tally.summary(),
-        **prog.evals.summary(),
-        "outcomes": dict(prog.tally.counts()),
-        **{
-            f"{k}_last100": float(np.mean([h[k] for h in prog.history[-100:]]))
-            for k in ("final_distance", "max_tip_speed")
-        },
-        "config": asdict(cfg),
-    }
-    if prog.history:
-        write_csv(prog.history, run_dir / "episodes.csv")
-    results["greedy_videos"] = recorded_greedy(run_dir, prog.episode, cfg.train.video_episodes)
-    if results["greedy_videos"] is None:
-        results["greedy_videos"] = record_greedy(cfg, agent, log, run_dir, prog.episode, stop)
-    write_json(results, run_dir / "results.json")
-    return results
-
-
-def recorded_greedy(run_dir: Path, episode: int, wanted: int) -> list[str] | None:
-    """The videos an earlier finish of this very run already recorded, None if it did not."""
-    path = run_dir / "results.json"
-    if not path.is_file():
-        return None
-    done = json.loads(path.read_text())
-    videos = done.get("greedy_videos")
-    if done.get("episodes") != episode or videos is None or len(videos) != wanted:
-        return None
-    return videos if all((run_dir / v).is_file() for v in videos) else None
-
-
-def record_greedy(
-    cfg: Config, agent, log: RunLog, run_dir: Path, step: int, stop: StopFlag
-) -> list[str]:
-    """mp4s first, then every frame strip at once: an interrupt in between leaves whole files
-    only and no image in TensorBoard, so the resume that records them again adds each once."""
-    names, strips = [], []
-    env = PixelReachEnv(**env_kwargs(cfg), render_mode="rgb_array")
-    pixels = cfg.env.obs == "pixels"  # a state observation is no picture: strip the views
-    try:
-        for k in range(cfg.train.video_episodes):
-            played = play_greedy(env, agent, seed=cfg.seed + 1000 + k, frames=pixels, views=True)
-            name = f"greedy_{k}_{played.outcome}.mp4"
-            with atomic_path(run_dir / name) as tmp:
-                write_mp4(played.views, tmp, scale=1)
-            names.append(name)
-            strips.append(frame_strip(played.frames if pixels else played.views))
-            if stop.raised:
-                raise Interrupted(
-                    f"interrupted while recording the greedy videos; the run is trained: "
-                    f"train.resume={run_dir} records them"
-                )
-    finally:
-        env.close()
-    for k, strip in enumerate(strips):
-        log.frames(f"greedy/episode_{k}", strip, step)  # the outcome is in the mp4's name
-    log.writer.flush()
-    return names
 
 
 def flat_config(cfg: Config) -> dict:

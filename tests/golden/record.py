@@ -12,12 +12,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import shutil
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
+
+from pixelreach.tools.bench_env import cpu_name
 
 from .fingerprint import fingerprint
 
@@ -25,7 +26,6 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 SETS = HERE / "sets.json"
 GUARD = HERE / "guard.npz"
-ISA = (("avx512f", "AVX-512"), ("avx2", "AVX2"))
 KINDS = {"env": ("numpy",), "agent": ("torch",)}  # the kernels each kind of digest depends on
 
 RUN_IN_REFERENCE = """
@@ -47,23 +47,9 @@ traj.save_guard(runs, sys.argv[4])
 
 def machine() -> str:
     """The CPU's name and what picks the BLAS kernels, for the record's readers."""
-    name, flags = platform.processor() or platform.machine(), set()
-    cpuinfo = Path("/proc/cpuinfo")
-    lines = cpuinfo.read_text().splitlines() if cpuinfo.exists() else []
-    for line in lines:
-        if line.startswith("model name"):
-            name = line.split(":", 1)[1].strip()
-        elif line.startswith("flags"):
-            flags = set(line.split(":", 1)[1].split())
-            break
-    isa = [label for flag, label in ISA if flag in flags][:1] + (
-        ["AMX"] if "amx_tile" in flags else []
-    )
-    name = f"{name} ({', '.join(isa)})" if isa else name
     coretype = os.environ.get("OPENBLAS_CORETYPE")
-    return (
-        f"{name}, OPENBLAS_CORETYPE={coretype}" if coretype else f"{name}, OPENBLAS_CORETYPE unset"
-    )
+    blas = f"OPENBLAS_CORETYPE={coretype}" if coretype else "OPENBLAS_CORETYPE unset"
+    return f"{cpu_name()}, {blas}"
 
 
 def run_reference(commit: str, tmp: Path) -> tuple[dict, Path]:
