@@ -170,11 +170,19 @@ class Run:
                 )
 
     def save(self) -> Path:
-        """The whole run as a data-only checkpoint, written atomically."""
+        """The whole run as a data-only checkpoint, written atomically; never one whose agent
+        state is not finite, which would replace the last good one."""
+        state = self.agent.state_dict()
+        bad = checkpoint.non_finite(type(self.agent).checked_tensors(state))
+        if bad:
+            raise NonFiniteError(
+                f"the agent state holds NaN or inf ({bad[0]}) at agent step {self.prog.steps}, "
+                f"not saved; {kept(self.run_dir, self.saved_at)}"
+            )
         self.saved_at = self.prog.episode
         self.prog.wall_seconds = self.clock.total()
         bundle = {
-            "agent": self.agent.state_dict(),
+            "agent": state,
             "env": self.env.get_state(),
             "progress": self.prog.to_dict(),
             "rng": checkpoint.rng_states(),

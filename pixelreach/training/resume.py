@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import shlex
 import sys
-from dataclasses import replace
+from dataclasses import asdict, replace
 from datetime import datetime
 from pathlib import Path
 
@@ -95,6 +95,43 @@ def check(
         ) from None
     finally:
         env.close()
+    foreign = not_this_runs(cfg, Path(location))
+    if foreign:
+        raise CheckpointError(f"train.resume={location}: {foreign}")
+
+
+def not_this_runs(cfg: Config, location: Path) -> str | None:
+    """Why a checkpoint belongs to another run than the directory it sits in (the config that
+    directory's run started with, .hydra/config.yaml), or None. Resuming such a file would
+    rewrite this run's history with another's; train.* may differ (a resume sets them)."""
+    run_dir = location.parent if location.suffix == ".pt" else location
+    try:
+        started = run_config(run_dir)
+    except Exception:  # no readable record of its start: nothing to compare with
+        return None
+    if started is None:
+        return None
+    mine, theirs = _leaves(asdict(cfg)), _leaves(asdict(started))
+    # the agent first: a checkpoint of another agent differs in every agent key
+    for key in sorted(set(mine) | set(theirs), key=lambda k: (k != "agent.kind", k)):
+        if key.startswith("train.") or key == "device":
+            continue
+        if mine.get(key) != theirs.get(key):
+            return (
+                f"its checkpoint is another run's: {key}={mine.get(key)!r} where this "
+                f"directory's run started with {key}={theirs.get(key)!r}"
+            )
+    return None
+
+
+def _leaves(tree: dict, prefix: str = "") -> dict:
+    out = {}
+    for key, value in tree.items():
+        if isinstance(value, dict):
+            out |= _leaves(value, f"{prefix}{key}.")
+        else:
+            out[f"{prefix}{key}"] = value
+    return out
 
 
 def named_train_keys(overrides: list[str]) -> frozenset[str]:

@@ -151,3 +151,63 @@ def test_a_real_divergence_of_sac_and_td3_is_one_line_with_their_knobs(kind, tmp
     line = one_line_error(proc)
     assert "non-finite loss" in line and f"agent={kind}'s knobs" in line, line
     assert all(knob in line for knob in AGENTS[kind].divergence_knobs[1:]), line
+
+
+def test_resume_refuses_a_checkpoint_of_another_agents_run(finished, tmp_path):
+    """In process: the DQN run's directory, with the record of its start that Hydra writes."""
+    from omegaconf import OmegaConf
+
+    run = tmp_path / "dqn"
+    shutil.copytree(finished["dqn"], run)
+    (run / ".hydra").mkdir()
+    OmegaConf.save(OmegaConf.structured(tiny_cfg("dqn")), run / ".hydra" / "config.yaml")
+    resume.check(run)  # its own checkpoint: accepted
+    shutil.copyfile(finished["sac"] / "checkpoint.pt", run / "checkpoint.pt")
+    with pytest.raises(checkpoint.CheckpointError, match="another run's: agent.kind='sac'"):
+        resume.check(run)
+
+
+@pytest.mark.slow  # two CLI runs; the test above checks the rule in process
+def test_a_checkpoint_of_another_run_is_refused_and_the_run_dir_is_untouched(finished, tmp_path):
+    """A SAC checkpoint copied into a DQN run's directory: resuming it would rewrite the DQN
+    run's history with the SAC run's."""
+    from tests.training.conftest import one_line_error, run_cli, tree
+
+    dqn = tmp_path / "dqn"
+    proc = run_cli("train.py", *tiny_overrides("dqn", episodes=2), f"hydra.run.dir={dqn}")
+    assert proc.returncode == 0, proc.stderr
+    shutil.copyfile(finished["sac"] / "checkpoint.pt", dqn / "checkpoint.pt")
+    before = tree(dqn)
+    proc = run_cli("train.py", f"train.resume={dqn}")
+    assert proc.returncode == 2
+    line = one_line_error(proc)
+    assert "its checkpoint is another run's: agent.kind='sac'" in line, line
+    assert tree(dqn) == before
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_a_state_gone_non_finite_is_never_saved_over_the_last_good_checkpoint(
+    kind, tmp_path, monkeypatch
+):
+    """NaN in the agent's state with finite losses (an optimizer moment, a replay reward): the
+    next checkpoint is refused, and the one before it stays."""
+    cls = AGENTS[kind]
+    real = cls.state_dict
+
+    def spoilt(self):
+        state = real(self)
+        if self.steps > 16:  # from the third episode on
+            keys = _float_tensors(state)[0]
+            tensor = state
+            for key in keys:
+                tensor = tensor[key]
+            tensor[(0,) * tensor.dim()] = float("nan")
+        return state
+
+    monkeypatch.setattr(cls, "state_dict", spoilt)
+    with pytest.raises(
+        NonFiniteError, match="not saved; the last good checkpoint .episode 2. is kept"
+    ):
+        train(tiny_cfg(kind), tmp_path)
+    bundle = checkpoint.load(tmp_path)
+    assert bundle["progress"]["episode"] == 2 and agents.unsound(bundle) == []
