@@ -18,19 +18,16 @@ import gymnasium as gym
 import numpy as np
 import torch
 
-from pixelreach import checks
 from pixelreach.agent import Agent, register
 from pixelreach.dqn import build
-from pixelreach.dqn.config import AgentConfig
+from pixelreach.dqn.config import AgentConfig, check_env
 from pixelreach.dqn.loss import TDLoss, to_input
 from pixelreach.dqn.network import Hidden, QNetwork
 from pixelreach.dqn.per import PrioritizedReplay
 from pixelreach.dqn.quirks import LateTransitions
-from pixelreach.dqn.replay import ReplayMemory, available_memory_bytes, slots_for
+from pixelreach.dqn.replay import ReplayMemory
 from pixelreach.dqn.sampling import component_batch, stack_frames
 from pixelreach.dqn.schedule import epsilon_at
-
-MIN_FRAME = 29  # pixels: three 5x5 stride-2 convolutions need at least this much
 
 
 @register("dqn")
@@ -235,30 +232,7 @@ class DQNAgent(Agent):
 
     @classmethod
     def check_env(cls, cfg: AgentConfig, env: Any) -> None:
-        cam = env.camera
-        for key in ("width", "height"):
-            checks.require(
-                f"env.camera.{key}",
-                getattr(cam, key),
-                getattr(cam, key) >= MIN_FRAME,
-                f"must be >= {MIN_FRAME} pixels for the DQN's three convolutions",
-            )
-        checks.require(
-            "agent.seq_len",
-            cfg.seq_len,
-            cfg.seq_len <= env.max_steps,
-            f"must be <= env.max_steps={env.max_steps} (a sequence lies within an episode)",
-        )
-        channels = 3 * (1 if env.camera2 is None else 2)  # a second camera stacks 3 more
-        need = slots_for(cfg.replay_memory) * cam.width * cam.height * channels
-        have = available_memory_bytes()
-        checks.require(
-            "agent.replay_memory",
-            cfg.replay_memory,
-            have is None or need <= have,
-            f"of {cam.width}x{cam.height} frames needs {need / 2**30:.1f} GiB, "
-            f"more than the {(have or 0) / 2**30:.1f} GiB available",
-        )
+        check_env(cfg, env)
 
     @classmethod
     def divergence_causes(cls, cfg: AgentConfig) -> list[str]:

@@ -4,8 +4,10 @@ agent's choices, with its bugs fixed; the quirk switches bring those bugs back."
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from pixelreach import checks
+from pixelreach.dqn.replay import available_memory_bytes, slots_for
 
 OPTIMIZERS = ("RMSprop", "Adam")
 GRAD_CLIPS = ("value", "norm", "none")
@@ -205,3 +207,35 @@ QUIRKS = (
 
 # Switches that make the update cheaper without changing what it computes (up to rounding).
 SPEED_SWITCHES = ("channels_last", "fused_optimizer", "bf16")
+
+
+MIN_FRAME = 29  # pixels: three 5x5 stride-2 convolutions need at least this much
+
+
+def check_env(cfg: AgentConfig, env: Any) -> None:
+    """The DQN's bounds that depend on the env's config too (its camera, its episode length),
+    as ConfigError naming the key."""
+    cam = env.camera
+    for key in ("width", "height"):
+        checks.require(
+            f"env.camera.{key}",
+            getattr(cam, key),
+            getattr(cam, key) >= MIN_FRAME,
+            f"must be >= {MIN_FRAME} pixels for the DQN's three convolutions",
+        )
+    checks.require(
+        "agent.seq_len",
+        cfg.seq_len,
+        cfg.seq_len <= env.max_steps,
+        f"must be <= env.max_steps={env.max_steps} (a sequence lies within an episode)",
+    )
+    channels = 3 * (1 if env.camera2 is None else 2)  # a second camera stacks 3 more
+    need = slots_for(cfg.replay_memory) * cam.width * cam.height * channels
+    have = available_memory_bytes()
+    checks.require(
+        "agent.replay_memory",
+        cfg.replay_memory,
+        have is None or need <= have,
+        f"of {cam.width}x{cam.height} frames needs {need / 2**30:.1f} GiB, "
+        f"more than the {(have or 0) / 2**30:.1f} GiB available",
+    )
