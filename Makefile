@@ -32,7 +32,7 @@ package:  ## build the sdist and wheel into dist/ and check their metadata (twin
 
 docs:  ## regenerate the config reference, then build the site strictly -> site/
 	$(BIN)/python -m pixelreach.tools.config_reference docs/config-reference.md
-	$(BIN)/mkdocs build --strict
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict
 
 docs-serve:  ## serve the site with live reload on http://127.0.0.1:8000
 	$(BIN)/mkdocs serve

@@ -18,6 +18,7 @@ from typing import ClassVar
 from pixelreach.env.registry import REWARDS
 
 OUTCOMES = ("win", "wrong_contact", "ground", "timeout")
+TERMINAL = frozenset({"win", "wrong_contact", "ground"})  # outcomes that end an episode
 
 # Table 1 of the report: the continuous reward's parameters per objective.
 TABLE1 = {
@@ -146,9 +147,6 @@ class PotentialReward(RewardMode):
         return {"win": win, "shaping": r.gamma * phi_next - (-s.prev_distance)}
 
 
-ABSORBING = frozenset({"win", "wrong_contact", "ground"})  # the tube's terminal outcomes
-
-
 @dataclass
 class Reward:
     """One episode's reward: the parameters every mode reads, and the low-pass state and the
@@ -193,10 +191,10 @@ class Reward:
     ) -> tuple[float, dict]:
         """Reward of step ``t`` (1-based, the winning step included) that ended ``distance``
         metres from the target with ``outcome`` (None while the episode goes on);
-        ``absorbing``: whether that outcome is terminal (default: the tube's, ABSORBING)."""
+        ``absorbing``: whether that outcome is terminal (default: TERMINAL, the tube's)."""
         delta = self.prev_distance - distance  # > 0 when approaching
         self.avg_delta = low_pass(self.avg_delta, delta, self.alpha)
         prev, self.prev_distance = self.prev_distance, distance
-        absorbing = outcome in ABSORBING if absorbing is None else absorbing
+        absorbing = outcome in TERMINAL if absorbing is None else absorbing
         terms = REWARDS[self.mode].terms(self, Step(outcome, distance, prev, t, absorbing))
         return float(sum(terms.values())), terms

@@ -20,13 +20,11 @@ from pixelreach.env import placement
 from pixelreach.env.objective import WIN_LINKS, classify
 from pixelreach.env.placement import Span
 from pixelreach.env.registry import TASKS
-from pixelreach.env.rewards import TABLE1, Reward, action_penalty
+from pixelreach.env.rewards import TABLE1, TERMINAL, Reward, action_penalty
 from pixelreach.sim import Touch, World, box_distance
 
 if TYPE_CHECKING:
     from pixelreach.env.config import EnvConfig
-
-TERMINAL = frozenset({"win", "wrong_contact", "ground"})
 
 
 class Task:
