@@ -16,6 +16,7 @@ import gymnasium as gym
 import numpy as np
 import torch
 
+from pixelreach.budget import Footprint
 from pixelreach.registry import Registry
 
 AGENTS: Registry[type[Agent]] = Registry("agent")
@@ -90,6 +91,13 @@ class Agent(abc.ABC):
         """Refuse (checks.ConfigError) bounds that come from this agent's config and the env's
         config together; the env's control and obs kinds are checked already."""
         return None
+
+    @classmethod
+    def footprint(cls, cfg: Any, env: Any) -> Footprint:
+        """What a run of this agent will hold and compute (budget.Footprint), estimated from
+        its config and the env's; training refuses one the machine cannot carry. The default
+        estimates nothing, so nothing is refused."""
+        return Footprint()
 
     # ----------------------------------------------------------- checkpoints
 

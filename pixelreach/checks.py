@@ -11,6 +11,8 @@ import math
 import numbers
 from collections.abc import Iterable
 
+FLOAT32_MAX = 3.4028234663852886e38  # the largest finite float32: torch's default dtype
+
 
 class ConfigError(ValueError):
     """A value outside its bound; the message names the key, the value and the bound."""
@@ -45,6 +47,12 @@ def positive(key: str, value, high: float | None = None) -> None:
         require(key, value, value > 0, "must be > 0")
     else:
         require(key, value, 0 < value <= high, f"must be in (0, {high}]")
+
+
+def positive32(key: str, value) -> None:
+    """A finite number > 0 that a float32 holds: torch takes it as one (an lr, a clip)."""
+    positive(key, value)
+    require(key, value, value <= FLOAT32_MAX, "must be <= 3.4e38, the largest float32")
 
 
 def within(key: str, value, low: float, high: float) -> None:

@@ -3,9 +3,12 @@ and lists only what can be chosen."""
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -57,3 +60,24 @@ def test_into_a_log_file_the_progress_is_a_line_per_checkpoint_not_redraws(tmp_p
     assert "\r" not in proc.stderr and "\r" not in proc.stdout  # no bar redraws
     lines = [line for line in proc.stdout.splitlines() if line.startswith("episode ")]
     assert [line.split(":")[0] for line in lines] == ["episode 3/6", "episode 6/6"]
+
+
+def complete(*app: str, line: str) -> set[str]:
+    """What Hydra's bash completion offers for ``line``: the query its shell function runs."""
+    env = {**os.environ, "COMP_LINE": line, "COMP_POINT": str(len(line))}
+    proc = subprocess.run(
+        [*app, "-sc", "query=bash"], cwd=ROOT, env=env, capture_output=True, text=True, timeout=120
+    )
+    assert proc.returncode == 0, proc.stderr
+    return set(proc.stdout.split())
+
+
+def test_tab_completion_offers_the_agents_for_both_spellings():
+    """docs/getting-started.md: `python train.py agent=<TAB>` and `pixelreach-train agent=<TAB>`."""
+    agents = {"agent=dqn", "agent=sac", "agent=td3"}
+    assert agents <= complete(sys.executable, "train.py", line="python train.py agent=")
+    app = Path(sys.executable).with_name("pixelreach-train")
+    if not app.is_file():
+        pytest.skip(f"no installed {app.name} beside {sys.executable}")
+    assert agents <= complete(str(app), line="pixelreach-train agent=")
+    assert agents <= complete(str(app), line=".venv/bin/pixelreach-train agent=")

@@ -19,8 +19,10 @@ import numpy as np
 import torch
 
 from pixelreach.agent import Agent, register
+from pixelreach.budget import Footprint
 from pixelreach.dqn import build
 from pixelreach.dqn.config import AgentConfig, check_env
+from pixelreach.dqn.footprint import footprint
 from pixelreach.dqn.loss import TDLoss, to_input
 from pixelreach.dqn.network import Hidden, QNetwork
 from pixelreach.dqn.per import PrioritizedReplay
@@ -233,6 +235,10 @@ class DQNAgent(Agent):
     @classmethod
     def check_env(cls, cfg: AgentConfig, env: Any) -> None:
         check_env(cfg, env)
+
+    @classmethod
+    def footprint(cls, cfg: AgentConfig, env: Any) -> Footprint:
+        return footprint(cfg, env)
 
     @classmethod
     def divergence_causes(cls, cfg: AgentConfig) -> list[str]:

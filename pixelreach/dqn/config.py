@@ -7,7 +7,6 @@ from dataclasses import dataclass
 from typing import Any
 
 from pixelreach import checks
-from pixelreach.dqn.replay import available_memory_bytes, slots_for
 
 OPTIMIZERS = ("RMSprop", "Adam")
 GRAD_CLIPS = ("value", "norm", "none")
@@ -113,7 +112,8 @@ class AgentConfig:
         """Raise ConfigError ``<prefix><key>=<value> <bound>`` for the first bad field (NaN and
         inf included); return self for chaining."""
         p = prefix
-        for name in ("lr", "eps_decay", "per_eps"):
+        checks.positive32(f"{p}lr", self.lr)
+        for name in ("eps_decay", "per_eps"):
             checks.positive(f"{p}{name}", getattr(self, name))
         for name in (
             "replay_memory",
@@ -127,10 +127,16 @@ class AgentConfig:
             checks.integer(f"{p}{name}", getattr(self, name), 1)
         for name in ("gamma", "eps_start", "eps_end", "per_alpha", "per_beta"):
             checks.within(f"{p}{name}", getattr(self, name), 0.0, 1.0)
+        checks.require(
+            f"{p}eps_end",
+            self.eps_end,
+            self.eps_end <= self.eps_start,
+            f"must be <= {p}eps_start={self.eps_start!r} (epsilon decays from start to end)",
+        )
         checks.choice(f"{p}optimizer", self.optimizer, OPTIMIZERS)
         checks.choice(f"{p}grad_clip", self.grad_clip, GRAD_CLIPS)
         if self.grad_clip != "none":
-            checks.positive(f"{p}grad_clip_value", self.grad_clip_value)
+            checks.positive32(f"{p}grad_clip_value", self.grad_clip_value)
         else:
             checks.finite(f"{p}grad_clip_value", self.grad_clip_value)
         for name in ("target_update", "learning_starts", "augment_shift", "burn_in"):
@@ -187,12 +193,13 @@ class AgentConfig:
             not (quirk and component),
             f"(an original quirk) is not combined with {p}{component}",
         )
-        checks.require(
-            f"{p}batch_size",
-            self.batch_size,
-            self.batch_size <= self.replay_memory,
-            f"must not exceed {p}replay_memory={self.replay_memory}",
-        )
+        for name in ("batch_size", "learning_starts"):  # a batch, the warm-up: within the replay
+            checks.require(
+                f"{p}{name}",
+                getattr(self, name),
+                getattr(self, name) <= self.replay_memory,
+                f"must not exceed {p}replay_memory={self.replay_memory}",
+            )
         return self
 
 
@@ -223,19 +230,17 @@ def check_env(cfg: AgentConfig, env: Any) -> None:
             getattr(cam, key) >= MIN_FRAME,
             f"must be >= {MIN_FRAME} pixels for the DQN's three convolutions",
         )
+    for name in ("seq_len", "n_step", "frame_stack"):  # a sequence, a return, a stack
+        checks.require(
+            f"agent.{name}",
+            getattr(cfg, name),
+            getattr(cfg, name) <= env.max_steps,
+            f"must be <= env.max_steps={env.max_steps} (it spans agent steps of one episode)",
+        )
+    side = min(cam.width, cam.height)
     checks.require(
-        "agent.seq_len",
-        cfg.seq_len,
-        cfg.seq_len <= env.max_steps,
-        f"must be <= env.max_steps={env.max_steps} (a sequence lies within an episode)",
-    )
-    channels = 3 * (1 if env.camera2 is None else 2)  # a second camera stacks 3 more
-    need = slots_for(cfg.replay_memory) * cam.width * cam.height * channels
-    have = available_memory_bytes()
-    checks.require(
-        "agent.replay_memory",
-        cfg.replay_memory,
-        have is None or need <= have,
-        f"of {cam.width}x{cam.height} frames needs {need / 2**30:.1f} GiB, "
-        f"more than the {(have or 0) / 2**30:.1f} GiB available",
+        "agent.augment_shift",
+        cfg.augment_shift,
+        cfg.augment_shift < side,
+        f"must be below the frame's side, {side} pixels (a shift moves the frame within itself)",
     )

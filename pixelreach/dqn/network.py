@@ -7,6 +7,8 @@ from collections import OrderedDict
 import torch
 from torch import nn
 
+from pixelreach.budget import conv_hw
+
 Hidden = tuple[torch.Tensor, torch.Tensor]
 
 
@@ -63,19 +65,17 @@ class QNetwork(nn.Module):
         self.value = nn.Linear(self.head.in_features, 1) if dueling else None
 
     def _trunk_output_size(self) -> int:
-        # A dummy forward in eval mode under no_grad: running statistics stay untouched.
+        # From the convolutions' shapes, not a dummy forward: a network built on the meta
+        # device (pixelreach.budget sizes them there) has no values to run.
         c, h, w = self.in_shape
-        try:
-            with torch.no_grad():
-                self.trunk.eval()
-                n = self.trunk(torch.zeros(1, c, h, w)).shape[1]
-        except RuntimeError as err:  # a conv kernel larger than its input
+        hw = (h, w)
+        for conv in (m for m in self.trunk if isinstance(m, nn.Conv2d)):
+            hw = conv_hw(conv, hw)
+        if min(hw) < 1:  # a conv kernel larger than its input
             raise ValueError(
                 f"QNetwork input {h}x{w} is too small for three 5x5/stride-2 convs (min 29x29)"
-            ) from err
-        finally:
-            self.trunk.train()
-        return int(n)
+            )
+        return int(self.trunk.conv3.out_channels * hw[0] * hw[1])
 
     def _q(self, z: torch.Tensor) -> torch.Tensor:
         if self.value is None:

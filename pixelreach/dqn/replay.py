@@ -16,28 +16,13 @@ few fewer.
 
 from __future__ import annotations
 
-import os
 import warnings
 from typing import Any
 
 import numpy as np
 
+from pixelreach.budget import available_memory_bytes
 from pixelreach.rl import arrays_state, load_arrays
-
-
-def available_memory_bytes() -> int | None:
-    """MemAvailable from /proc/meminfo, else sysconf's available pages, else None."""
-    try:
-        with open("/proc/meminfo", encoding="ascii") as f:
-            for line in f:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except (OSError, ValueError, IndexError):
-        pass
-    try:
-        return int(os.sysconf("SC_AVPHYS_PAGES")) * int(os.sysconf("SC_PAGE_SIZE"))
-    except (AttributeError, OSError, ValueError):
-        return None
 
 
 def slots_for(capacity: int, extra_slots: int | None = None) -> int:

@@ -13,7 +13,9 @@ import numpy as np
 import torch
 
 from pixelreach.agent import Agent
+from pixelreach.budget import Footprint
 from pixelreach.sac.config import OffPolicyConfig
+from pixelreach.sac.footprint import footprint
 from pixelreach.sac.replay import ReplayBuffer
 
 Batch = dict[str, torch.Tensor]
@@ -79,6 +81,10 @@ class OffPolicyAgent(Agent):
         self.steps = 0  # non-greedy act() calls, never reset
         self.updates = 0  # gradient updates (critic steps) taken
         self._obs: np.ndarray | None = None  # the state the next observe() leaves from
+
+    @classmethod
+    def footprint(cls, cfg: OffPolicyConfig, env: Any) -> Footprint:
+        return footprint(cfg, env)
 
     # ------------------------------------------------------------ subclass API
 

@@ -17,6 +17,10 @@ from dataclasses import dataclass
 
 from pixelreach import checks
 
+LOG_STD_BOUND = 20.0  # exp(±40) is a normal float32; exp(±89) is not
+ALPHA_MAX = 1e6  # entropy temperature (reward units per nat)
+TARGET_ENTROPY_BOUND = 1e3  # nats: a squashed Gaussian's is within ±22 per joint
+
 
 @dataclass
 class OffPolicyConfig:
@@ -45,7 +49,7 @@ class OffPolicyConfig:
     def validate(self, prefix: str = "") -> OffPolicyConfig:
         """Raise ConfigError naming the first bad field; return self for chaining."""
         p = prefix
-        checks.positive(f"{p}lr", self.lr)
+        checks.positive32(f"{p}lr", self.lr)
         checks.integer(f"{p}batch_size", self.batch_size, 1)
         checks.integer(f"{p}replay_size", self.replay_size, 1)
         checks.require(
@@ -63,6 +67,12 @@ class OffPolicyConfig:
         bound = "must be a non-empty list of whole numbers >= 1"
         checks.require(f"{p}hidden_sizes", sizes, ok, bound)
         checks.integer(f"{p}learning_starts", self.learning_starts, 0)
+        checks.require(  # the warm-up's random transitions would be overwritten before use
+            f"{p}learning_starts",
+            self.learning_starts,
+            self.learning_starts <= self.replay_size,
+            f"must be <= replay_size={self.replay_size}",
+        )
         checks.integer(f"{p}updates_per_step", self.updates_per_step, 1)
         checks.choice(f"{p}backward", self.backward, ("manual", "autograd"))
         return self
@@ -89,11 +99,18 @@ class SACConfig(OffPolicyConfig):
         checks.require(
             f"{p}autotune", self.autotune, isinstance(self.autotune, bool), "must be a bool"
         )
-        checks.positive(f"{p}alpha_init", self.alpha_init)
+        # alpha weighs entropy (nats) against reward; past these bounds the entropy term, not
+        # the task, is the loss, and alpha's own loss overflows float32 within a few updates
+        checks.positive(f"{p}alpha_init", self.alpha_init, ALPHA_MAX)
         if self.target_entropy is not None:
-            checks.finite(f"{p}target_entropy", self.target_entropy)
-        checks.finite(f"{p}log_std_min", self.log_std_min)
-        checks.finite(f"{p}log_std_max", self.log_std_max)
+            checks.within(
+                f"{p}target_entropy",
+                self.target_entropy,
+                -TARGET_ENTROPY_BOUND,
+                TARGET_ENTROPY_BOUND,
+            )
+        for name in ("log_std_min", "log_std_max"):  # the variance, exp(2 log std), in float32
+            checks.within(f"{p}{name}", getattr(self, name), -LOG_STD_BOUND, LOG_STD_BOUND)
         checks.require(
             f"{p}log_std_max",
             self.log_std_max,

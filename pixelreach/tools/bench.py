@@ -1,8 +1,8 @@
 """Speed benchmarks: figures printed and written to a JSON file, never asserted in a test.
 
     pixelreach-bench env [--steps N] [--repeats R] [--out PATH]
-    pixelreach-bench learn [--seeds ...] [--jobs 2] [-- train.py overrides]
-    pixelreach-bench sac [--seeds ...] [--episodes 300] [-- train.py overrides]
+    pixelreach-bench learn [--seeds ...] [--jobs 2] [--docs] [-- train.py overrides]
+    pixelreach-bench sac [--seeds ...] [--episodes 300] [--docs] [-- train.py overrides]
     pixelreach-bench learner [--repeats 5] [--no-sb3] [--no-lstm]   (see bench_learner.py)
     pixelreach-bench backward [--repeats 7] [--updates 200]          (see bench_backward.py)
     pixelreach-bench shortest [--random 20] [--runs RUN ...] [-- train.py overrides]
@@ -106,6 +106,11 @@ def cmd_sac(args: argparse.Namespace) -> int:
     report = {**report, "when": now(), "machine": machine_info()}
     print_sac(report)
     print(f"  wrote {write_json(report, out)}")
+    if args.docs:  # the committed data of docs/lesson.md's table, and the table rendered
+        from pixelreach.tools import tables
+        from pixelreach.tools.bench_sac import docs_table
+
+        print(f"  wrote {tables.save('sac-sb3', docs_table(report))} and re-rendered its tables")
     return 0
 
 
@@ -144,6 +149,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--episodes", type=int, default=300, help="our episodes; SB3 gets as many steps"
     )
     sac.add_argument("--out", default="outputs/bench/sac.json", help="JSON file to write")
+    sac.add_argument(
+        "--docs", action="store_true", help="also write docs/data/sac-sb3.json and its tables"
+    )
     sac.add_argument("overrides", nargs="*", help="train.py overrides after +experiment=reach_sac")
     sac.set_defaults(func=cmd_sac)
 

@@ -245,6 +245,62 @@ def bench_sac(
     }
 
 
+# The columns of docs/data/sac-sb3.json (``pixelreach-bench sac --docs``), a rows table.
+DOCS_COLUMNS = [
+    "seed",
+    {"title": "steps (both)", "format": "{:,}"},
+    {"title": "pixelreach steps/s", "format": "{:.0f}"},
+    {"title": "SB3 steps/s", "format": "{:.0f}"},
+    {"title": "speedup, wall", "format": "{:.2f}×"},
+    {"title": "per CPU second", "format": "{:.2f}×"},
+    {"title": "held-out reach: ours / SB3", "format": "{:.2f} / {:.2f}"},
+    {"title": "reach, last 100: ours / SB3", "format": "{:.2f} / {:.2f}"},
+    "SB3's episodes in those steps",
+]
+
+
+def docs_table(report: dict) -> dict:
+    """One row per seed and a row of medians, as docs/lesson.md shows them."""
+    from pixelreach.tools.tables import rows_table
+
+    rows = []
+    for r in report["runs"]:
+        ours, sb3 = r["ours"], r["sb3"]
+        rows.append(
+            [
+                str(r["seed"]),
+                ours["steps"],
+                ours["steps_per_second"],
+                sb3["steps_per_second"],
+                ours["steps_per_second"] / sb3["steps_per_second"],
+                ours["steps_per_cpu_second"] / sb3["steps_per_cpu_second"],
+                [ours["eval_reach_rate"], sb3["eval_reach_rate"]],
+                [ours["reach_rate_last100"], sb3["reach_rate_last100"]],
+                sb3["episodes"],
+            ]
+        )
+    s = report["summary"]
+    ours, sb3 = s["ours"], s["sb3"]
+    medians = [
+        f"{ours['steps_per_second']:.0f}",
+        f"{sb3['steps_per_second']:.0f}",
+        f"{s['speedup_median']:.2f}×",
+        f"{s['cpu_speedup_median']:.2f}×",
+        f"{ours['eval_reach_rate']:.2f} / {sb3['eval_reach_rate']:.2f}",
+        f"{ours['reach_rate_last100']:.2f} / {sb3['reach_rate_last100']:.2f}",
+    ]
+    rows.append(["**median**", "", *(f"**{m}**" for m in medians), ""])
+    settings, machine = report["settings"], report.get("machine", {})
+    return rows_table(
+        DOCS_COLUMNS,
+        rows,
+        source=f"pixelreach-bench sac --seeds {' '.join(map(str, settings['seeds']))} "
+        f"--episodes {settings['episodes_ours']} --docs ({' '.join(settings['overrides'])})",
+        machine=machine.get("cpu") or machine.get("processor", "not recorded"),
+        when=report.get("when", "not recorded"),
+    )
+
+
 def print_sac(report: dict) -> None:
     s = report["summary"]
     print(

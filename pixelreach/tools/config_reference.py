@@ -29,6 +29,7 @@ CHECKS = {  # pixelreach.checks function -> the bound it states, from its extra 
     "vector": lambda a: f"{a[0]} numbers, each |x| ≤ {a[1]}",
     "choice": lambda a: f"one of {a[0]}",
     "finite": lambda a: "finite",
+    "positive32": lambda a: "> 0, ≤ 3.4e38 (a float32)",
 }
 
 
@@ -92,13 +93,15 @@ def _bound_of(node: ast.Call, scope: dict, loop: list[str]) -> list[tuple[str, s
         return [(name, _message(node.args[2], scope)) for name in names]
     if not (isinstance(func, ast.Attribute) and isinstance(func.value, ast.Name)):
         return []
-    if func.value.id != "checks" or (name := _field_of(node)) is None:
+    if func.value.id != "checks":
         return []
+    field = _field_of(node)  # else getattr(self, name) in `for name in (...)`: each name
+    names = [field] if field else loop
     extra = [_evaluated(a, scope) for a in node.args[2:]]
     if func.attr in CHECKS:
-        return [(name, CHECKS[func.attr](extra))]
+        return [(name, CHECKS[func.attr](extra)) for name in names]
     if func.attr == "require" and len(node.args) >= 4:
-        return [(name, _message(node.args[3], scope))]
+        return [(name, _message(node.args[3], scope)) for name in names]
     return []
 
 

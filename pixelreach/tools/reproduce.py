@@ -9,8 +9,9 @@ Runs, through the installed training app (Hydra multiruns, two jobs at a time):
   lr_study     the report's Table 3 with the fixed agent: lr 0.1 / 0.01 / 0.001 x 5 seeds x 100
   lr_original  the same with every quirk of the original agent on (+quirks=all)
   students     with --students: the other ports' published settings (+student=...), seed 0
-then writes <out>/reproduction.md with its figures; --docs also copies them to docs/. Every run
-is seeded, so a second run prints the same numbers.
+then writes <out>/reproduction.md with its figures; --docs also copies them to docs/ and writes
+the page's tables to docs/data/reproduction-*.json (pixelreach.tools.tables). Every run is
+seeded, so a second run prints the same numbers.
 """
 
 from __future__ import annotations
@@ -28,7 +29,8 @@ import numpy as np
 import yaml
 from tqdm import tqdm
 
-from pixelreach.tools.reproduce_page import Run, figures, page
+from pixelreach.tools.bench_env import cpu_name, now
+from pixelreach.tools.reproduce_page import Run, data, figures, page
 from pixelreach.training.files import write_bytes, write_json, write_text
 from pixelreach.training.metrics import episodes_to, rolling_accuracy
 
@@ -245,9 +247,14 @@ def main(argv: list[str] | None = None) -> int:
             f"{r['original_std']:.3f}"
         )
     if args.docs:
+        from pixelreach.tools import tables
+
         for path in (md, *pictures):
             write_bytes(path.read_bytes(), Path("docs") / path.name)
-        print("  copied reproduction.md and its figures to docs/")
+        when, machine = now(), cpu_name()
+        named = data(head, rows, ports).items()
+        tables.save_all({name: {**t, "when": when, "machine": machine} for name, t in named})
+        print("  copied reproduction.md and its figures to docs/, its tables to docs/data/")
     print(f"  wrote {md} in {time.perf_counter() - started:.0f} s")
     return 0
 

@@ -7,8 +7,11 @@ from pathlib import Path
 
 import numpy as np
 
+from pixelreach.tools.tables import render_rows, rows_table
 from pixelreach.training.files import atomic_path
 from pixelreach.training.metrics import rolling_accuracy
+
+SOURCE = "pixelreach-reproduce --docs (make reproduce)"
 
 # The report's three phases of objective 2's moving-average curve (episodes).
 PHASES = ((1, 45, "exploration"), (45, 100, "transition"), (100, None, "plateau"))
@@ -121,21 +124,84 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
+def headline_table(head: list[tuple[str, str, str]]) -> dict:
+    return rows_table(
+        ["the report says", "its number", "pixelreach (fixed agent, 5 seeds)"],
+        [list(row) for row in head],
+        source=SOURCE + ": objective1 and objective2",
+    )
+
+
+def table3_table(rows: list[dict]) -> dict:
+    mean_std = "{:.3f} ± {:.3f}"
+    return rows_table(
+        [
+            "lr",
+            {"title": "report's column", "format": "{:.3f}"},
+            {"title": "read as failure rate", "format": "{:.3f}"},
+            {"title": "std", "format": "{:.3f}"},
+            {"title": "pixelreach fixed agent", "format": mean_std},
+            {"title": "pixelreach original agent", "format": mean_std},
+        ],
+        [
+            [
+                r["lr"],
+                r["report"],
+                r["report_as_failure"],
+                r["report_std"],
+                [r["fixed"], r["fixed_std"]],
+                [r["original"], r["original_std"]],
+            ]
+            for r in rows
+        ],
+        source=SOURCE + ": lr_study and lr_original",
+    )
+
+
+def students_table(ports: list[dict]) -> dict:
+    rows = []
+    for r in ports:
+        at = f" at episode {r['episodes']}" if r["episodes"] else " (episodes not stated)"
+        ours = "not run"
+        if "pixelreach" in r:
+            ours = f"{r['pixelreach']:.1%} at episode {r['pixelreach_episodes']}"
+        last = f"{r['accuracy_last100']:.1%}" if "accuracy_last100" in r else ""
+        rows.append([r["preset"], f"{r['reported']:.1%}{at}, {r['what']}", ours, last])
+    return rows_table(
+        ["preset", "they report", "pixelreach, seed 0 (same measure)", "last-100 at the end"],
+        rows,
+        source=SOURCE + " --students: students",
+    )
+
+
+def data(head: list[tuple[str, str, str]], rows: list[dict], ports: list[dict]) -> dict:
+    """The page's tables as rows tables, by the names the page marks (docs/data/<name>.json)."""
+    return {
+        "reproduction-headline": headline_table(head),
+        "reproduction-table3": table3_table(rows),
+        "reproduction-students": students_table(ports),
+    }
+
+
+def _marked(name: str, table: dict) -> list[str]:
+    return [f"<!-- table:{name} -->", render_rows(table), f"<!-- /table:{name} -->"]
+
+
 def page(
     head: list[tuple[str, str, str]], rows: list[dict], pictures: list[Path], ports: list[dict]
 ) -> str:
+    tables = data(head, rows, ports)
     lines = [
         "# The report reproduced",
         "",
         "Made by `pixelreach-reproduce --docs` (`make reproduce`): every figure is the mean ± "
         "standard deviation over seeds 0–4 of this machine's runs; the report's numbers are "
-        "quoted from its text. A second run gives the same numbers (seeded, CPU).",
+        "quoted from its text. A second run gives the same numbers (seeded, CPU). Its tables are "
+        "rendered from docs/data/reproduction-*.json, which the same command writes.",
         "",
         "## The report's results",
         "",
-        "| the report says | its number | pixelreach (fixed agent, 5 seeds) |",
-        "|---|---|---|",
-        *[f"| {what} | {theirs} | {ours} |" for what, theirs, ours in head],
+        *_marked("reproduction-headline", tables["reproduction-headline"]),
         "",
         f"![accuracy]({pictures[0].name})",
         "",
@@ -143,16 +209,8 @@ def page(
         "",
         "## Table 3, under both readings",
         "",
-        "| lr | report's column | read as failure rate | std | pixelreach fixed agent | "
-        "pixelreach original agent |",
-        "|---|---|---|---|---|---|",
+        *_marked("reproduction-table3", tables["reproduction-table3"]),
     ]
-    for r in rows:
-        lines.append(
-            f"| {r['lr']} | {r['report']:.3f} | {r['report_as_failure']:.3f} | "
-            f"{r['report_std']:.3f} | {r['fixed']:.3f} ± {r['fixed_std']:.3f} | "
-            f"{r['original']:.3f} ± {r['original_std']:.3f} |"
-        )
     lines += ["", f"![table 3]({pictures[2].name})", ""]
     return "\n".join(lines + student_lines(ports))
 
@@ -166,16 +224,8 @@ def student_lines(ports: list[dict]) -> list[str]:
         "on) and reward (`reward=linear`). Measured with `pixelreach-reproduce --students`, "
         "seed 0 only: one run each.",
         "",
-        "| preset | they report | pixelreach, seed 0 (same measure) | last-100 at the end |",
-        "|---|---|---|---|",
+        *_marked("reproduction-students", students_table(ports)),
     ]
-    for r in ports:
-        at = f" at episode {r['episodes']}" if r["episodes"] else " (episodes not stated)"
-        ours = "not run"
-        if "pixelreach" in r:
-            ours = f"{r['pixelreach']:.1%} at episode {r['pixelreach_episodes']}"
-        last = f"{r['accuracy_last100']:.1%}" if "accuracy_last100" in r else ""
-        lines.append(f"| {r['preset']} | {r['reported']:.1%}{at}, {r['what']} | {ours} | {last} |")
     return lines + ["", *NOT_EXPRESSED, ""]
 
 

@@ -11,7 +11,9 @@ value it ran with; a key without which no group mixes runs of different configs,
 preset some runs named and others spelled out, is dropped), and writes study.md,
 study.csv, accuracy_last100.png and success_ma50.png into the sweep directory, and
 eval_reach_rate.png with the eval columns when the runs evaluated on held-out targets
-(train.eval_every). Failed, unfinished and missing jobs are named, never fatal.
+(train.eval_every). Failed, unfinished and missing jobs are named, never fatal. ``--docs NAME``
+also writes the table to docs/data/NAME.json, from which the pages that mark ``table:NAME``
+render it (pixelreach.tools.tables).
 """
 
 from __future__ import annotations
@@ -170,6 +172,26 @@ def write_tables(summary: dict, sweep_dir: Path) -> tuple[Path, Path]:
     return sweep_dir / "study.md", sweep_dir / "study.csv"
 
 
+def docs_table(summary: dict, sweep_dir: Path) -> dict:
+    """study.md's table as a rows table (pixelreach.tools.tables), for ``--docs NAME``."""
+    from pixelreach.tools import tables
+    from pixelreach.tools.bench_env import now
+
+    rows = summary["rows"]
+    cols = list(dict.fromkeys(c for r in rows for c in r))
+    floats = {c for c in cols if any(isinstance(r.get(c), float) for r in rows)}
+
+    def cell(v, c):
+        return v if isinstance(v, float) or (isinstance(v, int) and c not in floats) else _fmt(v)
+
+    return tables.rows_table(
+        [{"title": c, "format": "{:.3f}"} if c in floats else c for c in cols],
+        [[cell(r.get(c), c) for c in cols] for r in rows],
+        source=f"pixelreach-study {sweep_dir} --docs",
+        when=now(),
+    )
+
+
 def write_figures(summary: dict, sweep_dir: Path) -> list[Path]:
     """One curve per group, mean ± std over its seeds. With two or more swept keys, one panel per
     value of the key with the fewest values (objective=arm,gripper: two panels), so that no
@@ -268,6 +290,11 @@ def main(argv=None) -> int:
     parser.add_argument(
         "--ignore", nargs="+", default=[], metavar="KEY", help="swept keys not to group by"
     )
+    parser.add_argument(
+        "--docs",
+        metavar="NAME",
+        help="also write the table to docs/data/NAME.json and re-render the pages that show it",
+    )
     args = parser.parse_args(argv)
     try:
         sweep = latest_sweep() if args.sweep_dir == "latest" else Path(args.sweep_dir)
@@ -284,6 +311,10 @@ def main(argv=None) -> int:
     print(md.read_text(), end="")
     figures = ", ".join(p.name for p in write_figures(summary, sweep))
     print(f"wrote {sweep}/study.md, study.csv, {figures}")
+    if args.docs:
+        from pixelreach.tools import tables
+
+        print(f"wrote {tables.save(args.docs, docs_table(summary, sweep))} and its tables")
     return 0
 
 

@@ -1,6 +1,19 @@
 """Results tables rendered from committed data, never typed: each table of a page sits between
 ``<!-- table:<name> -->`` and ``<!-- /table:<name> -->`` and is rendered from docs/data/<name>.json
-by the command that wrote that file (``pixelreach-bench learn --docs`` for ``learn``).
+by the command that wrote that file: ``pixelreach-bench learn --docs`` (``learn``),
+``pixelreach-bench backward --docs`` (``backward``), ``pixelreach-bench sac --docs``
+(``sac-sb3``), ``pixelreach-reproduce --docs`` (``reproduction-*``) and
+``pixelreach-study <sweep> --docs NAME``. The other data files hold figures that were typed into
+the pages before this module existed, moved here as they were; their ``source`` names the
+command that made them.
+
+A data file with ``columns`` and ``rows`` is a *rows table* (:func:`render_rows`), the form every
+table without a renderer of its own takes: each column a title and an optional ``format`` (a
+``str.format`` template, given a number or, for a cell of several numbers, a list), each row one
+cell per column, a string cell printed as it is. Its other keys say where the figures came from
+and are not rendered: ``source`` (the command), ``machine``, ``when`` (where it was recorded),
+``note``, and ``first_committed`` (the commit, and its date, whose page first held the table's
+first row as it reads now).
 
     python -m pixelreach.tools.tables            # re-render every table of README.md and docs/
     python -m pixelreach.tools.tables --check    # exit 1, naming the page, if one is stale
@@ -87,7 +100,41 @@ def render_backward(report: dict) -> str:
     return "\n".join(lines)
 
 
+def _cell(value, column: dict) -> str:
+    if isinstance(value, str):
+        return value
+    fmt = column.get("format", "{}")
+    return fmt.format(*value) if isinstance(value, list) else fmt.format(value)
+
+
+def render_rows(data: dict) -> str:
+    """A rows table: a header of the columns' titles, then one line per row."""
+    columns = [{"title": c} if isinstance(c, str) else c for c in data["columns"]]
+    lines = ["| " + " | ".join(c["title"] for c in columns) + " |", "|" + "---|" * len(columns)]
+    for row in data["rows"]:
+        if len(row) != len(columns):
+            raise ValueError(f"a row of {len(row)} cells under {len(columns)} columns: {row}")
+        lines.append(
+            "| " + " | ".join(_cell(v, c) for v, c in zip(row, columns, strict=True)) + " |"
+        )
+    return "\n".join(lines)
+
+
+def rows_table(columns: list, rows: list[list], **meta) -> dict:
+    """The data of a rows table, for :func:`save`: ``meta`` says where its figures came from."""
+    return {**meta, "columns": columns, "rows": rows}
+
+
+# Tables with a renderer of their own; every other name is a rows table.
 RENDERERS: dict[str, Callable[[dict], str]] = {"learn": render_learn, "backward": render_backward}
+MARKER = re.compile(r"<!-- table:([\w-]+) -->")
+
+
+def render(name: str) -> str:
+    path = DATA / f"{name}.json"
+    if not path.is_file():
+        raise FileNotFoundError(f"table {name!r} has no data file {path.relative_to(ROOT)}")
+    return RENDERERS.get(name, render_rows)(json.loads(path.read_text()))
 
 
 def pages() -> list[Path]:
@@ -100,12 +147,17 @@ def _block(name: str) -> re.Pattern:
 
 def rendered(text: str) -> str:
     """``text`` with every table block re-rendered from its data file."""
-    for name, render in RENDERERS.items():
-        path = DATA / f"{name}.json"
-        if _block(name).search(text) and path.is_file():
-            table = render(json.loads(path.read_text()))
-            text = _block(name).sub(lambda m, t=table: m.group(1) + t + "\n" + m.group(3), text)
+    for name in dict.fromkeys(MARKER.findall(text)):
+        if not _block(name).search(text):
+            raise ValueError(f"<!-- table:{name} --> has no closing <!-- /table:{name} -->")
+        table = render(name)
+        text = _block(name).sub(lambda m, t=table: m.group(1) + t + "\n" + m.group(3), text)
     return text
+
+
+def names() -> set[str]:
+    """The tables that README.md and docs/ mark."""
+    return {name for page in pages() for name in MARKER.findall(page.read_text())}
 
 
 def refresh(check: bool = False) -> list[Path]:
@@ -121,13 +173,33 @@ def refresh(check: bool = False) -> list[Path]:
     return stale
 
 
+def dumps(data: dict) -> str:
+    """JSON for a data file: a rows table keeps its keys' order, one column or row a line."""
+    if "rows" not in data:
+        return json.dumps(data, indent=1, sort_keys=True) + "\n"
+
+    def item(key: str, value) -> str:
+        if key not in ("columns", "rows"):
+            return f" {json.dumps(key)}: {json.dumps(value, ensure_ascii=False)}"
+        inner = ",\n".join("  " + json.dumps(v, ensure_ascii=False) for v in value)
+        return f' "{key}": [\n{inner}\n ]'
+
+    return "{\n" + ",\n".join(item(k, v) for k, v in data.items()) + "\n}\n"
+
+
 def save(name: str, report: dict) -> Path:
     """Commit-ready data for table ``name`` (docs/data/<name>.json), and every page re-rendered."""
+    return save_all({name: report})[0]
+
+
+def save_all(reports: dict[str, dict]) -> list[Path]:
+    """:func:`save` for several tables at once, the pages re-rendered when all are written."""
     DATA.mkdir(parents=True, exist_ok=True)
-    path = DATA / f"{name}.json"
-    path.write_text(json.dumps(report, indent=1, sort_keys=True) + "\n")
+    paths = [DATA / f"{name}.json" for name in reports]
+    for path, report in zip(paths, reports.values(), strict=True):
+        path.write_text(dumps(report))
     refresh()
-    return path
+    return paths
 
 
 def main(argv: list[str] | None = None) -> int:

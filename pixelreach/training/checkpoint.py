@@ -12,6 +12,7 @@ import errno
 import os
 import pickle
 import random
+import resource
 import shutil
 import warnings
 from pathlib import Path
@@ -52,15 +53,24 @@ def restore_rng(states: dict[str, Any]) -> None:
         torch.cuda.set_rng_state_all(states["cuda"])
 
 
+def write_failure(path: Path) -> tuple[int, str]:
+    """(errno, why) of a write that failed without saying why: a full disk, the shell's file
+    size limit (``ulimit -f``), else an I/O error."""
+    if shutil.disk_usage(path.parent).free < 2**20:
+        return errno.ENOSPC, os.strerror(errno.ENOSPC)
+    limit = resource.getrlimit(resource.RLIMIT_FSIZE)[0]
+    if limit != resource.RLIM_INFINITY:
+        return errno.EFBIG, f"file too large for the file size limit (ulimit -f) of {limit} bytes"
+    return errno.EIO, os.strerror(errno.EIO)
+
+
 def save(bundle: dict[str, Any], path: str | Path) -> Path:
     """Write ``bundle`` (every key of KEYS but format) to ``path``, atomically."""
     try:
         with atomic_path(path) as tmp:
             torch.save({**bundle, "format": FORMAT}, tmp)
     except RuntimeError:  # torch reports a failed write (a full disk, say) as a RuntimeError
-        full = shutil.disk_usage(Path(path).parent).free < 2**20
-        code = errno.ENOSPC if full else errno.EIO
-        raise OSError(code, os.strerror(code), str(path)) from None
+        raise OSError(*write_failure(Path(path)), str(path)) from None
     return Path(path)
 
 

@@ -11,6 +11,7 @@ group (training/agents.py): each parameter is declared once, there.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import os
 from dataclasses import asdict, dataclass, field
 from datetime import datetime
@@ -21,7 +22,7 @@ import torch
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, OmegaConf
 
-from pixelreach import checks
+from pixelreach import budget, checks
 from pixelreach.env.config import EnvConfig
 from pixelreach.training import agents
 
@@ -120,12 +121,13 @@ class Config:
             self.device != "cuda" or torch.cuda.is_available(),
             "needs a CUDA device, and torch sees none",
         )
-        self.env.validate("env.")
         kind = agents.kind_of(self.agent)
         checks.require(
             "agent.kind", self.agent.kind, self.agent.kind == kind, f"is set by agent={kind}"
         )
+        # The agent first: env.gamma follows agent.gamma, and a bad agent.gamma is the user's
         self.agent.validate("agent.")
+        self.env.validate("env.")
         self.train.validate()
         # One key each: agent.lr follows lr, and the potential's discount follows agent.gamma.
         checks.require(
@@ -148,7 +150,9 @@ class Config:
             value = getattr(self.env, key)
             why = agents.unfit(self.agent, key, value)
             checks.require(f"env.{key}", value, why is None, why or "")
-        agents.agent_class(self.agent).check_env(self.agent, self.env)
+        cls = agents.agent_class(self.agent)
+        cls.check_env(self.agent, self.env)
+        budget.check(cls.footprint(self.agent, self.env))
 
     @staticmethod
     def from_dict(saved: dict) -> Config:
@@ -219,8 +223,17 @@ def is_key(key: str, kinds: tuple[str, ...] | None = None) -> bool:
     if head == "agent" and rest:
         kinds = (agents.DEFAULT,) if kinds is None else kinds
         schemas = [agents.schema(k) for k in kinds if k in agents.kinds()]
-        return any(known_key(OmegaConf.structured(s), rest) for s in schemas)
-    return known_key(OmegaConf.structured(Config), key)
+        return any(known_key(structured(s), rest) for s in schemas)
+    return known_key(structured(Config), key)
+
+
+@functools.cache
+def structured(schema: type) -> DictConfig:
+    """The schema as a read-only node, built once: building one costs tens of ms, and a
+    config's every key is checked against it."""
+    node = OmegaConf.structured(schema)
+    OmegaConf.set_readonly(node, True)
+    return node
 
 
 def known_key(schema: DictConfig, key: str) -> bool:
@@ -228,7 +241,7 @@ def known_key(schema: DictConfig, key: str) -> bool:
     for part in key.split("."):
         if isinstance(node, DictConfig) and node._is_none():  # an optional node, unset
             ref = node._metadata.ref_type
-            node = OmegaConf.structured(ref) if is_structured(ref) else None
+            node = structured(ref) if is_structured(ref) else None
         if not isinstance(node, DictConfig) or part not in node:
             return False
         node = node._get_node(part)

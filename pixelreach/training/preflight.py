@@ -10,7 +10,10 @@ too. Every refusal is one line and exit 2.
 
 from __future__ import annotations
 
+import math
+import os
 import re
+import shutil
 import sys
 from importlib import resources
 from pathlib import Path
@@ -18,12 +21,19 @@ from pathlib import Path
 from hydra import compose, initialize_config_module
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException
-from omegaconf import DictConfig, open_dict
+from omegaconf import DictConfig, OmegaConf, open_dict
 
 from pixelreach import checks
 from pixelreach.training import agents, lock, resume
 from pixelreach.training.checkpoint import CheckpointError
-from pixelreach.training.config import UNKNOWN, Config, is_key, register, validate
+from pixelreach.training.config import (
+    UNKNOWN,
+    Config,
+    is_key,
+    register,
+    structured,
+    validate,
+)
 
 MULTIRUN = ("-m", "--multirun")
 
@@ -37,21 +47,105 @@ def prepare(argv: list[str]) -> list[str]:
     if any(a.startswith("-") and a not in MULTIRUN for a in argv):
         return argv  # --cfg, --help, --config-name ...: Hydra's own options, its own checks
     overrides = [a for a in argv if a not in MULTIRUN]
-    try:
-        parsed = OverridesParser.create().parse_overrides(overrides)
-    except HydraException:
-        return argv  # Hydra explains its grammar better than a summary would
+    if os.environ.get("HYDRA_FULL_ERROR") == "1":
+        return argv  # the way to Hydra's own messages, each with its full trace
+    parsed = parse(overrides)
     try:
         refuse_unknown_keys(parsed)
     except checks.ConfigError as err:
         raise Refused(f"bad config: {err}") from None
     if len(overrides) < len(argv):
-        return argv  # a sweep: each job validates itself and the sweep reports the failures
+        check_sweep(overrides, parsed)
+        return argv  # each job validates itself and the sweep reports the failures
     cfg = composed(overrides)
     run_dir = Path(str(cfg.hydra.run.dir)).expanduser()
     typed = validated(cfg)
-    check_run_dir(run_dir, typed, resume.named_train_keys(overrides))
+    try:
+        saved = check_run_dir(run_dir, typed, resume.named_train_keys(overrides))
+    except OSError as err:  # a name too long, a folder that cannot be read
+        raise Refused(cannot_use("hydra.run.dir", run_dir, err)) from None
+    if saved is not None:
+        refuse_unhonoured(overrides, typed, saved)
+    claim(run_dir)
     return [*argv, f"hydra.run.dir={quote(str(run_dir.resolve()))}"]
+
+
+def refuse_unhonoured(overrides: list[str], typed: Config, saved: Config) -> None:
+    """A resume's override of a key it would not honour (resume.unhonoured), refused."""
+    keys = [o.partition("=")[0].lstrip("+~") for o in overrides]
+    kept = [o for o, k in zip(overrides, keys, strict=True) if k.startswith(resume.HONOURED)]
+    if len(kept) == len(overrides):
+        return
+    why = resume.unhonoured(typed, validated(composed(kept)), saved, keys)
+    if why:
+        raise Refused(f"bad config: {why}")
+
+
+def parse(overrides: list[str]) -> list:
+    """Hydra's parse of the overrides, or Refused naming the one it cannot read."""
+    parser = OverridesParser.create()
+    for override in overrides:
+        try:
+            parser.parse_overrides([override])
+        except HydraException as err:
+            reason = str(err).splitlines()[0].strip() if str(err).strip() else "unreadable"
+            fix = "key=value; quote a value with spaces or brackets, 'like this'"
+            if "=" not in override:
+                key = override.lstrip("+~")
+                fix = f"key=value, e.g. {key}=<value> (python train.py --cfg job shows them)"
+            raise Refused(f"bad override {override!r}: {reason}; an override is {fix}") from None
+    return parser.parse_overrides(overrides)
+
+
+def check_sweep(overrides: list[str], parsed: list) -> None:
+    """Each value a sweep lists composes (its type, its group option), with the other sweeps
+    at their first value: one Hydra cannot merge is refused before any job starts, naming the
+    value and the sweep. A value out of its bound is left to its job, which fails alone and
+    is summarised with the sweep."""
+    lists = {}
+    for o in parsed:
+        if o.is_sweep_override() and not o.is_interval_sweep():  # an interval: Optuna's draws
+            lists[o.input_line] = [f"{o.get_key_element()}={v}" for v in o.sweep_string_iterator()]
+    first = [lists[o][0] if o in lists else o for o in overrides]
+    jobs = [
+        [choice if o == lists[line][0] else o for o in first]
+        for line in lists
+        for choice in lists[line]
+    ]
+    lines = [line for line in lists for _ in lists[line]]
+    for job, line in zip(jobs, lines, strict=True):
+        try:
+            cfg = composed(job)
+        except Refused as err:
+            raise Refused(f"{err} (a value of the sweep {line})") from None
+        check_job_dir(cfg, job, math.prod(len(c) for c in lists.values()))
+
+
+def check_job_dir(cfg: DictConfig, job: list[str], jobs: int) -> None:
+    """A sweep job's folder name (its number, then its overrides) fits the filesystem."""
+    sweep = cfg.hydra.sweep
+    if "override_dirname" not in OmegaConf.to_container(sweep, resolve=False)["subdir"]:
+        return  # a folder name of the user's own pattern
+    named = cfg.hydra.job.config.override_dirname
+    keys = [o.partition("=")[0].lstrip("+~") for o in job]
+    kept = sorted(
+        o
+        for o, k in zip(job, keys, strict=True)
+        if k not in named.exclude_keys and not k.startswith(("hydra.", "hydra/"))
+    )
+    name = f"{jobs - 1}_" + named.item_sep.join(kept).replace("=", named.kv_sep)
+    parent = Path(str(sweep.dir)).expanduser().resolve()
+    existing = next(p for p in [parent, *parent.parents] if p.exists())
+    try:
+        limit = os.pathconf(existing, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        limit = 255
+    if len(name.encode()) > limit:
+        raise Refused(
+            f"bad config: a job of this sweep would be a folder named {name[:60]}... of "
+            f"{len(name.encode())} bytes, over the filesystem's {limit}: shorten the swept "
+            "values, or name the jobs by number (hydra.sweep.subdir=${hydra.job.num})"
+        )
 
 
 def config_of(overrides: list[str]) -> Config:
@@ -121,6 +215,24 @@ def composed(overrides: list[str]) -> DictConfig:
             if value is not None:  # else a preset names it: Hydra's own message says which
                 raise Refused(f"bad config: {key}={value} {UNKNOWN}") from None
         raise Refused(f"bad config: {one_line(err)}") from None
+    except AssertionError:  # OmegaConf's, for a key set under a node that is null
+        raise Refused(f"bad config: {under_null(overrides)}") from None
+
+
+def under_null(overrides: list[str]) -> str:
+    """The override that sets a key of an optional node left null (env.camera2.fov= without
+    env.camera2), as ``key=value <why>``."""
+    for override in overrides:
+        key, _, value = override.lstrip("+~").partition("=")
+        parts = key.split(".")
+        for i in range(1, len(parts)):
+            parent = ".".join(parts[:i])
+            if OmegaConf.select(structured(Config), parent, default=0) is None:
+                return (
+                    f"{key}={value} is a key of {parent}, which is null here: set "
+                    f"{parent}={{}} (its defaults) or a preset that sets it, then its keys"
+                )
+    return "an override sets a key under a node that is null"
 
 
 def one_line(err: BaseException) -> str:
@@ -135,7 +247,8 @@ def one_line(err: BaseException) -> str:
     return " ".join(lines)
 
 
-def check_run_dir(run_dir: Path, cfg: Config, named: frozenset[str]) -> None:
+def check_run_dir(run_dir: Path, cfg: Config, named: frozenset[str]) -> Config | None:
+    """Refused unless ``run_dir`` can take this run; the resumed run's config, if one is."""
     here = Path.cwd().resolve()
     if str(run_dir) in ("", ".") or run_dir.resolve() == here:
         raise Refused(
@@ -144,25 +257,44 @@ def check_run_dir(run_dir: Path, cfg: Config, named: frozenset[str]) -> None:
         )
     if lock.is_held_elsewhere(run_dir):
         raise Refused(f"{run_dir} is in use by another pixelreach process (a run still going)")
+    saved = None
     if cfg.train.resume:
         try:
-            resume.check(cfg.train.resume, "cpu", cfg.train, named)
+            saved = resume.check(cfg.train.resume, "cpu", cfg.train, named)
         except (FileNotFoundError, CheckpointError) as err:
             raise Refused(str(err)) from None
         except checks.ConfigError as err:  # the run's own train.* with those named here
             raise Refused(f"bad config: {err}") from None
     if run_dir.exists() and not run_dir.is_dir():
         raise Refused(f"hydra.run.dir={run_dir} is a file, not a directory")
-    if not cfg.train.resume and run_dir.is_dir() and any(run_dir.iterdir()):
+    # run.lock alone is a start that was killed before it wrote anything: free, not a run
+    left = [p for p in run_dir.iterdir() if p.name != lock.FILENAME] if run_dir.is_dir() else []
+    if not cfg.train.resume and left:
         raise Refused(
             f"hydra.run.dir={run_dir} is not empty: a new run needs a new or empty directory "
             f"(to continue a run there, train.resume={run_dir})"
         )
-    run_dir.mkdir(parents=True, exist_ok=True)
+    return saved
+
+
+def claim(run_dir: Path) -> None:
+    """The run directory, created and locked for this process; Refused naming the path and the
+    cause where the filesystem will not have it, with any folder made here removed again."""
+    made = next((p for p in reversed([run_dir, *run_dir.parents]) if not p.exists()), None)
     try:
+        run_dir.mkdir(parents=True, exist_ok=True)
         lock.hold(run_dir)
     except lock.LockedError as err:
         raise Refused(str(err)) from None
+    except OSError as err:
+        if made is not None and made.is_dir():
+            shutil.rmtree(made, ignore_errors=True)  # only folders this call created
+        raise Refused(cannot_use("hydra.run.dir", run_dir, err)) from None
+
+
+def cannot_use(key: str, path: Path, err: OSError) -> str:
+    where = f" ({err.filename})" if err.filename and str(err.filename) != str(path) else ""
+    return f"{key}={path}: cannot create the run's files there{where}: {err.strerror or err}"
 
 
 def quote(path: str) -> str:

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from omegaconf import OmegaConf
 
+from pixelreach import checks
 from pixelreach.env import PixelReachEnv
 from pixelreach.training import agents, checkpoint
 from pixelreach.training.checkpoint import CheckpointError
@@ -50,10 +51,11 @@ def check(
     device: str = "cpu",
     caller: TrainConfig | None = None,
     named: frozenset[str] | None = None,
-) -> None:
-    """Refuse, with CheckpointError or FileNotFoundError in one line, anything but a run this
-    version resumes; read every part back as the loop will, so a bad one fails now. With
-    ``caller``, also the train.* the resume would run with (train_settings: ConfigError)."""
+) -> Config:
+    """The config of the run at ``location``; refuse, with CheckpointError or FileNotFoundError
+    in one line, anything but a run this version resumes, reading every part back as the loop
+    will, so a bad one fails now. With ``caller``, also the train.* the resume would run with
+    (train_settings: ConfigError)."""
     parent = repeats_parent(location)
     if parent is not None:
         if caller is not None:
@@ -62,7 +64,7 @@ def check(
             sub = Path(location) / f"seed_{seed}"
             if (sub / checkpoint.FILENAME).exists():
                 check(sub, device)
-        return
+        return parent
     try:
         bundle = checkpoint.load(location)
     except CheckpointError as err:
@@ -74,8 +76,31 @@ def check(
         raise CheckpointError(
             f"train.resume={location}: its config no longer validates ({why})"
         ) from None
+    try:
+        progress = Progress.from_dict(bundle["progress"])
+    except Exception as err:
+        why = f"{type(err).__name__}: {err}"[:200]
+        raise CheckpointError(
+            f"train.resume={location}: its counters are unreadable ({why})"
+        ) from None
+    counts = {
+        "episodes": progress.episode,
+        "rows": len(progress.history),
+        "outcomes": len(progress.tally.outcomes),
+    }
+    if len(set(counts.values())) != 1:
+        raise CheckpointError(
+            f"train.resume={location}: its counters disagree ({counts}): not one run's record"
+        )
     if caller is not None:
-        train_settings(cfg.train, caller, named)
+        settings = train_settings(cfg.train, caller, named)
+        checks.require(
+            "train.episodes",
+            settings.episodes,
+            settings.episodes >= progress.episode,
+            f"is below the {progress.episode} episodes the run has trained: a resume cannot "
+            f"un-train (evaluate.py checkpoint={location} scores it as it is)",
+        )
     bad = agents.unsound(bundle)
     if bad:
         raise CheckpointError(
@@ -86,7 +111,6 @@ def check(
     try:
         agents.restore(bundle, cfg.agent, env, device, cfg.seed)
         env.set_state(bundle["env"])
-        Progress.from_dict(bundle["progress"])
     except Exception as err:  # a network or camera of another shape, a part missing
         why = str(err).strip().splitlines()[0][:200] if str(err).strip() else ""
         raise CheckpointError(
@@ -98,6 +122,26 @@ def check(
     foreign = not_this_runs(cfg, Path(location))
     if foreign:
         raise CheckpointError(f"train.resume={location}: {foreign}")
+    return cfg
+
+
+HONOURED = ("train.", "device", "hydra.")  # what a resume takes from its command line
+
+
+def unhonoured(mine: Config, defaults: Config, saved: Config, named: list[str]) -> str | None:
+    """The first key a resume's command line sets (``mine`` differs from ``defaults`` there)
+    to other than the run's own value (``saved``), as ``key=value <why>``; None if none. A
+    resume continues the run it resumes: only train.* and device are the command line's."""
+    ours, base, theirs = _leaves(asdict(mine)), _leaves(asdict(defaults)), _leaves(asdict(saved))
+    for key in sorted(ours, key=lambda k: k not in named):  # a key as the user typed it first
+        if key.startswith(HONOURED) or ours[key] == base.get(key):
+            continue
+        if ours[key] != theirs.get(key):
+            return (
+                f"{key}={ours[key]!r} is not honoured by a resume: the run goes on with its own "
+                f"{key}={theirs.get(key)!r} (leave it out, or start a new run to change it)"
+            )
+    return None
 
 
 def not_this_runs(cfg: Config, location: Path) -> str | None:

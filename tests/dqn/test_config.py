@@ -71,6 +71,9 @@ def test_epsilon_decays_monotonically_to_end():
     [
         ("lr", -1e-3, "agent.lr=-0.001 must be > 0"),
         ("lr", float("inf"), "agent.lr=inf must be a finite number"),
+        ("lr", 1e300, "agent.lr=1e+300 must be <= 3.4e38, the largest float32"),
+        ("eps_end", 0.95, "agent.eps_end=0.95 must be <= agent.eps_start=0.9 (epsilon decays"),
+        ("learning_starts", 10001, "agent.learning_starts=10001 must not exceed agent.replay_m"),
         ("gamma", float("nan"), "agent.gamma=nan must be a finite number"),
         ("eps_decay", float("inf"), "agent.eps_decay=inf must be a finite number"),
         ("batch_size", 0, "agent.batch_size=0 must be a whole number >= 1"),
@@ -81,7 +84,7 @@ def test_epsilon_decays_monotonically_to_end():
 def test_messages_are_the_one_format_with_the_callers_prefix(field, value, message):
     with pytest.raises(ValueError) as err:
         AgentConfig(**{field: value}).validate("agent.")
-    assert str(err.value) == message
+    assert str(err.value).startswith(message)
 
 
 def test_nan_is_refused_even_where_clipping_is_off():

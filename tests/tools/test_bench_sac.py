@@ -59,3 +59,41 @@ def test_a_bad_override_is_one_line_and_writes_nothing(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert exit_.value.code == 2 and len(err) == 1 and "agent.gama" in err[0], err
     assert not out.parent.exists()
+
+
+def test_docs_writes_a_row_per_seed_and_the_medians_in_the_committed_tables_columns():
+    import json
+
+    from pixelreach.tools import tables
+
+    def side(sps, cpu, reach, held, episodes):
+        return {
+            "steps_per_second": sps,
+            "steps_per_cpu_second": cpu,
+            "steps": 12175,
+            "reach_rate_last100": reach,
+            "eval_reach_rate": held,
+            "episodes": episodes,
+        }
+
+    runs = [
+        {
+            "seed": 0,
+            "ours": side(84.2, 90.0, 0.87, 0.87, 300),
+            "sb3": side(35.0, 37.0, 0.99, 0.88, 358),
+        }
+    ]
+    summary = {
+        "ours": runs[0]["ours"],
+        "sb3": runs[0]["sb3"],
+        "speedup_median": 2.41,
+        "cpu_speedup_median": 2.43,
+    }
+    settings = {"seeds": [0], "episodes_ours": 300, "overrides": ["+experiment=reach_sac"]}
+    report = {"runs": runs, "summary": summary, "when": "2026-12-21", "settings": settings}
+    data = bench_sac.docs_table(report)
+    committed = json.loads((tables.DATA / "sac-sb3.json").read_text())
+    assert data["columns"] == committed["columns"]  # the docs table keeps its shape
+    lines = tables.render_rows(data).splitlines()
+    assert lines[2] == "| 0 | 12,175 | 84 | 35 | 2.41× | 2.43× | 0.87 / 0.88 | 0.87 / 0.99 | 358 |"
+    assert lines[3].startswith("| **median** |  | **84** | **35** | **2.41×** | **2.43×** |")

@@ -51,6 +51,37 @@ def test_students_are_measured_at_their_reported_episode_and_unrun_ones_say_so()
     assert "80.0% at episode 100" in table and table.count("| not run |") == 3
 
 
+def test_the_pages_tables_are_marked_and_rendered_from_the_data_it_writes(tmp_path, monkeypatch):
+    from pathlib import Path
+
+    from pixelreach.tools import tables
+    from pixelreach.tools.reproduce_page import data, page
+
+    head = [("objective 1 eventually over 95 % (last 100)", "> 95 %", "99.8% ± 0.4%")]
+    rows = [
+        {
+            "lr": lr,
+            "report": v,
+            "report_as_failure": 1 - v,
+            "report_std": s,
+            "fixed": 0.5,
+            "fixed_std": 0.1,
+            "original": 0.4,
+            "original_std": 0.2,
+        }  # fmt: skip
+        for lr, (v, s) in TABLE3.items()
+    ]
+    ports = students([])
+    text = page(head, rows, [Path("a.png"), Path("b.png"), Path("c.png")], ports)
+    named = data(head, rows, ports)
+    assert set(tables.MARKER.findall(text)) == set(named)
+    monkeypatch.setattr(tables, "DATA", tmp_path)
+    for name, table in named.items():
+        (tmp_path / f"{name}.json").write_text(tables.dumps(table))
+    assert tables.rendered(text) == text
+    assert "| 0.01 | 0.198 | 0.802 | 0.185 | 0.500 ± 0.100 | 0.400 ± 0.200 |" in text
+
+
 @pytest.mark.slow
 def test_the_pipeline_writes_the_page(tmp_path):
     out = tmp_path / "reproduce"

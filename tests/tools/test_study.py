@@ -60,6 +60,27 @@ def test_sweep_with_a_failing_point_is_summarised(tmp_path, capsys):
     assert "| lr |" in capsys.readouterr().out
 
 
+def test_docs_writes_the_study_table_as_data_that_renders_it(tmp_path, monkeypatch):
+    from pixelreach.tools import study, tables
+
+    rows = [
+        {"lr": "0.1", "mean_accuracy": 0.0456, "runs": 5, "mean_episodes_to_80": None},
+        {"lr": "0.01", "mean_accuracy": 0.7961, "runs": 5, "mean_episodes_to_80": 100.0},
+    ]
+    summary = {"rows": rows, "jobs": [], "missing": 0}
+    md, _ = study.write_tables(summary, tmp_path)
+    data = study.docs_table(summary, tmp_path)
+    assert tables.render_rows(data) == md.read_text().strip()
+    # --docs NAME: the data file, and the page that marks it re-rendered from it
+    page = tmp_path / "page.md"
+    page.write_text("<!-- table:lrs -->\nstale\n<!-- /table:lrs -->\n")
+    monkeypatch.setattr(tables, "DATA", tmp_path / "data")
+    monkeypatch.setattr(tables, "pages", lambda: [page])
+    tables.save("lrs", data)
+    assert md.read_text().strip() in page.read_text()
+    assert json.loads((tmp_path / "data" / "lrs.json").read_text())["rows"][0][1] == 0.0456
+
+
 def test_study_names_unfinished_and_missing_jobs(tmp_path):
     sweep = tmp_path / "sweep"
     assert multirun(sweep, "seed=0,1").returncode == 0

@@ -13,13 +13,15 @@ ROOT = Path(__file__).resolve().parents[2]
 TINY = ["+experiment=debug", "train.episodes=2", "env.max_steps=10", "train.video_episodes=0"]
 
 
-def run_cli(script: str, *args: str, cwd: Path = ROOT, **kw) -> subprocess.CompletedProcess:
+def run_cli(
+    script: str, *args: str, cwd: Path = ROOT, timeout: float = 300, **kw
+) -> subprocess.CompletedProcess:
     return subprocess.run(
         [sys.executable, str(ROOT / script), *args],
         cwd=cwd,
         capture_output=True,
         text=True,
-        timeout=300,
+        timeout=timeout,
         **kw,
     )
 

@@ -1,0 +1,54 @@
+"""The DQN's footprint (budget.Footprint): what its replay, networks and update batches hold,
+and what one update costs, from its config and the env's alone."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pixelreach.budget import Footprint, Part, forward_flops, on_meta
+from pixelreach.dqn.config import AgentConfig
+from pixelreach.dqn.network import QNetwork
+from pixelreach.dqn.replay import slots_for
+
+FLOAT = 4  # bytes of a float32
+
+
+def footprint(cfg: AgentConfig, env: Any) -> Footprint:
+    cam = env.camera
+    channels = 3 * (1 if env.camera2 is None else 2)  # a second camera stacks 3 more
+    frame = cam.width * cam.height * channels  # bytes: uint8 pixels
+    n_actions = 2 * env.dof  # an estimate: each joint up or down
+    stack = cfg.frame_stack
+    in_shape = (channels * stack, cam.height, cam.width)
+    # An update sees batch x seq_len frames with the LSTM, each a stack of frames otherwise.
+    frames = cfg.batch_size * (cfg.seq_len if cfg.use_lstm else 1)
+
+    net, params = on_meta(
+        lambda: QNetwork(
+            in_shape, n_actions, cfg.use_lstm, cfg.lstm_size, cfg.dueling, cfg.batch_norm
+        )
+    )
+    # Q(s) with its backward (about twice the forward), then Q(s') for the target
+    flops = frames * forward_flops(net, (cam.height, cam.width)) * (3 + 1)
+    # weights, gradients, the optimizer's state (RMSprop one tensor, Adam two), a target copy
+    copies = 2 + (2 if cfg.optimizer == "Adam" else 1) + (cfg.target_update > 0 or cfg.double_dqn)
+    pad = (cam.height + 2 * cfg.augment_shift) * (cam.width + 2 * cfg.augment_shift)
+    # s and s' as uint8 (padded when shifted) and float32, and the activations, about as large
+    batch_bytes = frames * channels * stack * (2 * pad + 2 * 2 * FLOAT * cam.height * cam.width)
+    batch_key = ("agent.frame_stack", stack) if stack > 1 else ("agent.batch_size", cfg.batch_size)
+    if cfg.augment_shift > 0:
+        batch_key = ("agent.augment_shift", cfg.augment_shift)
+    net_key = ("agent.frame_stack", stack)  # the first conv's inputs; else the frame's area
+    if cfg.use_lstm:
+        net_key = ("agent.lstm_size", cfg.lstm_size)
+    elif stack == 1:
+        net_key = ("env.camera.width", cam.width)
+    slots = slots_for(cfg.replay_memory)
+    return Footprint(
+        memory=[
+            Part("agent.replay_memory", cfg.replay_memory, "replay", slots * frame),
+            Part(*batch_key, "update batches", batch_bytes),
+            Part(*net_key, "networks", params * FLOAT * copies),
+        ],
+        flops=[Part(*batch_key, "update", flops)],
+    )
