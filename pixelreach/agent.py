@@ -9,6 +9,7 @@ whole state is data (``state_dict``), so a checkpoint is read with ``weights_onl
 from __future__ import annotations
 
 import abc
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -23,12 +24,20 @@ AGENTS: Registry[type[Agent]] = Registry("agent")
 register = AGENTS.register  # @register("<name>") on an Agent subclass makes agent=<name>
 
 
+class UpdatesStopped(Exception):
+    """A stop asked for (Agent.stop_requested) between two updates of one agent step: the
+    agent is partway through the step, a state that must not be saved."""
+
+
 class Agent(abc.ABC):
     """One learning agent on one env's spaces. Subclasses set the class attributes and write
     the abstract methods; save/load and the soundness check of a saved state come with it."""
 
     name: ClassVar[str]  # set by @register
     config_cls: ClassVar[type]  # its hyperparameters: a dataclass with validate(prefix)
+    # Set by the training loop to its stop flag's reader: an agent whose learn() runs several
+    # updates checks it between them and raises UpdatesStopped (a long step answers Ctrl-C).
+    stop_requested: Callable[[], bool] = staticmethod(lambda: False)
     actions: ClassVar[str]  # "discrete" or "continuous": the control modes it can drive
     observations: ClassVar[tuple[str, ...]]  # the env.obs kinds it can read
     divergence_knobs: ClassVar[tuple[str, ...]] = ("lr",)  # what to try when it diverges

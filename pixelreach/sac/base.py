@@ -12,7 +12,7 @@ import gymnasium as gym
 import numpy as np
 import torch
 
-from pixelreach.agent import Agent
+from pixelreach.agent import Agent, UpdatesStopped
 from pixelreach.budget import Footprint
 from pixelreach.sac.config import OffPolicyConfig
 from pixelreach.sac.footprint import footprint
@@ -167,6 +167,8 @@ class OffPolicyAgent(Agent):
             return None
         metrics: dict[str, float] = {}
         for i in range(c.updates_per_step):
+            if i and self.stop_requested():
+                raise UpdatesStopped(f"after {i} of agent.updates_per_step={c.updates_per_step}")
             batch = self._sample()
             self.updates += 1
             with torch.no_grad():  # the updates write their own gradients (sac/backprop.py)

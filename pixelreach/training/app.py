@@ -38,20 +38,32 @@ def train() -> None:
             preflight.refuse(err)
         startup.check()
         hydra.main(version_base="1.3", config_path=CONFIGS, config_name="config")(launch.run_job)()
-    except KeyboardInterrupt as err:  # while starting up or shutting down: nothing to resume
+    except KeyboardInterrupt as err:  # while starting up: nothing to resume
         print(f"error: interrupted ({err or 'SIGINT'}) before training started", file=sys.stderr)
         sys.exit(130)
+    finally:  # however it ends, what it wrote is final: a signal now would only kill the exit
+        startup.done()
 
 
 def evaluate_main() -> None:
     """``pixelreach-evaluate checkpoint=<run dir> [episodes=100] [sim_gap=true]``."""
-    import hydra
-
-    from pixelreach.training import evaluate, preflight
-
-    evaluate.register()
+    startup.install()  # as train(): recorded while loading, raised where it lands once playing
     try:
-        preflight.check_evaluate(sys.argv[1:])
-    except preflight.Refused as err:
-        preflight.refuse(err)
-    hydra.main(version_base="1.3", config_path=CONFIGS, config_name="evaluate")(evaluate.cli)()
+        import hydra
+
+        from pixelreach.training import evaluate, preflight
+
+        startup.check()
+        evaluate.register()
+        try:
+            preflight.check_evaluate(sys.argv[1:])
+        except preflight.Refused as err:
+            preflight.refuse(err)
+        startup.check()
+        hydra.main(version_base="1.3", config_path=CONFIGS, config_name="evaluate")(evaluate.cli)()
+    except KeyboardInterrupt as err:  # its results are written at the end, atomically
+        why = err or "SIGINT"
+        print(f"error: interrupted ({why}) before the results were written", file=sys.stderr)
+        sys.exit(130)
+    finally:
+        startup.done()

@@ -25,7 +25,7 @@ from pixelreach.camera import side_by_side, write_mp4
 from pixelreach.env import PixelReachEnv, simgap
 from pixelreach.env.registry import CONTROLS
 from pixelreach.env.rewards import OUTCOMES
-from pixelreach.training import agents
+from pixelreach.training import agents, startup
 from pixelreach.training import checkpoint as ckpt
 from pixelreach.training.config import Config, env_kwargs
 from pixelreach.training.episodes import play_greedy
@@ -80,6 +80,7 @@ def cli(cfg: DictConfig) -> dict:
         if OmegaConf.is_missing(cfg, "checkpoint"):
             raise EvalError("checkpoint=<run dir or checkpoint.pt> is required")
         args: EvalConfig = OmegaConf.to_object(cfg)
+        startup.raise_at_once()
         results = evaluate(args)
     except EvalError as err:
         print(f"error: {err}", file=sys.stderr)
@@ -182,6 +183,9 @@ def evaluate(args: EvalConfig) -> dict:
         },
         "wall_seconds": round(time.perf_counter() - t0, 3),
     }
+    # Played: the results are written whole. A signal from here on is only recorded (and is
+    # moot: the work it would stop is done), so no video lands without its json.
+    startup.install()
     if frames:
         results["videos"] = write_videos(frames, run_dir, tag, results, agent.updates)
     results["per_episode"] = episodes

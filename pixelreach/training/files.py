@@ -20,6 +20,18 @@ def _umask() -> int:
     return mask
 
 
+PART = ".part"  # in a temporary's name: .<stem>.<8 hex>.part<suffix>
+
+
+def remove_orphans(directory: Path) -> list[Path]:
+    """Remove the temporaries that a process killed while writing left in ``directory`` (a
+    video, a checkpoint): what a resume finds there before it writes its own."""
+    orphans = [p for p in directory.glob(f".*{PART}*") if p.is_file()]
+    for p in orphans:
+        p.unlink(missing_ok=True)
+    return orphans
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | Path) -> Iterator[Path]:
     """A temporary path to write ``path``'s new contents to (same folder, same suffix, so a
@@ -27,7 +39,7 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     over ``path``, on any failure removed."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.{secrets.token_hex(4)}.part{path.suffix}")
+    tmp = path.with_name(f".{path.stem}.{secrets.token_hex(4)}{PART}{path.suffix}")
     try:
         yield tmp
         with open(tmp, "rb+") as f:

@@ -72,7 +72,8 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
     except Interrupted as err:
         if in_sweep:
             sweep.stop(sweep_dir, signal.SIGINT)
-        return _fail(run_dir, str(err), in_sweep, code=sweep.INTERRUPTED)
+        resumable = (run_dir / checkpoint.FILENAME).exists()
+        return _fail(run_dir, str(err), in_sweep, code=sweep.INTERRUPTED, keep=resumable or not new)
     except KeyboardInterrupt as err:  # before the loop's handler was up, or after it
         resumable = (run_dir / checkpoint.FILENAME).exists()
         return _fail(
@@ -81,6 +82,7 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
             + (f"; resume with train.resume={run_dir}" if resumable else "before training started"),
             in_sweep,
             code=sweep.INTERRUPTED,
+            keep=resumable or not new,  # a new run stopped before its first checkpoint: gone
         )
     except NonFiniteError as err:
         return _fail(run_dir, str(err), in_sweep, code=1)
@@ -157,13 +159,16 @@ def _fail(
             {"error": message, "exit_code": code, "traceback": detail}, run_dir / "failed.json"
         )
         return float("nan")
-    if not keep and _only_hydra_files(run_dir):
+    if not keep and _nothing_kept(run_dir):
         shutil.rmtree(run_dir, ignore_errors=True)  # nothing half-written is left behind
     print(f"error: {message}", file=sys.stderr)
     sys.exit(code)
 
 
-def _only_hydra_files(run_dir: Path) -> bool:
+def _nothing_kept(run_dir: Path) -> bool:
+    """A new run's directory holding nothing a run keeps: Hydra's record, the log, the lock
+    and TensorBoard's first events (the preflight found it new or empty)."""
+    early = (".hydra", "train.log", lock.FILENAME, "by_step")
     return run_dir.is_dir() and all(
-        p.name in (".hydra", "train.log", lock.FILENAME) for p in run_dir.iterdir()
+        p.name in early or p.name.startswith("events.out.tfevents.") for p in run_dir.iterdir()
     )

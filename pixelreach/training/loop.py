@@ -14,10 +14,12 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
+from pixelreach.agent import UpdatesStopped
 from pixelreach.env import PixelReachEnv
 from pixelreach.training import checkpoint, diverged, resume
 from pixelreach.training.agents import make_agent
 from pixelreach.training.config import Config, env_kwargs
+from pixelreach.training.files import remove_orphans
 from pixelreach.training.finish import finish
 from pixelreach.training.heldout import HeldOut
 from pixelreach.training.metrics import Tally
@@ -60,8 +62,15 @@ def train(
     run = Run(cfg, run_dir, bundle, quiet=in_sweep)
     try:
         with StopFlag() as stop:
+            run.agent.stop_requested = lambda: stop.raised
             while run.prog.episode < cfg.train.episodes:
-                run.step()
+                try:
+                    run.step()
+                except UpdatesStopped as err:  # partway through a step: nothing to save
+                    raise Interrupted(
+                        f"interrupted during the updates of agent step {run.prog.steps + 1} "
+                        f"({err}); {kept(run_dir, run.saved_at)}"
+                    ) from None
                 if stop.raised:
                     raise Interrupted(
                         f"interrupted at episode {run.prog.episode}, step {run.prog.steps}; "
@@ -106,6 +115,7 @@ class Run:
         self.obs = None
         self.saved_at = None  # the episode of the last good checkpoint
         if bundle is not None:
+            remove_orphans(run_dir)  # a video or checkpoint half-written when it was killed
             self.agent.load_state_dict(bundle["agent"])
             self.prog = Progress.from_dict(bundle["progress"])
             self.obs = env.set_state(bundle["env"])

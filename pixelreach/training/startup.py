@@ -33,3 +33,22 @@ def check() -> None:
     """Raise KeyboardInterrupt(<signal name>) if a signal has been recorded."""
     if signalled:
         raise KeyboardInterrupt(signalled[0])
+
+
+def _raise(signum, frame) -> None:
+    raise KeyboardInterrupt(signal.Signals(signum).name)
+
+
+def raise_at_once() -> None:
+    """From now on SIGINT and SIGTERM raise KeyboardInterrupt where they land, one recorded
+    before first: for a phase that writes nothing until its end (an evaluation)."""
+    check()
+    for sig in SIGNALS:
+        signal.signal(sig, _raise)
+
+
+def done() -> None:
+    """The command's work is written: from here a signal is moot, and ignored, so the
+    interpreter's own shutdown (handlers reset to the default) is never killed by one."""
+    for sig in SIGNALS:
+        signal.signal(sig, signal.SIG_IGN)

@@ -15,6 +15,8 @@ import json
 import os
 import signal
 import sys
+import threading
+from multiprocessing import resource_tracker
 from pathlib import Path
 from typing import Any
 
@@ -58,6 +60,8 @@ class JobSignals:
         self.sweep_dir = sweep_dir
         for sig in startup.SIGNALS:
             signal.signal(sig, self._on_signal)
+        # a job process starts with SIGINT blocked (SweepEnd): from its first job on it stops
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, startup.SIGNALS)
 
     def start(self) -> None:
         self.in_job, self.raised = True, False
@@ -115,17 +119,29 @@ class SweepEnd(Callback):
         startup.check()  # a Ctrl-C while Hydra composed the sweep: no job starts
         sweep_dir = Path(str(config.hydra.sweep.dir))
 
-        def on_term(signum, frame):
+        def stop_all(signum, frame=None):
             stop(sweep_dir, signum)
             for pid in children():  # the jobs take SIGINT as their stop, as from Ctrl-C
                 with contextlib.suppress(ProcessLookupError):
                     os.kill(pid, signal.SIGINT)
 
-        # Ctrl-C reaches the jobs themselves; here it is ignored, and so it is in job processes
-        # until their first job installs its handler (an ignored signal survives exec), so an
-        # idle job process is never killed, which would break the launcher's pool.
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
-        signal.signal(signal.SIGTERM, on_term)
+        def wait_for_sigint():
+            while True:
+                stop_all(signal.sigwait({signal.SIGINT}))
+
+        # SIGINT, sent to the group (Ctrl-C) or to this process alone, stops the sweep at any
+        # instant: a thread waits for it here. It is blocked in every other thread, and so in
+        # the job processes started from here (a blocked signal survives exec) until their
+        # first job takes it (JobSignals.install): an idle job process, which Ctrl-C would
+        # kill and so break the launcher's pool, never sees it; a job starting late finds the
+        # stop flag written. A handler, not SIG_IGN: an ignored signal is dropped unseen.
+        signal.signal(signal.SIGINT, stop_all)
+        signal.signal(signal.SIGTERM, stop_all)
+        # The standard library's resource tracker unblocks SIGINT after it starts (Python
+        # 3.11): started now, before the block, it never starts again to undo it.
+        resource_tracker.ensure_running()
+        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+        threading.Thread(target=wait_for_sigint, name="sweep-sigint", daemon=True).start()
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         sweep_dir = Path(str(config.hydra.sweep.dir))

@@ -176,3 +176,34 @@ def test_a_run_dir_without_write_permission_is_one_line(tmp_path):
     assert proc.returncode == 2, proc.stderr
     assert one_line_error(proc).endswith("Permission denied")
     assert not (tmp_path / "run").exists()
+
+
+# ------------------------------------------------ H. leftovers of a kill
+
+
+def test_a_resume_removes_the_temporaries_a_kill_left(run6, tmp_path):
+    import shutil
+
+    run = tmp_path / "run"
+    shutil.copytree(run6, run)
+    orphan = run / ".greedy_0_win.1a2b3c4d.part.mp4"
+    orphan.write_bytes(b"half a video")
+    proc = run_cli("train.py", f"train.resume={run}", "train.episodes=7")
+    assert proc.returncode == 0, proc.stderr
+    assert not orphan.exists() and not list(run.glob(".*.part*"))
+
+
+def test_a_write_stopped_by_the_file_size_limit_says_so(tmp_path):
+    import resource
+
+    from pixelreach.training.checkpoint import write_failure
+
+    soft, hard = resource.getrlimit(resource.RLIMIT_FSIZE)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (2**40, hard))  # finite, and far above any file
+    try:
+        code, why = write_failure(tmp_path / "checkpoint.pt")
+    finally:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (soft, hard))
+    assert why == f"file too large for the file size limit (ulimit -f) of {2**40} bytes"
+    if soft == resource.RLIM_INFINITY:  # no limit: the cause stays unknown
+        assert write_failure(tmp_path / "checkpoint.pt")[1] == "Input/output error"
