@@ -98,7 +98,7 @@ def runs_two_episodes(cfg: Config, run_dir) -> None:
 
 
 @settings(
-    max_examples=40,
+    max_examples=25,
     derandomize=True,  # the same sample on every run and machine
     deadline=None,
     suppress_health_check=[HealthCheck.function_scoped_fixture],

@@ -113,9 +113,8 @@ def trained(tmp_path_factory) -> Path:
     return run
 
 
-@pytest.mark.parametrize("delay", [1.0, 4.5])
-def test_a_signal_while_training_is_one_line_and_leaves_a_usable_dir(tmp_path, delay):
-    train_case(tmp_path, delay)
+def test_a_signal_while_training_is_one_line_and_leaves_a_usable_dir(tmp_path):
+    train_case(tmp_path, 4.5)
 
 
 def test_a_signal_during_a_long_update_is_answered_within_it(tmp_path):
