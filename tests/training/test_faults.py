@@ -207,3 +207,32 @@ def test_a_write_stopped_by_the_file_size_limit_says_so(tmp_path):
     assert why == f"file too large for the file size limit (ulimit -f) of {2**40} bytes"
     if soft == resource.RLIM_INFINITY:  # no limit: the cause stays unknown
         assert write_failure(tmp_path / "checkpoint.pt")[1] == "Input/output error"
+
+
+def test_after_a_kill_and_a_resume_tensorboard_holds_each_episode_once(tmp_path):
+    """SIGKILL: no handler runs, so episodes past the last checkpoint are in the events file
+    already; the resume writes them again, and TensorBoard keeps only the resumed ones."""
+    import signal
+    import time
+
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    run = tmp_path / "run"
+    args = [*TINY, "train.episodes=40", "train.checkpoint_every=5"]
+    proc = subprocess.Popen(
+        [sys.executable, "train.py", *args, f"hydra.run.dir={run}"], cwd=ROOT,
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )  # fmt: skip
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        if (run / "checkpoint.pt").exists() and len(list(run.glob("events.out.*"))) == 1:
+            time.sleep(1.0)  # a few episodes past the checkpoint
+            break
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=60)
+    resumed = run_cli("train.py", f"train.resume={run}", "train.episodes=40")
+    assert resumed.returncode == 0, resumed.stderr
+    events = EventAccumulator(str(run), size_guidance={"scalars": 0}).Reload()
+    steps = [e.step for e in events.Scalars("accuracy/last100")]
+    assert steps == list(range(1, 41))  # each episode once, in order
