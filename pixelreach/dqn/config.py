@@ -113,8 +113,8 @@ class AgentConfig:
         inf included); return self for chaining."""
         p = prefix
         checks.positive32(f"{p}lr", self.lr)
-        for name in ("eps_decay", "per_eps"):
-            checks.positive(f"{p}{name}", getattr(self, name))
+        checks.positive(f"{p}eps_decay", self.eps_decay)
+        checks.positive32(f"{p}per_eps", self.per_eps)  # added to float32 TD errors
         for name in (
             "replay_memory",
             "batch_size",

@@ -11,7 +11,6 @@ of every config in pixelreach.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -19,6 +18,9 @@ from pixelreach import checks
 
 LOG_STD_BOUND = 20.0  # exp(±40) is a normal float32; exp(±89) is not
 ALPHA_MAX = 1e6  # entropy temperature (reward units per nat)
+# action units: actions lie in [-1, 1], so a noise std or clip past the range's width only
+# saturates the action at ±1
+ACTION_WIDTH = 2.0
 TARGET_ENTROPY_BOUND = 1e3  # nats: a squashed Gaussian's is within ±22 per joint
 
 
@@ -138,6 +140,6 @@ class TD3Config(OffPolicyConfig):
         super().validate(prefix)
         p = prefix
         for name in ("policy_noise", "noise_clip", "exploration_noise"):
-            checks.within(f"{p}{name}", getattr(self, name), 0.0, math.inf)
+            checks.within(f"{p}{name}", getattr(self, name), 0.0, ACTION_WIDTH)
         checks.integer(f"{p}policy_delay", self.policy_delay, 1)
         return self
