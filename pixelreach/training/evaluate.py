@@ -183,8 +183,7 @@ def evaluate(args: EvalConfig) -> dict:
         },
         "wall_seconds": round(time.perf_counter() - t0, 3),
     }
-    # Played: the results are written whole. A signal from here on is only recorded (and is
-    # moot: the work it would stop is done), so no video lands without its json.
+    # Played: a signal is only recorded from here, so no video lands without its json.
     startup.install()
     if frames:
         results["videos"] = write_videos(frames, run_dir, tag, results, agent.updates)

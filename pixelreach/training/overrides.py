@@ -48,18 +48,16 @@ def check_sweep(overrides: list[str], parsed: list) -> None:
         if o.is_sweep_override() and not o.is_interval_sweep():  # an interval: Optuna's draws
             lists[o.input_line] = [f"{o.get_key_element()}={v}" for v in o.sweep_string_iterator()]
     first = [lists[o][0] if o in lists else o for o in overrides]
-    jobs = [
-        [choice if o == lists[line][0] else o for o in first]
-        for line in lists
-        for choice in lists[line]
-    ]
-    lines = [line for line in lists for _ in lists[line]]
-    for job, line in zip(jobs, lines, strict=True):
-        try:
-            cfg = composed(job)
-        except Refused as err:
-            raise Refused(f"{err} (a value of the sweep {line})") from None
-        check_job_dir(cfg, job, math.prod(len(c) for c in lists.values()))
+    total = math.prod(len(c) for c in lists.values())
+    for line, choices in lists.items():
+        at = overrides.index(line)
+        for choice in choices:
+            job = [*first[:at], choice, *first[at + 1 :]]
+            try:
+                cfg = composed(job)
+            except Refused as err:
+                raise Refused(f"{err} (a value of the sweep {line})") from None
+            check_job_dir(cfg, job, total)
 
 
 def check_job_dir(cfg: DictConfig, job: list[str], jobs: int) -> None:
