@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 
 FLOAT32_MAX = 3.4028234663852886e38  # the largest finite float32: torch's default dtype
 
@@ -80,3 +80,10 @@ def vector(key: str, value, size: int, bound: float) -> None:
     ok = isinstance(value, (list, tuple)) and len(value) == size and all(map(_number, value))
     ok = ok and all(math.isfinite(v) and abs(v) <= bound for v in value)
     require(key, value, ok, f"must be {size} finite numbers within ±{bound}")
+
+
+def widths(key: str, value) -> None:
+    """A network's hidden layer widths: a non-empty list of whole numbers >= 1."""
+    ok = isinstance(value, Sequence) and not isinstance(value, str) and len(value) > 0
+    ok = ok and all(isinstance(n, int) and not isinstance(n, bool) and n >= 1 for n in value)
+    require(key, value, ok, "must be a non-empty list of whole numbers >= 1")

@@ -1,9 +1,9 @@
-"""RL arithmetic and storage that every agent shares: TD targets, Polyak averaging, the Adam
-they build, and the replay arrays as checkpoint data. Imports nothing of pixelreach."""
+"""RL arithmetic and storage that every agent shares: TD targets, Polyak averaging, the MLP and
+the Adam they build, and the replay arrays as checkpoint data. Imports nothing of pixelreach."""
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from typing import Any
 
 import numpy as np
@@ -22,6 +22,16 @@ def polyak_update(target: nn.Module, source: nn.Module, tau: float) -> None:
     """target <- (1 - tau) target + tau source, for every parameter."""
     with torch.no_grad():  # one foreach call instead of a Python loop over the tensors
         torch._foreach_lerp_(list(target.parameters()), list(source.parameters()), tau)
+
+
+def mlp(in_dim: int, hidden: Sequence[int], out_dim: int) -> nn.Sequential:
+    """Linear-ReLU layers of widths ``hidden``, then a linear output layer."""
+    layers: list[nn.Module] = []
+    for width in hidden:
+        layers += [nn.Linear(in_dim, width), nn.ReLU()]
+        in_dim = width
+    layers.append(nn.Linear(in_dim, out_dim))
+    return nn.Sequential(*layers)
 
 
 def adam(params, lr: float) -> torch.optim.Adam:

@@ -18,23 +18,23 @@ import gymnasium as gym
 import numpy as np
 import torch
 
-from pixelreach.agent import Agent, register
+from pixelreach.agent import Agent, UpdatesStopped, register
 from pixelreach.budget import Footprint
 from pixelreach.dqn import build
-from pixelreach.dqn.config import AgentConfig, check_env
+from pixelreach.dqn.config import AgentConfig, check_env, divergence_causes
 from pixelreach.dqn.footprint import footprint
 from pixelreach.dqn.loss import TDLoss, to_input
-from pixelreach.dqn.network import Hidden, QNetwork
-from pixelreach.dqn.per import PrioritizedReplay
+from pixelreach.dqn.network import Hidden
 from pixelreach.dqn.quirks import LateTransitions
-from pixelreach.dqn.replay import ReplayMemory
-from pixelreach.dqn.sampling import component_batch, stack_frames
+from pixelreach.dqn.sampling import component_batch, stack_frames, uses_components
 from pixelreach.dqn.schedule import epsilon_at
+from pixelreach.rl import polyak_update
 
 
 @register("dqn")
 class DQNAgent(Agent):
-    """DQN (optionally DRQN) on any Box(0, 255, (H, W, C), uint8) / Discrete environment.
+    """DQN (optionally DRQN) on any Box(0, 255, (H, W, C), uint8) / Discrete environment, or
+    with an MLP in place of the conv trunk on a float (D,) state Box (the state oracle).
 
     Loop: ``begin_episode(obs)``; then per step ``a = act(obs)``, env.step(a),
     ``observe(a, r, obs', terminated, truncated)``, ``learn()``.
@@ -42,7 +42,7 @@ class DQNAgent(Agent):
 
     config_cls = AgentConfig
     actions = "discrete"  # 2·dof moves: a joint up or down (env.control=position, velocity)
-    observations = ("pixels",)
+    observations = ("pixels", "state")
     divergence_knobs = ("lr", "agent.grad_clip")
 
     def __init__(
@@ -56,8 +56,13 @@ class DQNAgent(Agent):
         if not isinstance(action_space, gym.spaces.Discrete):
             raise ValueError(f"DQNAgent needs a Discrete action space, got {action_space}")
         shape = tuple(obs_space.shape or ())
-        if len(shape) != 3 or obs_space.dtype != np.uint8:
-            raise ValueError(f"DQNAgent needs a uint8 (H, W, C) image space, got {obs_space}")
+        image = len(shape) == 3 and obs_space.dtype == np.uint8
+        state = len(shape) == 1 and obs_space.dtype == np.float32
+        if not (image or state):
+            raise ValueError(
+                f"DQNAgent needs a uint8 (H, W, C) image or a float32 (D,) state space, "
+                f"got {obs_space}"
+            )
         self.cfg = (cfg or AgentConfig()).validate()
         self.device = torch.device(device)
         self.seed = int(seed)
@@ -66,21 +71,16 @@ class DQNAgent(Agent):
         # Nothing after init draws from torch, so all later randomness is self.rng's.
         self.online = build.online_network(self.cfg, shape, self.n_actions, self.seed)
         self.online.to(self.device)
-        if self.cfg.channels_last:  # the frames from _input already have this layout
+        if self.cfg.channels_last and image:  # the frames from _input already have this layout
             self.online.to(memory_format=torch.channels_last)
-        self.target: QNetwork | None = None
-        if self.cfg.target_update > 0:
-            self.target = copy.deepcopy(self.online)
-            self.target.requires_grad_(False)
+        c = self.cfg
+        self.target = build.frozen_copy(self.online) if c.target_update > 0 else None
+        # The evaluation policy's weights: an average of the online ones (cfg.eval_ema).
+        self.averaged = build.frozen_copy(self.online) if c.eval_ema > 0 else None
         self.loss = TDLoss(self.online, self.target, self.cfg, self.device)
         self.optimizer = build.optimizer(self.cfg, self.online)
         self.rng = np.random.Generator(np.random.PCG64(self.seed))
-        if self.cfg.prioritized:
-            self.replay: ReplayMemory = PrioritizedReplay(
-                self.cfg.replay_memory, shape, self.rng, self.cfg.per_alpha, self.cfg.per_eps
-            )
-        else:
-            self.replay = ReplayMemory(self.cfg.replay_memory, shape, self.rng)
+        self.replay = build.replay(c, shape, obs_space.dtype, self.rng)
         self._late = LateTransitions(self.replay) if self.cfg.late_transitions else None
         self.steps = 0  # non-greedy act() calls over all episodes (drives ε), never reset
         self.updates = 0  # optimizer steps taken
@@ -147,14 +147,15 @@ class DQNAgent(Agent):
             return int(self.rng.integers(self.n_actions))
         # Eval mode: BatchNorm running statistics; batch 1 works. The original acted in train
         # mode, normalising each frame by its own statistics (bn_train_acting).
-        if self.online.training != self.cfg.bn_train_acting:
-            self.online.train(self.cfg.bn_train_acting)
+        net = self.online if self.averaged is None or not greedy else self.averaged
+        if net.training != self.cfg.bn_train_acting:
+            net.train(self.cfg.bn_train_acting)
         obs = np.ascontiguousarray(obs)  # torch.from_numpy rejects negative strides
         if not obs.flags.writeable:  # ...and warns on read-only arrays
             obs = obs.copy()
         # inference_mode: no autograd bookkeeping at all (cheaper than no_grad); the same values.
         with torch.inference_mode():
-            q, self._hidden = self.online(self._input(obs[None]), self._hidden)
+            q, self._hidden = net(self._input(obs[None]), self._hidden)
         if explore:  # LSTM: the state advances on random steps too (the original's did not)
             return int(self.rng.integers(self.n_actions))
         return int(q[0].argmax())
@@ -181,25 +182,23 @@ class DQNAgent(Agent):
         """(loss, Q(s, a), target) for a replay batch (TDLoss)."""
         return self.loss(batch)
 
-    def _clip_gradients(self) -> None:
-        c = self.cfg
-        if c.grad_clip == "value":  # the original: clamp every element to ±1
-            torch.nn.utils.clip_grad_value_(
-                self.online.parameters(), c.grad_clip_value, foreach=True
-            )
-        elif c.grad_clip == "norm":
-            torch.nn.utils.clip_grad_norm_(
-                self.online.parameters(), c.grad_clip_value, foreach=True
-            )
-
     def learn(self) -> dict[str, float] | None:
-        """One optimisation step on a replay batch; None until learning may start."""
+        """``updates_per_step`` optimisation steps, each on its own replay batch, and the last
+        one's figures; None until learning may start."""
         c = self.cfg
         if self.steps < c.learning_starts or len(self.replay) < c.batch_size:
             return None
+        for i in range(c.updates_per_step):
+            if i and self.stop_requested():
+                raise UpdatesStopped(f"after {i} of agent.updates_per_step={c.updates_per_step}")
+            figures = self._update()
+        return figures
+
+    def _update(self) -> dict[str, float]:
+        c = self.cfg
         if self.loss.on_sequences:
             batch = self.replay.sample_sequences(c.batch_size, c.seq_len)
-        elif self._uses_components:
+        elif uses_components(c):
             batch = component_batch(self.replay, c, self.rng, self.per_beta)
         else:
             batch = self.replay.sample(c.batch_size)
@@ -214,17 +213,16 @@ class DQNAgent(Agent):
             self.replay.update_priorities(batch["slots"], td_error)  # type: ignore[attr-defined]
         self.optimizer.zero_grad(set_to_none=True)
         loss.backward()
-        self._clip_gradients()
+        build.clip_gradients(c, self.online)
         self.optimizer.step()
         self.updates += 1
         if self.target is not None and self.updates % c.target_update == 0:
             self.sync_target()
+        if self.averaged is not None:
+            polyak_update(self.averaged, self.online, 1.0 - c.eval_ema)
+            for mine, theirs in zip(self.averaged.buffers(), self.online.buffers(), strict=True):
+                mine.copy_(theirs)  # BatchNorm's running statistics: the online net's own
         return {"loss": loss.item(), "q_mean": q_sa.detach().mean().item()}
-
-    @property
-    def _uses_components(self) -> bool:
-        c = self.cfg
-        return c.frame_stack > 1 or c.n_step > 1 or c.augment_shift > 0 or c.prioritized
 
     @property
     def per_beta(self) -> float:
@@ -242,12 +240,7 @@ class DQNAgent(Agent):
 
     @classmethod
     def divergence_causes(cls, cfg: AgentConfig) -> list[str]:
-        causes = []
-        if cfg.grad_clip == "none":
-            causes.append("gradients are not clipped (agent.grad_clip=none)")
-        if not cfg.scale_input:
-            causes.append("the network sees 0-255 pixels (agent.scale_input=false)")
-        return causes
+        return divergence_causes(cfg)
 
     def sync_target(self) -> None:
         """Hard copy of the online network (weights and BatchNorm buffers) into the target."""
@@ -266,6 +259,7 @@ class DQNAgent(Agent):
             "seed": self.seed,
             "online": self.online.state_dict(),
             "target": None if self.target is None else self.target.state_dict(),
+            "averaged": None if self.averaged is None else self.averaged.state_dict(),
             "optimizer": self.optimizer.state_dict(),
             "hidden": self._hidden,
             "recent_frames": None if self._recent is None else torch.from_numpy(self._recent),
@@ -283,6 +277,8 @@ class DQNAgent(Agent):
         self.online.load_state_dict(state["online"])
         if self.target is not None:
             self.target.load_state_dict(state["target"] or state["online"])
+        if self.averaged is not None:  # bundles from before eval_ema: start from the online
+            self.averaged.load_state_dict(state.get("averaged") or state["online"])
         self.optimizer.load_state_dict(state["optimizer"])
         hidden = state["hidden"]
         self._hidden = None if hidden is None else tuple(t.to(self.device).clone() for t in hidden)

@@ -1,19 +1,29 @@
-"""The agent's network and optimizer, built from its config (quirks included)."""
+"""The agent's networks, optimizer and replay, built from its config (quirks included)."""
 
 from __future__ import annotations
 
+import copy
+
+import numpy as np
 import torch
 
 from pixelreach.dqn.config import AgentConfig
 from pixelreach.dqn.network import QNetwork
+from pixelreach.dqn.per import PrioritizedReplay
 from pixelreach.dqn.quirks import init_like_torch_0_3
+from pixelreach.dqn.replay import ReplayMemory
+from pixelreach.dqn.state_network import StateQNetwork
 
 
 def online_network(
-    cfg: AgentConfig, obs_shape: tuple[int, int, int], n_actions: int, seed: int
-) -> QNetwork:
-    """The online Q-network for (H, W, C) frames, its weights drawn from ``seed`` without
-    touching the caller's global torch RNG."""
+    cfg: AgentConfig, obs_shape: tuple[int, ...], n_actions: int, seed: int
+) -> QNetwork | StateQNetwork:
+    """The online Q-network for (H, W, C) frames, or for (D,) states an MLP, its weights drawn
+    from ``seed`` without touching the caller's global torch RNG."""
+    if len(obs_shape) == 1:
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(seed)
+            return StateQNetwork(obs_shape[0], n_actions, cfg.hidden_sizes, cfg.dueling)
     h, w, c = obs_shape
     with torch.random.fork_rng(devices=[]):
         torch.manual_seed(seed)
@@ -40,7 +50,7 @@ def online_network(
     return net
 
 
-def optimizer(cfg: AgentConfig, net: QNetwork) -> torch.optim.Optimizer:
+def optimizer(cfg: AgentConfig, net: torch.nn.Module) -> torch.optim.Optimizer:
     """The optimizer over the trainable weights, built after the whole network exists: the
     original built its head lazily, in the first forward(), after the optimizer, so the head
     never trained (lazy_head brings that back)."""
@@ -51,3 +61,28 @@ def optimizer(cfg: AgentConfig, net: QNetwork) -> torch.optim.Optimizer:
     if cfg.fused_optimizer:
         return opt_cls(trainable, lr=cfg.lr, fused=True)
     return opt_cls(trainable, lr=cfg.lr, foreach=True)
+
+
+def clip_gradients(cfg: AgentConfig, net: torch.nn.Module) -> None:
+    """Clip ``net``'s gradients as cfg.grad_clip says: each element to ±grad_clip_value (the
+    original's), their global norm to it, or not at all."""
+    if cfg.grad_clip == "value":
+        torch.nn.utils.clip_grad_value_(net.parameters(), cfg.grad_clip_value, foreach=True)
+    elif cfg.grad_clip == "norm":
+        torch.nn.utils.clip_grad_norm_(net.parameters(), cfg.grad_clip_value, foreach=True)
+
+
+def frozen_copy(net: torch.nn.Module) -> torch.nn.Module:
+    """A copy of ``net`` outside autograd: a target network, or the averaged evaluation one."""
+    return copy.deepcopy(net).requires_grad_(False)
+
+
+def replay(
+    cfg: AgentConfig, shape: tuple[int, ...], dtype: np.dtype, rng: np.random.Generator
+) -> ReplayMemory:
+    """The replay of ``shape`` observations of ``dtype``: uniform, or prioritized."""
+    if cfg.prioritized:
+        return PrioritizedReplay(
+            cfg.replay_memory, shape, rng, cfg.per_alpha, cfg.per_eps, dtype=dtype
+        )
+    return ReplayMemory(cfg.replay_memory, shape, rng, dtype=dtype)

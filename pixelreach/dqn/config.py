@@ -107,6 +107,16 @@ class AgentConfig:
     burn_in: int = 0
     """With use_lstm: the first burn_in steps of each training sequence only warm up the LSTM
     state, under no_grad and outside the loss (agent steps); 0 = off, must be < seq_len."""
+    updates_per_step: int = 1
+    """Gradient updates after each agent step once learning has started (updates per step):
+    the replay ratio."""
+    eval_ema: float = 0.0
+    """Greedy acting (evaluation) uses an exponential moving average of the online weights
+    with this decay per update (fraction, in [0, 1); 0.99 averages about 100 updates);
+    0 = the online weights themselves."""
+    hidden_sizes: tuple[int, ...] = (256, 256)
+    """env.obs=state only: widths of the MLP's hidden layers in place of the conv trunk
+    (units); pixels ignore it."""
 
     def validate(self, prefix: str = "") -> AgentConfig:
         """Raise ConfigError ``<prefix><key>=<value> <bound>`` for the first bad field (NaN and
@@ -123,10 +133,13 @@ class AgentConfig:
             "frame_stack",
             "n_step",
             "per_beta_steps",
+            "updates_per_step",
         ):
             checks.integer(f"{p}{name}", getattr(self, name), 1)
         for name in ("gamma", "eps_start", "eps_end", "per_alpha", "per_beta"):
             checks.within(f"{p}{name}", getattr(self, name), 0.0, 1.0)
+        checks.within(f"{p}eval_ema", self.eval_ema, 0.0, 1.0)
+        checks.require(f"{p}eval_ema", self.eval_ema, self.eval_ema < 1, "must be < 1")
         checks.require(
             f"{p}eps_end",
             self.eps_end,
@@ -156,6 +169,7 @@ class AgentConfig:
             value = getattr(self, name)
             # a string "false" would switch it on
             checks.require(f"{p}{name}", value, isinstance(value, bool), "must be a bool")
+        checks.widths(f"{p}hidden_sizes", self.hidden_sizes)
         checks.require(
             f"{p}burn_in",
             self.burn_in,
@@ -219,17 +233,30 @@ SPEED_SWITCHES = ("channels_last", "fused_optimizer", "bf16")
 MIN_FRAME = 29  # pixels: three 5x5 stride-2 convolutions need at least this much
 
 
+# What needs frames: a stack of frames, a shift within a frame, the conv trunk's LSTM and
+# BatchNorm. A state has its velocities already; these are refused on it, not ignored.
+PIXELS_ONLY = {
+    "frame_stack": lambda c: c.frame_stack != 1,
+    "augment_shift": lambda c: c.augment_shift != 0,
+    "use_lstm": lambda c: c.use_lstm,
+    "bn_train_acting": lambda c: c.bn_train_acting,
+}
+
+
 def check_env(cfg: AgentConfig, env: Any) -> None:
-    """The DQN's bounds that depend on the env's config too (its camera, its episode length),
-    as ConfigError naming the key."""
+    """The DQN's bounds that depend on the env's config too (its camera, its episode length,
+    its observation), as ConfigError naming the key."""
+    pixels = env.obs == "pixels"
     cam = env.camera
-    for key in ("width", "height"):
+    for key in ("width", "height") if pixels else ():
         checks.require(
             f"env.camera.{key}",
             getattr(cam, key),
             getattr(cam, key) >= MIN_FRAME,
             f"must be >= {MIN_FRAME} pixels for the DQN's three convolutions",
         )
+    for name, on in () if pixels else PIXELS_ONLY.items():
+        checks.require(f"agent.{name}", getattr(cfg, name), not on(cfg), "needs env.obs=pixels")
     for name in ("seq_len", "n_step", "frame_stack"):  # a sequence, a return, a stack
         checks.require(
             f"agent.{name}",
@@ -244,3 +271,13 @@ def check_env(cfg: AgentConfig, env: Any) -> None:
         cfg.augment_shift < side,
         f"must be below the frame's side, {side} pixels (a shift moves the frame within itself)",
     )
+
+
+def divergence_causes(cfg: AgentConfig) -> list[str]:
+    """Settings likelier than the learning rate to make the DQN's loss non-finite."""
+    causes = []
+    if cfg.grad_clip == "none":
+        causes.append("gradients are not clipped (agent.grad_clip=none)")
+    if not cfg.scale_input:
+        causes.append("the network sees 0-255 pixels (agent.scale_input=false)")
+    return causes

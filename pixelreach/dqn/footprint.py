@@ -9,11 +9,14 @@ from pixelreach.budget import Footprint, Part, forward_flops, on_meta
 from pixelreach.dqn.config import AgentConfig
 from pixelreach.dqn.network import QNetwork
 from pixelreach.dqn.replay import slots_for
+from pixelreach.dqn.state_network import StateQNetwork
 
 FLOAT = 4  # bytes of a float32
 
 
 def footprint(cfg: AgentConfig, env: Any) -> Footprint:
+    if env.obs == "state":
+        return _state_footprint(cfg, env)
     cam = env.camera
     channels = 3 * (1 if env.camera2 is None else 2)  # a second camera stacks 3 more
     frame = cam.width * cam.height * channels  # bytes: uint8 pixels
@@ -30,8 +33,7 @@ def footprint(cfg: AgentConfig, env: Any) -> Footprint:
     )
     # Q(s) with its backward (about twice the forward), then Q(s') for the target
     flops = frames * forward_flops(net, (cam.height, cam.width)) * (3 + 1)
-    # weights, gradients, the optimizer's state (RMSprop one tensor, Adam two), a target copy
-    copies = 2 + (2 if cfg.optimizer == "Adam" else 1) + (cfg.target_update > 0 or cfg.double_dqn)
+    copies = _copies(cfg)
     pad = (cam.height + 2 * cfg.augment_shift) * (cam.width + 2 * cfg.augment_shift)
     # s and s' as uint8 (padded when shifted) and float32, and the activations, about as large
     batch_bytes = frames * channels * stack * (2 * pad + 2 * 2 * FLOAT * cam.height * cam.width)
@@ -52,3 +54,32 @@ def footprint(cfg: AgentConfig, env: Any) -> Footprint:
         ],
         flops=[Part(*batch_key, "update", flops)],
     )
+
+
+def _state_footprint(cfg: AgentConfig, env: Any) -> Footprint:
+    """The state oracle's: float32 vectors in the replay, an MLP in place of the trunk."""
+    dim, n_actions = env.state_size, 2 * env.dof
+    net, params = on_meta(lambda: StateQNetwork(dim, n_actions, cfg.hidden_sizes, cfg.dueling))
+    flops = cfg.batch_size * forward_flops(net) * (3 + 1)  # as above: Q(s), its backward, Q(s')
+    copies = _copies(cfg)
+    widths = ("agent.hidden_sizes", list(cfg.hidden_sizes))
+    activations = cfg.batch_size * (2 * dim + 3 * sum(cfg.hidden_sizes)) * FLOAT
+    return Footprint(
+        memory=[
+            Part(
+                "agent.replay_memory",
+                cfg.replay_memory,
+                "replay",
+                slots_for(cfg.replay_memory) * dim * FLOAT,
+            ),
+            Part("agent.batch_size", cfg.batch_size, "update batches", activations),
+            Part(*widths, "networks", params * FLOAT * copies),
+        ],
+        flops=[Part(*widths, "update", flops)],
+    )
+
+
+def _copies(cfg: AgentConfig) -> int:
+    """The network's copies held: weights, gradients, the optimizer's state (RMSprop one
+    tensor, Adam two), a target copy."""
+    return 2 + (2 if cfg.optimizer == "Adam" else 1) + (cfg.target_update > 0 or cfg.double_dqn)

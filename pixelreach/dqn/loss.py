@@ -17,7 +17,9 @@ from pixelreach.rl import td_target
 
 def to_input(frames: np.ndarray, device: torch.device, scale: bool) -> torch.Tensor:
     """uint8 (..., H, W, C) → float (..., C, H, W) on the device, converted once; in [0, 1]
-    when ``scale`` (the original fed 0-255)."""
+    when ``scale`` (the original fed 0-255). A float state (..., D) goes as it is."""
+    if frames.dtype != np.uint8:
+        return torch.from_numpy(frames).to(device, torch.float32)
     x = torch.from_numpy(frames).to(device).movedim(-1, -3).float()
     return x.div_(255.0) if scale else x
 

@@ -77,8 +77,9 @@ class PrioritizedReplay(ReplayMemory):
         alpha: float,
         eps: float = 1e-6,
         extra_slots: int | None = None,
+        dtype: np.dtype | type = np.uint8,
     ) -> None:
-        super().__init__(capacity, obs_shape, rng, extra_slots)
+        super().__init__(capacity, obs_shape, rng, extra_slots, dtype)
         self.alpha = float(alpha)
         self.eps = float(eps)
         self.tree = SumTree(self.n_slots)

@@ -1,4 +1,5 @@
-"""Uniform replay memory that stores each uint8 frame once (Dopamine-style slots).
+"""Uniform replay memory that stores each observation once (Dopamine-style slots): uint8
+frames, or float32 state vectors for a state observation.
 
 Slot k holds frame s_k and the action / reward / terminated flag of the transition that leaves
 it; its successor frame s_{k+1} is slot k+1. Frames are written in strict order, one slot per
@@ -41,6 +42,7 @@ class ReplayMemory:
         obs_shape: tuple[int, ...],
         rng: np.random.Generator,
         extra_slots: int | None = None,
+        dtype: np.dtype | type = np.uint8,
     ) -> None:
         if capacity < 1:
             raise ValueError(f"capacity must be >= 1, got {capacity}")
@@ -48,7 +50,7 @@ class ReplayMemory:
         self.n_slots = slots_for(self.capacity, extra_slots)
         self.obs_shape = tuple(int(d) for d in obs_shape)
         self.rng = rng
-        frame_bytes = int(np.prod(self.obs_shape))
+        frame_bytes = int(np.prod(self.obs_shape)) * np.dtype(dtype).itemsize
         needed = self.n_slots * frame_bytes
         available = available_memory_bytes()
         if available is not None and needed > available:
@@ -58,7 +60,7 @@ class ReplayMemory:
                 UserWarning,
                 stacklevel=2,
             )
-        self.frames = np.zeros((self.n_slots, *self.obs_shape), dtype=np.uint8)
+        self.frames = np.zeros((self.n_slots, *self.obs_shape), dtype=dtype)
         self.action = np.zeros(self.n_slots, dtype=np.int64)
         self.reward = np.zeros(self.n_slots, dtype=np.float32)
         self.terminated = np.zeros(self.n_slots, dtype=bool)  # the target mask; truncation isn't
@@ -130,7 +132,7 @@ class ReplayMemory:
         return self.rng.choice(idx, size=batch, replace=False)
 
     def sample(self, batch: int) -> dict[str, np.ndarray]:
-        """``batch`` distinct transitions, uniformly: obs/next_obs (B, H, W, C) uint8,
+        """``batch`` distinct transitions, uniformly: obs/next_obs (B, *obs_shape),
         action (B,) int64, reward (B,) float32, terminated (B,) bool."""
         idx = self._sample_valid(batch)
         nxt = (idx + 1) % self.n_slots
@@ -188,6 +190,7 @@ class ReplayMemory:
     def load_state_dict(self, state: dict[str, Any]) -> None:
         """Load state_dict(); older bundles held numpy arrays, which load too."""
         fits = tuple(state["frames"].shape[1:]) == self.frames.shape[1:]
+        fits = fits and str(state["frames"].dtype).removeprefix("torch.") == self.frames.dtype.name
         n_slots = state.get("n_slots", len(state["frames"]))  # older bundles kept every slot
         if state["capacity"] != self.capacity or n_slots != self.n_slots or not fits:
             raise ValueError(

@@ -103,6 +103,11 @@ def build_batch(
     }
 
 
+def uses_components(cfg: AgentConfig) -> bool:
+    """Whether a batch needs component_batch: stacks, n-step returns, shifts or priorities."""
+    return cfg.frame_stack > 1 or cfg.n_step > 1 or cfg.augment_shift > 0 or cfg.prioritized
+
+
 def component_batch(
     replay: ReplayMemory, cfg: AgentConfig, rng: np.random.Generator, per_beta: float
 ) -> dict[str, np.ndarray]:

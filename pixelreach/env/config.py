@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from pixelreach import checks
 from pixelreach.camera import CameraSpec, TopCameraSpec
 from pixelreach.camera.view import MAX_PIXELS, MIN_PIXELS
-from pixelreach.env import workspace
+from pixelreach.env import reward_guarded, workspace  # noqa: F401  (reward=guarded)
 from pixelreach.env.objective import OBJECTIVES
 from pixelreach.env.registry import CONTROLS, REWARDS, TASKS
 from pixelreach.env.rewards import Reward  # importing it registers the reward modes
@@ -143,6 +143,9 @@ class EnvConfig:
     obs: str = "pixels"
     """"pixels" (RGB frames) or "state" (joint angles rad, velocities rad/s, and the task's
     target m: the tube's centre or the goal point)."""
+    state_offset: bool = False
+    """obs=state: also show the target minus the part that must reach it (m): the gripper's box
+    centre for the tube, the tip for the point; false = the state as the lesson's SAC sees it."""
     max_torque: float = 20.0
     """Torque-control bound per joint (N·m); actions in [-1, 1] are fractions of it."""
     torque_substeps: int = 12
@@ -163,6 +166,11 @@ class EnvConfig:
             self.camera = CameraSpec(**self.camera)
         if isinstance(self.camera2, dict):
             self.camera2 = TopCameraSpec(**self.camera2)
+
+    @property
+    def state_size(self) -> int:
+        """Length of the obs=state vector: angles and velocities, the target, its offset."""
+        return 2 * self.dof + (6 if self.state_offset else 3)
 
     def validate(self, prefix: str = "") -> EnvConfig:
         """Raise ConfigError ``<prefix><key>=<value> <bound>`` for the first bad field."""

@@ -60,7 +60,8 @@ class PixelReachEnv(gym.Env):
             None if cfg.camera2 is None else Camera(self.sim, cfg.camera2, cfg.render_size)
         )
         if cfg.obs == "state":
-            self.observe = State(self.world, self.task.target)
+            offset = self.task.reach_point if cfg.state_offset else None
+            self.observe = State(self.world, self.task.target, offset)
         else:
             self.observe = Pixels(self.camera, lambda: self.np_random, self.camera2)
         self.action_space = self.actuator.action_space

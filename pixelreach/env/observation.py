@@ -87,13 +87,16 @@ class Pixels:
 
 
 class State:
-    """Joint angles (rad), joint velocities (rad/s) and the target's position (m), float32."""
+    """Joint angles (rad), joint velocities (rad/s) and the target's position (m), float32;
+    with ``reach_point``, also the target minus that point (m), the offset the reach closes."""
 
-    def __init__(self, world: World, target):
+    def __init__(self, world: World, target, reach_point=None):
         self.arm, self.target = world.arm, target  # target: a callable giving (x, y, z)
+        self.reach_point = reach_point  # a callable giving (x, y, z), or None
         n = len(self.arm.joints)
         angle, speed, where = STATE_BOUNDS
-        high = np.array([angle] * n + [speed] * n + [where] * 3, np.float32)
+        places = 3 if reach_point is None else 6
+        high = np.array([angle] * n + [speed] * n + [where] * places, np.float32)
         self.space = gym.spaces.Box(-high, high, dtype=np.float32)
 
     def set_gap(self, gap: SimGap) -> None:
@@ -101,5 +104,8 @@ class State:
 
     def __call__(self) -> np.ndarray:
         a, space = self.arm, self.space
-        state = np.concatenate([a.angles, a.velocities, self.target()]).astype(np.float32)
+        parts = [a.angles, a.velocities, self.target()]
+        if self.reach_point is not None:
+            parts.append(np.subtract(parts[-1], self.reach_point()))
+        state = np.concatenate(parts).astype(np.float32)
         return np.clip(state, space.low, space.high)

@@ -75,6 +75,10 @@ class PointReach(Task):
         """The goal (metres), what a state observation shows."""
         return tuple(self.goal)
 
+    def reach_point(self) -> np.ndarray:
+        """The tip (metres), where distance() measures from."""
+        return self.arm.tip()
+
     def distance(self) -> float:
         """The tip (gripper_middle's far end) to the goal, metres."""
         return float(np.linalg.norm(self.arm.tip() - self.goal))

@@ -167,6 +167,10 @@ class TubeTouch(Task):
         """The tube's centre (metres), what a state observation shows."""
         return (self.world.tube_x, self.world.tube_y, self.world.spec.length / 2)
 
+    def reach_point(self) -> np.ndarray:
+        """The centre of gripper_middle's box (metres), where distance() measures from."""
+        return self.arm.middle_aabb().mean(axis=0)
+
     def distance(self) -> float:
         """gripper_middle's box to the tube's (metres), the original's BoxDistance."""
         return box_distance(self.arm.middle_aabb(), self.world.tube_aabb())

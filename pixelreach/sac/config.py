@@ -11,7 +11,6 @@ of every config in pixelreach.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 from pixelreach import checks
@@ -63,11 +62,7 @@ class OffPolicyConfig:
         checks.within(f"{p}gamma", self.gamma, 0.0, 1.0)
         checks.finite(f"{p}tau", self.tau)
         checks.require(f"{p}tau", self.tau, 0.0 < self.tau <= 1.0, "must be in (0, 1]")
-        sizes = self.hidden_sizes
-        ok = isinstance(sizes, Sequence) and not isinstance(sizes, str) and len(sizes) > 0
-        ok = ok and all(isinstance(n, int) and not isinstance(n, bool) and n >= 1 for n in sizes)
-        bound = "must be a non-empty list of whole numbers >= 1"
-        checks.require(f"{p}hidden_sizes", sizes, ok, bound)
+        checks.widths(f"{p}hidden_sizes", self.hidden_sizes)
         checks.integer(f"{p}learning_starts", self.learning_starts, 0)
         checks.require(  # the warm-up's random transitions would be overwritten before use
             f"{p}learning_starts",

@@ -13,7 +13,7 @@ FLOAT = 4  # bytes of a float32
 
 
 def footprint(cfg: OffPolicyConfig, env: Any) -> Footprint:
-    obs_dim = 2 * env.dof + 3  # joint angles, joint velocities, the target's xyz (the state)
+    obs_dim = env.state_size  # joint angles, joint velocities, the target's xyz (the state)
     act_dim = env.dof
     batch = cfg.batch_size
 

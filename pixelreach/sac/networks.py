@@ -13,17 +13,9 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from pixelreach.rl import mlp
+
 _LOG_SQRT_2PI = 0.5 * math.log(2.0 * math.pi)
-
-
-def mlp(in_dim: int, hidden: Sequence[int], out_dim: int) -> nn.Sequential:
-    """Linear-ReLU layers of widths ``hidden``, then a linear output layer."""
-    layers: list[nn.Module] = []
-    for width in hidden:
-        layers += [nn.Linear(in_dim, width), nn.ReLU()]
-        in_dim = width
-    layers.append(nn.Linear(in_dim, out_dim))
-    return nn.Sequential(*layers)
 
 
 def mlp_activations(net: nn.Sequential, x: torch.Tensor) -> list[torch.Tensor]:

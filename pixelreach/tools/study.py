@@ -11,7 +11,8 @@ value it ran with; a key without which no group mixes runs of different configs,
 preset some runs named and others spelled out, is dropped), and writes study.md,
 study.csv, accuracy_last100.png and success_ma50.png into the sweep directory, and
 eval_reach_rate.png with the eval columns when the runs evaluated on held-out targets
-(train.eval_every). Failed, unfinished and missing jobs are named, never fatal. ``--docs NAME``
+(train.eval_every), and the median of evaluate.py's reach rates where it was run on the jobs
+(their eval_clean.json). Failed, unfinished and missing jobs are named, never fatal. ``--docs NAME``
 also writes the table to docs/data/NAME.json, from which the pages that mark ``table:NAME``
 render it (pixelreach.tools.tables).
 """
@@ -19,7 +20,7 @@ render it (pixelreach.tools.tables).
 from __future__ import annotations
 
 import argparse
-import itertools
+import json
 import math
 import sys
 from pathlib import Path
@@ -28,7 +29,8 @@ import numpy as np
 import yaml
 
 from pixelreach.tools.jobs import Job, read_job
-from pixelreach.training.files import atomic_path, write_csv, write_text
+from pixelreach.tools.study_figures import write_figures
+from pixelreach.training.files import write_csv, write_text
 from pixelreach.training.metrics import rolling_accuracy
 
 REPLICATE_KEYS = ("seed",)  # swept to repeat a setting, not to compare settings
@@ -124,10 +126,15 @@ def summarise(sweep_dir: Path, ignore: tuple[str, ...] = ()) -> dict:
             histories = [[rate for _, rate, _ in j.results["eval_history"]] for j in evals]
             row["median_best_eval"] = float(np.median([max(h) for h in histories]))
             row["median_last5_eval"] = float(np.median([np.mean(h[-5:]) for h in histories]))
+            # ...and how far those five swing: their standard deviation, the swing's measure
+            row["median_last5_std"] = float(np.median([np.std(h[-5:]) for h in histories]))
             reached = [j.results.get("episodes_to_eval_90") for j in evals]
             reached = [e for e in reached if e is not None]
             row["mean_episodes_to_eval_90"] = _mean(reached)
             row["reached_eval_90"] = f"{len(reached)}/{len(evals)}"
+        row.update(played_later(done))
+        minutes = [j.results["wall_seconds"] / 60 for j in done if "wall_seconds" in j.results]
+        row["median_wall_minutes"] = float(np.median(minutes)) if minutes else None
         row["mean_final_distance"] = _mean([j.results.get("final_distance_last100") for j in done])
         row["mean_max_tip_speed"] = _mean([j.results.get("max_tip_speed_last100") for j in done])
         row["failed"] = sum(j.status == "failed" for j in members)
@@ -139,6 +146,26 @@ def summarise(sweep_dir: Path, ignore: tuple[str, ...] = ()) -> dict:
         "rows": rows,
         "jobs": jobs,
         "missing": max(0, expected - len(jobs)) if expected else 0,
+    }
+
+
+def played_later(jobs: list[Job]) -> dict:
+    """What evaluate.py found afterwards, where it was run on a job (its eval_clean.json:
+    seeded placements drawn as in training, none of them the held-out set's): the median reach
+    rate over the jobs, the range, and how many jobs and episodes each."""
+    found = [
+        json.loads((j.path / "eval_clean.json").read_text())
+        for j in jobs
+        if (j.path / "eval_clean.json").is_file()
+    ]
+    if not found:
+        return {}
+    rates = [f["reach_rate"] for f in found]
+    return {
+        "median_evaluate_reach_rate": float(np.median(rates)),
+        "evaluate_range": f"{min(rates):.2f}-{max(rates):.2f}",
+        "evaluate_runs_episodes": f"{len(found)} x "
+        + "/".join(sorted({str(f["episodes"]) for f in found})),
     }
 
 
@@ -172,13 +199,21 @@ def write_tables(summary: dict, sweep_dir: Path) -> tuple[Path, Path]:
     return sweep_dir / "study.md", sweep_dir / "study.csv"
 
 
-def docs_table(summary: dict, sweep_dir: Path) -> dict:
-    """study.md's table as a rows table (pixelreach.tools.tables), for ``--docs NAME``."""
+def docs_table(
+    summary: dict, sweep_dir: Path, columns: list[str] | None = None, note: str | None = None
+) -> dict:
+    """study.md's table as a rows table (pixelreach.tools.tables), for ``--docs NAME``: the
+    grouping keys and ``columns`` (every column when None), ``note`` kept beside it."""
     from pixelreach.tools import tables
-    from pixelreach.tools.bench_env import now
+    from pixelreach.tools.bench_env import cpu_name, now
 
     rows = summary["rows"]
     cols = list(dict.fromkeys(c for r in rows for c in r))
+    if columns is not None:
+        unknown = [c for c in columns if c not in cols]
+        if unknown:
+            raise ValueError(f"--columns {' '.join(unknown)}: not in the table ({', '.join(cols)})")
+        cols = [*summary["keys"], *(c for c in columns if c not in summary["keys"])]
     floats = {c for c in cols if any(isinstance(r.get(c), float) for r in rows)}
 
     def cell(v, c):
@@ -189,88 +224,9 @@ def docs_table(summary: dict, sweep_dir: Path) -> dict:
         [[cell(r.get(c), c) for c in cols] for r in rows],
         source=f"pixelreach-study {sweep_dir} --docs",
         when=now(),
+        machine=cpu_name(),
+        **({"note": note} if note else {}),
     )
-
-
-def write_figures(summary: dict, sweep_dir: Path) -> list[Path]:
-    """One curve per group, mean ± std over its seeds. With two or more swept keys, one panel per
-    value of the key with the fewest values (objective=arm,gripper: two panels), so that no
-    panel holds more curves than it has colours for."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    keys, out = summary["keys"], []
-    facet = min(keys, key=lambda k: len({r[k] for r in summary["rows"]})) if len(keys) > 1 else None
-    panels = sorted({r[facet] for r in summary["rows"]}) if facet else [None]
-    rest = [k for k in keys if k != facet]
-    lines = list(dict.fromkeys(tuple(r[k] for k in rest) for r in summary["rows"]))
-    palette = plt.cm.tab10.colors if len(lines) <= 10 else plt.cm.tab20.colors
-    colours = dict(zip(lines, itertools.cycle(palette)))
-    curves: list[tuple[str, int | None, str]] = [
-        ("accuracy_last100", 100, "accuracy over the last 100 episodes"),
-        ("success_ma50", 50, "success, 50-episode moving average"),
-    ]
-    if any(j.results and j.results.get("eval_history") for j in summary["jobs"]):
-        curves.append(("eval_reach_rate", None, "held-out greedy reach rate"))
-    for name, window, ylabel in curves:
-        fig, axes = plt.subplots(
-            1, len(panels), figsize=(6.4 * len(panels), 3.8), squeeze=False, sharey=True
-        )
-        for ax, panel in zip(axes[0], panels, strict=True):
-            for value in _group_values(summary):
-                if facet and value[keys.index(facet)] != panel:
-                    continue
-                x, stack = _curves(_members(summary, value), window)
-                if stack is None:
-                    continue
-                mean, std = stack.mean(0), stack.std(0)
-                line = tuple(v for k, v in zip(keys, value, strict=True) if k != facet)
-                label = ", ".join(f"{k}={v}" for k, v in zip(rest, line, strict=True)) or "all runs"
-                ax.plot(x, mean, color=colours[line], label=f"{label} (n={len(stack)})")
-                ax.fill_between(x, mean - std, mean + std, color=colours[line], alpha=0.15)
-            ax.set(xlabel="episode", ylim=(0, 1.02), title=f"{facet}={panel}" if facet else "")
-            ax.grid(alpha=0.3)
-            if ax.lines:  # no job had these episodes: an empty panel, no legend to draw
-                ax.legend(fontsize=8)
-        axes[0][0].set_ylabel(ylabel)
-        fig.tight_layout()
-        path = sweep_dir / f"{name}.png"
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=120)
-        plt.close(fig)
-        out.append(path)
-    return out
-
-
-def _curves(jobs: list[Job], window: int | None) -> tuple[np.ndarray, np.ndarray | None]:
-    """(x, one row per job): the rolling accuracy over ``window`` episodes, or with window None
-    the held-out evaluations (x = the episodes they followed), cut to the shortest job."""
-    if window is None:
-        histories = [h for h in (j.results.get("eval_history") for j in jobs) if h]
-        if not histories:
-            return np.zeros(0), None
-        n = min(map(len, histories))
-        x = np.array([episode for episode, _, _ in histories[0][:n]])
-        return x, np.array([[rate for _, rate, _ in h[:n]] for h in histories])
-    rows = [rolling_accuracy(j.wins, window) for j in jobs if j.wins]
-    if not rows:
-        return np.zeros(0), None
-    n = min(map(len, rows))
-    return np.arange(1, n + 1), np.stack([r[:n] for r in rows])
-
-
-def _group_values(summary: dict) -> list[tuple]:
-    return [tuple(r[k] for k in summary["keys"]) for r in summary["rows"]]
-
-
-def _members(summary: dict, value: tuple) -> list[Job]:
-    return [
-        j
-        for j in summary["jobs"]
-        if j.status == "finished" and tuple(j.value(k) for k in summary["keys"]) == value
-    ]
 
 
 def latest_sweep(root: Path = Path("outputs/multirun")) -> Path:
@@ -295,6 +251,10 @@ def main(argv=None) -> int:
         metavar="NAME",
         help="also write the table to docs/data/NAME.json and re-render the pages that show it",
     )
+    parser.add_argument(
+        "--columns", nargs="+", metavar="COLUMN", help="with --docs: only these columns"
+    )
+    parser.add_argument("--note", help="with --docs: a note kept with the data (the command...)")
     args = parser.parse_args(argv)
     try:
         sweep = latest_sweep() if args.sweep_dir == "latest" else Path(args.sweep_dir)
@@ -314,7 +274,12 @@ def main(argv=None) -> int:
     if args.docs:
         from pixelreach.tools import tables
 
-        print(f"wrote {tables.save(args.docs, docs_table(summary, sweep))} and its tables")
+        try:
+            data = docs_table(summary, sweep, args.columns, args.note)
+        except ValueError as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 2
+        print(f"wrote {tables.save(args.docs, data)} and its tables")
     return 0
 
 

@@ -92,6 +92,7 @@ def check_evaluate(argv: list[str]) -> None:
     Hydra's own message spans several. Its schema must be registered first."""
     if any(a.startswith("-") for a in argv):
         return  # --help, --cfg ...: Hydra's own options
+    parse(argv)
     try:
         with initialize_config_module("pixelreach.conf", version_base="1.3"):
             compose("evaluate", overrides=argv)

@@ -55,3 +55,14 @@ class DotLineEnv(gym.Env):
 
     def render(self) -> np.ndarray:
         return self._frame()
+
+
+class DotLineStateEnv(DotLineEnv):
+    """DotLineEnv seen as a state: float32 (dot cell, goal cell) / n_cells, no frame."""
+
+    def __init__(self, **kw) -> None:
+        super().__init__(**kw)
+        self.observation_space = gym.spaces.Box(0.0, 1.0, (2,), np.float32)
+
+    def _frame(self) -> np.ndarray:
+        return np.array([self.pos, self.goal], np.float32) / self.n_cells

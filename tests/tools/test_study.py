@@ -12,8 +12,9 @@ from pathlib import Path
 import pytest
 
 from pixelreach.tools.jobs import read_job
-from pixelreach.tools.study import _members, summarise
 from pixelreach.tools.study import main as study_main
+from pixelreach.tools.study import summarise
+from pixelreach.tools.study_figures import _members
 
 ROOT = Path(__file__).resolve().parents[2]
 TINY = ["+experiment=debug", "train.episodes=3", "env.max_steps=10", "train.video_episodes=0"]

@@ -123,6 +123,18 @@ def test_hydras_errors_are_one_line_naming_the_key(tmp_path, argv, start):
     assert not (tmp_path / "run").exists() and not (tmp_path / "s").exists()
 
 
+def test_a_sweep_jobs_folder_as_a_value_says_how_to_quote_it(tmp_path):
+    """evaluate.py checkpoint=<a job of a sweep>: its name holds = , and +."""
+    from pixelreach.training import evaluate
+
+    job = tmp_path / "0_+experiment=task_2d,seed=0"
+    evaluate.register()
+    with pytest.raises(preflight.Refused) as err:
+        preflight.check_evaluate([f"checkpoint={job}"])
+    assert str(err.value).endswith(f"quote a value holding = , + or brackets: checkpoint='{job}'")
+    preflight.check_evaluate([f"checkpoint='{job}'"])  # quoted, it composes
+
+
 def test_hydras_full_error_is_still_the_way_to_its_trace(tmp_path, monkeypatch):
     monkeypatch.setenv("HYDRA_FULL_ERROR", "1")
     assert preflight.prepare(["env.max_steps"]) == ["env.max_steps"]  # left to Hydra

@@ -219,10 +219,22 @@ def test_interrupt_then_resume_equals_an_unbroken_run(tmp_path):
     assert (whole / "episodes.csv").read_text() == (broken / "episodes.csv").read_text()
 
 
-@pytest.mark.parametrize("override", ["env.control=torque", "env.obs=state"])
-def test_lesson_only_settings_are_refused_by_train(override):
-    with pytest.raises(ValueError, match=override.split("=")[0]):
-        validate(compose_cfg(override))
+def test_torque_control_is_refused_for_the_dqn():
+    with pytest.raises(ValueError, match="env.control"):
+        validate(compose_cfg("env.control=torque"))
+
+
+def test_the_dqn_reads_the_state_and_refuses_what_needs_frames():
+    cfg = validate(compose_cfg("+experiment=task_2d", "env.obs=state"))
+    assert (cfg.agent.kind, cfg.env.obs) == ("dqn", "state")
+    for args, needle in [
+        (["agent.frame_stack=2"], "agent.frame_stack=2 needs env.obs=pixels"),
+        (["agent.augment_shift=2"], "agent.augment_shift=2 needs env.obs=pixels"),
+        (["agent.use_lstm=true"], "agent.use_lstm=True needs env.obs=pixels"),
+    ]:
+        with pytest.raises(ValueError) as err:
+            validate(compose_cfg("env.obs=state", *args))
+        assert needle in str(err.value) and "\n" not in str(err.value)
 
 
 def test_resume_from_nothing_is_one_line(tmp_path):
@@ -231,3 +243,21 @@ def test_resume_from_nothing_is_one_line(tmp_path):
     assert proc.returncode == 2
     assert proc.stderr.strip() == f"error: no checkpoint at {missing}"
     assert not missing.exists()  # Hydra's would-be run dir is not left behind
+
+
+def test_the_state_oracle_trains_on_the_2d_field_from_the_command_line(tmp_path):
+    run = tmp_path / "oracle"
+    proc = cli(
+        "+experiment=task_2d",
+        "agent=dqn",
+        "env.obs=state",
+        "train.episodes=4",
+        "train.eval_every=2",
+        "train.eval_episodes=2",
+        "train.video_episodes=0",
+        f"hydra.run.dir={run}",
+    )
+    assert proc.returncode == 0, proc.stderr
+    results = json.loads((run / "results.json").read_text())
+    assert results["config"]["env"]["obs"] == "state" and results["episodes"] == 4
+    assert results["eval_reach_rate"] is not None and len(results["eval_history"]) == 2
