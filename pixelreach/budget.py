@@ -61,16 +61,23 @@ def available_memory_bytes() -> int | None:
 
 @functools.cache
 def machine_flops() -> float:
-    """Floating-point operations per second of a 256 x 256 float32 matrix product on this
-    process's torch threads: measured once, over about 20 ms, best of three rounds."""
+    """Floating-point operations per CPU second of a 256 x 256 float32 matrix product on one
+    torch thread, as a run trains (train.torch_threads): measured once, over about 20 ms, best
+    of three rounds. One thread and CPU time, because on a busy machine neither the wait for a
+    core nor threads spinning for a descheduled sibling is what a step costs: with three runs on
+    two cores, two threads timed by the wall clock read 1-2 GFLOP/s, one thread's CPU time 88."""
     a = torch.ones(256, 256)
-    best = 0.0
-    for _ in range(3):
-        start, n = time.perf_counter(), 0
-        while time.perf_counter() - start < 0.007:
-            a @ a
-            n += 1
-        best = max(best, n * 2 * 256**3 / (time.perf_counter() - start))
+    best, threads = 0.0, torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        for _ in range(3):
+            start, cpu, n = time.perf_counter(), time.process_time(), 0
+            while time.perf_counter() - start < 0.007 or time.process_time() - cpu < 0.002:
+                a @ a
+                n += 1
+            best = max(best, n * 2 * 256**3 / (time.process_time() - cpu))
+    finally:
+        torch.set_num_threads(threads)
     return best
 
 

@@ -68,6 +68,26 @@ def test_updates_that_would_take_minutes_a_step_are_refused_with_the_machines_fi
     assert "at this machine's measured 100 GFLOP/s (the bound is 60 s a step)" in line
 
 
+@pytest.mark.parametrize("obs, many", [("pixels", 10**6), ("state", 10**7)])  # over 60 s
+def test_the_dqns_replay_ratio_multiplies_its_updates(machine, obs, many):
+    from pixelreach.dqn import AgentConfig
+    from pixelreach.dqn.footprint import footprint
+    from pixelreach.env.config import EnvConfig
+
+    env = EnvConfig(obs=obs)
+
+    def flops(n: int) -> float:
+        return sum(p.amount for p in footprint(AgentConfig(updates_per_step=n), env).flops)
+
+    assert flops(many) == pytest.approx(flops(1) * many)
+    with pytest.raises(ConfigError, match=rf"^agent.updates_per_step={many} makes one agent"):
+        Config(env=env, agent=AgentConfig(updates_per_step=many))
+
+
 def test_the_machines_speed_is_measured_and_positive():
+    import torch
+
+    threads = torch.get_num_threads()
     budget.machine_flops.cache_clear()
     assert budget.machine_flops() > 1e8  # any CPU of this century multiplies faster
+    assert torch.get_num_threads() == threads  # timed on one thread, the caller's put back

@@ -52,7 +52,7 @@ def footprint(cfg: AgentConfig, env: Any) -> Footprint:
             Part(*batch_key, "update batches", batch_bytes),
             Part(*net_key, "networks", params * FLOAT * copies),
         ],
-        flops=[Part(*batch_key, "update", flops)],
+        flops=[_updates(cfg, batch_key, flops)],
     )
 
 
@@ -75,7 +75,7 @@ def _state_footprint(cfg: AgentConfig, env: Any) -> Footprint:
             Part("agent.batch_size", cfg.batch_size, "update batches", activations),
             Part(*widths, "networks", params * FLOAT * copies),
         ],
-        flops=[Part(*widths, "update", flops)],
+        flops=[_updates(cfg, widths, flops)],
     )
 
 
@@ -83,3 +83,11 @@ def _copies(cfg: AgentConfig) -> int:
     """The network's copies held: weights, gradients, the optimizer's state (RMSprop one
     tensor, Adam two), a target copy."""
     return 2 + (2 if cfg.optimizer == "Adam" else 1) + (cfg.target_update > 0 or cfg.double_dqn)
+
+
+def _updates(cfg: AgentConfig, key: tuple[str, Any], flops: float) -> Part:
+    """One agent step's updates: ``flops`` each, agent.updates_per_step of them (the key named
+    when there are several, else ``key``, what sizes one update)."""
+    if cfg.updates_per_step > 1:
+        key = ("agent.updates_per_step", cfg.updates_per_step)
+    return Part(*key, "updates", flops * cfg.updates_per_step)
