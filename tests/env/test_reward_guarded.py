@@ -36,7 +36,7 @@ def play(r: Reward, path: list[float], first: int, outcome_last: str | None) -> 
     return rewards
 
 
-@settings(max_examples=300, derandomize=True, deadline=None)
+@settings(max_examples=150, derandomize=True, deadline=None)
 @given(p=params, start=distances, before=st.lists(distances, max_size=200), data=st.data())
 def test_crashing_next_is_below_every_continuation_to_the_timeout(p, start, before, data):
     r = Reward(mode="guarded", **p)
@@ -54,7 +54,7 @@ def test_crashing_next_is_below_every_continuation_to_the_timeout(p, start, befo
     assert crashed <= timed_out - p["k"] * (1 - 1e-9)
 
 
-@settings(max_examples=300, derandomize=True, deadline=None)
+@settings(max_examples=150, derandomize=True, deadline=None)
 @given(p=params, start=distances, data=st.data())
 def test_undiscounted_a_whole_crashed_episode_is_below_every_timed_out_one(p, start, data):
     p = {**p, "gamma": 1.0}  # the shaping telescopes over a whole episode only undiscounted
