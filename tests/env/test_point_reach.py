@@ -230,3 +230,20 @@ def test_step_seconds_sets_speeds_physics_and_fps(make_env):
     torque = make_env(control="torque", step_seconds=0.05, torque_substeps=6)
     assert torque.sim.timestep == pytest.approx(0.05 / 6)
     assert make_env(control="torque").sim.timestep == pytest.approx(0.1 / 12)
+
+
+def test_the_goal_shows_in_the_64x64_frame_wherever_it_is_placed(make_env):
+    """A policy from pixels needs the goal in the frame: for every evaluation placement, the
+    frame changes when only the goal moves, and the pixels that change are the goal's green.
+    (At 64 x 64 the sphere covers 1-4 pixels: seen, but barely.)"""
+    env = make_env(task="point", control="torque", reward="shaped")
+    for i, placement in enumerate(env.evaluation_placements(25, seed=2026)):
+        env.reset(seed=i, options=placement)
+        frame = env.camera.frame()
+        goal = env.task.goal.copy()
+        env.world.sim.move_body(env.task.marker, goal + np.array([100.0, 0.0, 0.0]))
+        changed = np.any(env.camera.frame() != frame, axis=2)
+        env.world.sim.move_body(env.task.marker, goal)
+        assert changed.sum() >= 1, placement
+        r, g, b = (frame[changed][:, k].astype(int) for k in range(3))
+        assert np.all((g > r) & (g > b)), placement  # green, not an arm part or the ground
