@@ -55,7 +55,7 @@ class PointReach(Task):
             Span("goal_radius", *cfg.goal_radius_range, radial=True),
             Span("goal_angle", *cfg.goal_angle_range),
         )
-        self.reward_fn = Reward(mode=cfg.reward, gamma=cfg.gamma)
+        self.reward_fn = Reward(mode=cfg.reward, gamma=cfg.gamma, max_steps=cfg.max_steps)
         self.marker = world.add_marker(cfg.goal_tolerance, GOAL_RGBA)
         self.goal = np.zeros(3)
         self.polar = (0.0, 0.0)  # this episode's (radius m, tilt rad)

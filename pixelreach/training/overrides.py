@@ -34,7 +34,7 @@ def parse(overrides: list[str]) -> list:
             key, _, value = override.partition("=")
             if any(c in value for c in "=,+ []{}()") and not value.startswith(("'", '"')):
                 # a Hydra job folder's name holds = , and +: quoted, it is one value
-                fix = f"key=value; quote a value holding = , + or brackets: {key}='{value}'"
+                fix = f"key=value; quote a value holding = , + spaces or brackets: {key}='{value}'"
             if "=" not in override:
                 key = override.lstrip("+~")
                 fix = f"key=value, e.g. {key}=<value> (python train.py --cfg job shows them)"

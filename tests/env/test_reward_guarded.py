@@ -101,3 +101,9 @@ def test_a_ground_crash_on_the_real_arm_costs_the_penalty(make_env):
             break
     assert info["outcome"] == "ground"
     assert info["reward_terms"]["crash"] == pytest.approx(-crash_penalty(env.task.reward_fn))
+
+
+def test_the_point_task_bounds_its_reward_by_its_own_episode_length(make_env):
+    """The bound counts t_max steps of cost: the task must pass its own max_steps."""
+    env = make_env(task="point", control="torque", reward="guarded", max_steps=250)
+    assert env.task.reward_fn.max_steps == 250

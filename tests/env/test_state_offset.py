@@ -31,3 +31,8 @@ def test_the_offset_is_the_target_minus_the_reach_point(make_env, kwargs):
 
 def test_an_env_with_the_offset_passes_the_gymnasium_checker(make_env):
     check_env(make_env(obs="state", state_offset=True), skip_render_check=True)
+
+
+def test_an_offset_without_a_state_is_refused_not_ignored(make_env):
+    with pytest.raises(ValueError, match=r"^state_offset=True needs obs=state$"):
+        make_env(state_offset=True)

@@ -339,7 +339,7 @@ BAD_VALUES = [
     ("agent.gama=0.5", "agent.gama=0.5 is not a key of the config"),
     ("+agent.gama=0.5", "agent.gama=0.5 is not a key of the config"),
     ("-m +agent.gama=0.5,0.9", "agent.gama='0.5,0.9' is not a key of the config"),
-    ("agent.updates_per_step=3", "agent.updates_per_step=3 is not a key of the config"),  # DQN
+    ("agent.tau=0.01", "agent.tau=0.01 is not a key of the config"),  # SAC's, not the DQN's
 ]
 if not torch.cuda.is_available():
     BAD_VALUES.append(("device=cuda", "device='cuda' needs a CUDA device"))
@@ -365,7 +365,7 @@ def test_a_key_of_the_agent_a_preset_chooses_is_accepted(tmp_path, monkeypatch):
 
     config.register()
     monkeypatch.chdir(tmp_path)
-    argv = ["+experiment=reach_sac", "agent.updates_per_step=3", f"hydra.run.dir={tmp_path / 'r'}"]
+    argv = ["+experiment=reach_sac", "agent.tau=0.01", f"hydra.run.dir={tmp_path / 'r'}"]
     assert preflight.prepare(argv)[:2] == argv[:2]  # SAC's key, SAC chosen by the preset
 
 

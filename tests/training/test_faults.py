@@ -131,7 +131,9 @@ def test_a_sweep_jobs_folder_as_a_value_says_how_to_quote_it(tmp_path):
     evaluate.register()
     with pytest.raises(preflight.Refused) as err:
         preflight.check_evaluate([f"checkpoint={job}"])
-    assert str(err.value).endswith(f"quote a value holding = , + or brackets: checkpoint='{job}'")
+    assert str(err.value).endswith(
+        f"quote a value holding = , + spaces or brackets: checkpoint='{job}'"
+    )
     preflight.check_evaluate([f"checkpoint='{job}'"])  # quoted, it composes
 
 
