@@ -179,12 +179,8 @@ class EnvConfig:
         checks.choice(f"{p}reward", self.reward, REWARDS.names())
         checks.choice(f"{p}control", self.control, CONTROLS.names())
         checks.choice(f"{p}obs", self.obs, OBSERVATIONS)
-        checks.require(  # an offset shown in no observation would be ignored silently
-            f"{p}state_offset",
-            self.state_offset,
-            not self.state_offset or self.obs == "state",
-            "needs obs=state",
-        )
+        offset_shown = not self.state_offset or self.obs == "state"  # else ignored silently
+        checks.require(f"{p}state_offset", self.state_offset, offset_shown, "needs obs=state")
         checks.choice(f"{p}renderer", self.renderer, ("tiny", "egl"))
         checks.choice(f"{p}wrong_contact", self.wrong_contact, ("loss", "ignore"))
         checks.integer(f"{p}dof", self.dof, 2, 3)
