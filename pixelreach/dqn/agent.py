@@ -23,12 +23,13 @@ from pixelreach.budget import Footprint
 from pixelreach.dqn import build
 from pixelreach.dqn.config import AgentConfig, check_env, divergence_causes
 from pixelreach.dqn.footprint import footprint
-from pixelreach.dqn.loss import TDLoss, to_input
+from pixelreach.dqn.loss import TDLoss
 from pixelreach.dqn.network import Hidden
 from pixelreach.dqn.quirks import LateTransitions
-from pixelreach.dqn.sampling import component_batch, stack_frames, uses_components
+from pixelreach.dqn.sampling import component_batch, uses_components
 from pixelreach.dqn.schedule import epsilon_at
 from pixelreach.rl import polyak_update
+from pixelreach.rl.frames import stack_frames, to_input
 
 
 @register("dqn")

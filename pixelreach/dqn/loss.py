@@ -13,15 +13,7 @@ import torch.nn.functional as F
 from pixelreach.dqn.config import AgentConfig
 from pixelreach.dqn.network import QNetwork
 from pixelreach.rl import td_target
-
-
-def to_input(frames: np.ndarray, device: torch.device, scale: bool) -> torch.Tensor:
-    """uint8 (..., H, W, C) → float (..., C, H, W) on the device, converted once; in [0, 1]
-    when ``scale`` (the original fed 0-255). A float state (..., D) goes as it is."""
-    if frames.dtype != np.uint8:
-        return torch.from_numpy(frames).to(device, torch.float32)
-    x = torch.from_numpy(frames).to(device).movedim(-1, -3).float()
-    return x.div_(255.0) if scale else x
+from pixelreach.rl.frames import to_input
 
 
 class TDLoss:

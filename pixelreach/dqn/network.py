@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-from collections import OrderedDict
-
 import torch
 from torch import nn
 
-from pixelreach.budget import conv_hw
+from pixelreach.rl.frames import conv_trunk, trunk_features
 
 Hidden = tuple[torch.Tensor, torch.Tensor]
 
@@ -16,14 +14,6 @@ def dueling_q(value: torch.Tensor, advantage: torch.Tensor) -> torch.Tensor:
     """Q = V + A − mean_a(A): V (..., 1), A (..., n_actions). Subtracting the mean makes the
     split identifiable (mean_a Q = V) without changing which action is best."""
     return value + advantage - advantage.mean(dim=-1, keepdim=True)
-
-
-def _conv_block(c_in: int, c_out: int, i: int, batch_norm: bool) -> list[tuple[str, nn.Module]]:
-    conv = [(f"conv{i}", nn.Conv2d(c_in, c_out, kernel_size=5, stride=2))]
-    norm = [(f"bn{i}", nn.BatchNorm2d(c_out))] if batch_norm else []
-    # In place: BatchNorm's backward (or the conv's, without it) needs its input, not its output,
-    # so the output's buffer can be reused (the same values, one allocation less per block).
-    return conv + norm + [(f"relu{i}", nn.ReLU(inplace=True))]
 
 
 class QNetwork(nn.Module):
@@ -49,33 +39,13 @@ class QNetwork(nn.Module):
         c, h, w = in_shape
         self.in_shape = (int(c), int(h), int(w))
         self.n_actions = int(n_actions)
-        self.trunk = nn.Sequential(
-            OrderedDict(
-                _conv_block(c, 16, 1, batch_norm)
-                + _conv_block(16, 32, 2, batch_norm)
-                + _conv_block(32, 32, 3, batch_norm)
-                + [("flatten", nn.Flatten())]
-            )
-        )
-        self.feature_size = self._trunk_output_size()
+        self.trunk = conv_trunk(c, batch_norm)
+        self.feature_size = trunk_features(self.trunk, self.in_shape)
         # Built here, before any optimizer sees parameters(): the original created these lazily in
         # the first forward(), after the optimizer, so they never trained.
         self.lstm = nn.LSTMCell(self.feature_size, lstm_size) if use_lstm else None
         self.head = nn.Linear(lstm_size if use_lstm else self.feature_size, n_actions)
         self.value = nn.Linear(self.head.in_features, 1) if dueling else None
-
-    def _trunk_output_size(self) -> int:
-        # From the convolutions' shapes, not a dummy forward: a network built on the meta
-        # device (pixelreach.budget sizes them there) has no values to run.
-        c, h, w = self.in_shape
-        hw = (h, w)
-        for conv in (m for m in self.trunk if isinstance(m, nn.Conv2d)):
-            hw = conv_hw(conv, hw)
-        if min(hw) < 1:  # a conv kernel larger than its input
-            raise ValueError(
-                f"QNetwork input {h}x{w} is too small for three 5x5/stride-2 convs (min 29x29)"
-            )
-        return int(self.trunk.conv3.out_channels * hw[0] * hw[1])
 
     def _q(self, z: torch.Tensor) -> torch.Tensor:
         if self.value is None:

@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from pixelreach.dqn.augment import random_shift
 from pixelreach.dqn.config import AgentConfig
 from pixelreach.dqn.per import PrioritizedReplay
 from pixelreach.dqn.replay import ReplayMemory
+from pixelreach.rl.frames import random_shift, stack_frames
 
 
 def frame_numbers(replay: ReplayMemory, slots: np.ndarray) -> np.ndarray:
@@ -39,12 +39,6 @@ def stack_slots(replay: ReplayMemory, slots: np.ndarray, k: int) -> np.ndarray:
         cur, g = np.where(ok, prev, cur), np.where(ok, g - 1, g)
         columns.append(cur)
     return np.stack(columns[::-1], axis=1)
-
-
-def stack_frames(frames: np.ndarray) -> np.ndarray:
-    """(..., k, H, W, C) → (..., H, W, k·C): frames as channel groups, oldest first."""
-    *lead, k, h, w, c = frames.shape
-    return np.moveaxis(frames, -4, -2).reshape(*lead, h, w, k * c)
 
 
 def n_step_returns(

@@ -131,6 +131,8 @@ class EnvConfig:
     one joint by one increment, ||a||^2 = 1). 0 = off, no term."""
     goal_tolerance: float = 0.05
     """Point task: the tip within this distance of the goal reaches it (metres, > 0)."""
+    goal_marker_radius: float | None = None
+    """Point task: radius of the drawn goal sphere a camera sees (metres); None = goal_tolerance."""
     goal_radius_range: list[float] = field(default_factory=lambda: [0.9, 1.45])
     """Point task: goal distance from joint1's pivot at (x, z) = (0, 0.3) (metres), drawn
     uniform in area; within the tip's reach, [0.816, 1.505] with the elbow bent forward."""

@@ -46,6 +46,8 @@ class PointReach(Task):
             f"puts goals as low as z={low:.3f} m, below ground_z + goal_tolerance + "
             f"{workspace.PROBE_CLEARANCE} m = {floor:.3f} m (lower the high end)",
         )
+        if cfg.goal_marker_radius is not None:
+            checks.positive(f"{p}goal_marker_radius", cfg.goal_marker_radius, 0.5)
 
     def __init__(self, world: World, cfg: EnvConfig):
         super().__init__(world, cfg)
@@ -56,7 +58,8 @@ class PointReach(Task):
             Span("goal_angle", *cfg.goal_angle_range),
         )
         self.reward_fn = Reward(mode=cfg.reward, gamma=cfg.gamma, max_steps=cfg.max_steps)
-        self.marker = world.add_marker(cfg.goal_tolerance, GOAL_RGBA)
+        radius = cfg.goal_tolerance if cfg.goal_marker_radius is None else cfg.goal_marker_radius
+        self.marker = world.add_marker(radius, GOAL_RGBA)
         self.goal = np.zeros(3)
         self.polar = (0.0, 0.0)  # this episode's (radius m, tilt rad)
 

@@ -14,16 +14,22 @@ import torch
 
 from pixelreach.agent import Agent, UpdatesStopped
 from pixelreach.budget import Footprint
+from pixelreach.rl import polyak_update
+from pixelreach.sac.backprop import adam_step, twin_backward
 from pixelreach.sac.config import OffPolicyConfig
 from pixelreach.sac.footprint import footprint
+from pixelreach.sac.pixels import PixelInput, check_env, is_frames
 from pixelreach.sac.replay import ReplayBuffer
 
 Batch = dict[str, torch.Tensor]
 
 
 def _check_spaces(name: str, obs_space: gym.Space, action_space: gym.Space) -> None:
-    if not isinstance(obs_space, gym.spaces.Box) or obs_space.dtype != np.float32:
-        raise ValueError(f"{name} needs a float32 Box observation space, got {obs_space}")
+    state = isinstance(obs_space, gym.spaces.Box) and obs_space.dtype == np.float32
+    if not (state or is_frames(obs_space)):
+        raise ValueError(
+            f"{name} needs a float32 Box state or uint8 (H, W, C) Box frames, got {obs_space}"
+        )
     if not isinstance(action_space, gym.spaces.Box) or not (
         np.all(action_space.low == -1.0) and np.all(action_space.high == 1.0)
     ):
@@ -42,7 +48,9 @@ class OffPolicyAgent(Agent):
 
     config_cls: ClassVar[type[OffPolicyConfig]]
     actions = "continuous"  # joint torques in [-1, 1] of each joint's limit
-    observations = ("state",)
+    # the state first, the papers' (and the kind a check of the defaults picks): the papers'
+    # replay of 10^6 transitions does not fit a machine as frames
+    observations = ("state", "pixels")
     _NETS: ClassVar[tuple[str, ...]]  # attribute names of the nn.Modules to checkpoint
     _OPTIMIZERS: ClassVar[tuple[str, ...]]
     _TENSORS: ClassVar[tuple[str, ...]] = ()  # learned tensors outside modules (log alpha)
@@ -63,20 +71,26 @@ class OffPolicyAgent(Agent):
         self.cfg = cfg.validate()
         self.device = torch.device(device)
         self.seed = int(seed)
-        self.obs_shape = tuple(int(d) for d in obs_space.shape)
+        self.obs_shape = tuple(int(d) for d in obs_space.shape)  # as stored: a stack of frames
         self.action_shape = tuple(int(d) for d in action_space.shape)
-        self.obs_dim = math.prod(self.obs_shape)
         self.act_dim = math.prod(self.action_shape)
         # Weight init from the seed without touching the caller's global torch RNG; every later
         # torch draw uses self.generator, every numpy draw self.rng.
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(self.seed)
+            self.pixels: PixelInput | None = None
+            if is_frames(obs_space):  # the encoder first: the critic's optimizer trains it too
+                self.pixels = PixelInput(self.obs_shape, self.cfg, self.device)
+                self.obs_shape = self.pixels.stored_shape
+            # what the actor and critics read: the encoder's features, or the flat state
+            self.obs_dim = self.cfg.feature_dim if self.pixels else math.prod(self.obs_shape)
             self._build(self.obs_dim, self.act_dim)
         self.generator = torch.Generator(device=self.device)
         self.generator.manual_seed(self.seed)
         self.rng = np.random.Generator(np.random.PCG64(self.seed))
+        dtype = np.uint8 if self.pixels else np.float32
         self.replay = ReplayBuffer(
-            self.cfg.replay_size, self.obs_shape, self.action_shape, self.rng
+            self.cfg.replay_size, self.obs_shape, self.action_shape, self.rng, dtype
         )
         self.steps = 0  # non-greedy act() calls, never reset
         self.updates = 0  # gradient updates (critic steps) taken
@@ -85,6 +99,39 @@ class OffPolicyAgent(Agent):
     @classmethod
     def footprint(cls, cfg: OffPolicyConfig, env: Any) -> Footprint:
         return footprint(cfg, env)
+
+    @classmethod
+    def check_env(cls, cfg: OffPolicyConfig, env: Any) -> None:
+        check_env(cfg, env)
+
+    def _critic_parameters(self) -> list[torch.Tensor]:
+        """What the critic's optimizer trains: the critics, and from pixels the encoder."""
+        encoder = self.pixels.encoder.parameters() if self.pixels else ()
+        return [*self.critic.parameters(), *encoder]
+
+    def _critic_step(
+        self, layers: list[torch.Tensor], d_q: torch.Tensor, obs: torch.Tensor
+    ) -> None:
+        """The critics' Adam step from d loss / d Q (2, N), by hand (sac/backprop.py). From
+        pixels the encoder's gradients follow: d loss / d features by hand, then autograd
+        through the convolutions, from the graph ``obs`` (the features) kept."""
+        grads, d_input = twin_backward(self.critic, layers, d_q, True, self.pixels is not None)
+        if self.pixels:
+            encoder = list(self.pixels.encoder.parameters())
+            with torch.enable_grad():
+                grads += torch.autograd.grad(obs, encoder, d_input[:, : self.obs_dim])
+        adam_step(self.critic_optimizer, grads)
+
+    def _update_critic_targets(self) -> None:
+        """The target critics (and the target encoder) follow the online ones."""
+        polyak_update(self.critic_target, self.critic, self.cfg.tau)
+        if self.pixels:
+            self.pixels.update_target()
+
+    def _modules(self) -> dict[str, torch.nn.Module]:
+        """Every network a checkpoint holds, by name."""
+        nets = {n: getattr(self, n) for n in self._NETS}
+        return nets | (self.pixels.modules() if self.pixels else {})
 
     # ------------------------------------------------------------ subclass API
 
@@ -108,6 +155,10 @@ class OffPolicyAgent(Agent):
     # ------------------------------------------------------------------ acting
 
     def _obs_tensor(self, obs: np.ndarray) -> torch.Tensor:
+        """What the networks read for one observation (1, obs_dim): the flat state, or the
+        encoder's features of a stack."""
+        if self.pixels:
+            return self.pixels.encode(np.asarray(obs)[None])
         flat = np.asarray(obs, dtype=np.float32).reshape(1, self.obs_dim)
         return torch.tensor(flat, device=self.device)  # a copy: read-only arrays are fine
 
@@ -115,19 +166,29 @@ class OffPolicyAgent(Agent):
         return action.cpu().numpy().reshape(self.action_shape).astype(np.float32)
 
     def reset_hidden(self) -> None:
-        """No recurrent state here; kept so one runner drives every agent."""
+        """A greedy episode starts: from pixels, its frame stack starts afresh."""
+        if self.pixels:
+            self.pixels.reset()
+
+    def _stored(self, obs: np.ndarray, previous: np.ndarray | None = None) -> np.ndarray:
+        """``obs`` as the replay stores it: a float state, or the stack after ``previous``."""
+        if self.pixels:
+            return self.pixels.stored(obs, previous)
+        return np.array(obs, dtype=np.float32).reshape(self.obs_shape)
 
     def begin_episode(self, obs: np.ndarray) -> None:
         """Call at every training env reset; greedy evaluation episodes need not."""
-        self._obs = np.array(obs, dtype=np.float32).reshape(self.obs_shape)
+        self._obs = self._stored(obs)
 
     def act(self, obs: np.ndarray, greedy: bool = False) -> np.ndarray:
         """An action in [-1, 1] for ``obs``: uniform random for the first learning_starts
         steps, then the policy with exploration noise. greedy=True: the noise-free policy,
         no random draws, steps unchanged."""
         if greedy:
+            stack = self.pixels.greedy_stack(obs) if self.pixels else obs
             with torch.inference_mode():
-                return self._to_action(self._greedy_action(self._obs_tensor(obs)))
+                return self._to_action(self._greedy_action(self._obs_tensor(stack)))
+        obs = self.pixels.training_stack(obs, self._obs) if self.pixels else obs
         random_phase = self.steps < self.cfg.learning_starts
         self.steps += 1
         if random_phase:
@@ -146,15 +207,23 @@ class OffPolicyAgent(Agent):
         """Store the step's transition (terminated stops bootstrapping; truncated does not)."""
         if self._obs is None:
             raise RuntimeError("observe() before begin_episode() of this episode")
-        next_obs = np.array(next_obs, dtype=np.float32).reshape(self.obs_shape)
+        next_obs = self._stored(next_obs, self._obs)
         self.replay.add(self._obs, np.asarray(action), reward, next_obs, terminated)
         self._obs = None if terminated or truncated else next_obs
 
     # ---------------------------------------------------------------- learning
 
     def _sample(self) -> Batch:
+        """A replayed batch as the networks read it: from pixels, obs holds the online
+        encoder's features (with their graph: the critic's loss trains the encoder) and
+        next_obs the target encoder's."""
         batch = self.replay.sample(self.cfg.batch_size)
-        out = {k: torch.from_numpy(v).to(self.device) for k, v in batch.items()}
+        frames = {"obs", "next_obs"} if self.pixels else set()
+        out = {k: torch.from_numpy(v).to(self.device) for k, v in batch.items() if k not in frames}
+        if self.pixels:
+            out["obs"], out["next_obs"] = self.pixels.features(
+                batch["obs"], batch["next_obs"], self.rng
+            )
         for key in ("obs", "next_obs", "action"):  # the networks see flat vectors
             out[key] = out[key].flatten(1)
         return out
@@ -187,7 +256,7 @@ class OffPolicyAgent(Agent):
             "algorithm": self.name,
             "cfg": dataclasses.asdict(self.cfg),
             "seed": self.seed,
-            "nets": {n: dict(getattr(self, n).state_dict()) for n in self._NETS},
+            "nets": {n: dict(net.state_dict()) for n, net in self._modules().items()},
             "optimizers": {n: getattr(self, n).state_dict() for n in self._OPTIMIZERS},
             "tensors": {n: getattr(self, n).detach() for n in self._TENSORS},
             "steps": self.steps,
@@ -205,8 +274,14 @@ class OffPolicyAgent(Agent):
             raise ValueError(
                 f"a {state['algorithm']!r} checkpoint cannot load into {type(self).__name__}"
             )
-        for n in self._NETS:
-            getattr(self, n).load_state_dict(state["nets"][n])
+        nets = self._modules()
+        if set(state["nets"]) != set(nets):
+            raise ValueError(
+                f"a checkpoint of networks {sorted(state['nets'])} cannot load into "
+                f"{type(self).__name__} with {sorted(nets)} (pixels and state differ)"
+            )
+        for n, net in nets.items():
+            net.load_state_dict(state["nets"][n])
         for n in self._OPTIMIZERS:
             getattr(self, n).load_state_dict(state["optimizers"][n])
         with torch.no_grad():

@@ -20,6 +20,9 @@ ALPHA_MAX = 1e6  # entropy temperature (reward units per nat)
 # action units: actions lie in [-1, 1], so a noise std or clip past the range's width only
 # saturates the action at ±1
 ACTION_WIDTH = 2.0
+MAX_FRAME_STACK = 16  # frames: 1.6 s of motion at 0.1 s a step
+MAX_SHIFT = 16  # pixels: a quarter of a 64 x 64 frame
+MAX_FEATURES = 4096  # encoder outputs: a 64 x 64 frame's trunk gives 800
 TARGET_ENTROPY_BOUND = 1e3  # nats: a squashed Gaussian's is within ±22 per joint
 
 
@@ -45,7 +48,19 @@ class OffPolicyConfig:
     """Gradient updates per learn() call, i.e. per agent step (count); 1 in both papers."""
     backward: str = "manual"
     """How an update's gradients are computed: "manual" (sac/backprop.py, the fast default) or
-    "autograd" (the losses as the papers write them; the same numbers, bit for bit)."""
+    "autograd" (the losses as the papers write them; the same numbers, bit for bit). From
+    pixels the update is always autograd's: the encoder's backward is a convolution's."""
+    # From pixels only (env.obs=pixels; a state refuses values other than these defaults)
+    frame_stack: int = 1
+    """Frames stacked as channels, newest last (frames): 3 shows velocities; 1 = one frame."""
+    augment_shift: int = 0
+    """DrQ's random shift: pad each replayed frame by this many pixels (edge copies) and crop
+    back at a random offset (pixels); 0 = off. DrQ used 4 at 84 x 84."""
+    feature_dim: int = 50
+    """Width of the encoder's output, what the actor and critics read (features); DrQ: 50."""
+    encoder_tau: float = 0.05
+    """Polyak weight of the online encoder in each update of its target copy (fraction per
+    target update); DrQ: 0.05, faster than the critic's."""
 
     def validate(self, prefix: str = "") -> OffPolicyConfig:
         """Raise ConfigError naming the first bad field; return self for chaining."""
@@ -72,7 +87,18 @@ class OffPolicyConfig:
         )
         checks.integer(f"{p}updates_per_step", self.updates_per_step, 1)
         checks.choice(f"{p}backward", self.backward, ("manual", "autograd"))
+        checks.integer(f"{p}frame_stack", self.frame_stack, 1, MAX_FRAME_STACK)
+        checks.integer(f"{p}augment_shift", self.augment_shift, 0, MAX_SHIFT)
+        checks.integer(f"{p}feature_dim", self.feature_dim, 1, MAX_FEATURES)
+        checks.finite(f"{p}encoder_tau", self.encoder_tau)
+        checks.require(
+            f"{p}encoder_tau", self.encoder_tau, 0.0 < self.encoder_tau <= 1.0, "must be in (0, 1]"
+        )
         return self
+
+
+# The pixel fields' values that a state observation takes (anything else needs env.obs=pixels).
+PIXELS_ONLY = {"frame_stack": 1, "augment_shift": 0}
 
 
 @dataclass

@@ -1,28 +1,46 @@
-"""The footprint (budget.Footprint) SAC and TD3 share: the replay of state transitions, twin
-critics with a target copy and an actor, and the updates of one agent step."""
+"""The footprint (budget.Footprint) SAC and TD3 share: the replay of state transitions (or of
+uint8 frame stacks), twin critics with a target copy and an actor (and from pixels the encoder
+and its target), and the updates of one agent step."""
 
 from __future__ import annotations
 
 from typing import Any
 
-from pixelreach.budget import Footprint, Part, on_meta
+from pixelreach.budget import Footprint, Part, forward_flops, on_meta
 from pixelreach.sac.config import OffPolicyConfig
+from pixelreach.sac.encoder import PixelEncoder
 from pixelreach.sac.networks import TwinQ
 
 FLOAT = 4  # bytes of a float32
 
 
 def footprint(cfg: OffPolicyConfig, env: Any) -> Footprint:
-    obs_dim = env.state_size  # joint angles, joint velocities, the target's xyz (the state)
+    pixels = env.obs == "pixels"
+    # the networks' input: the encoder's features, or the state (joint angles, velocities, the
+    # target's xyz)
+    obs_dim = cfg.feature_dim if pixels else env.state_size
     act_dim = env.dof
     batch = cfg.batch_size
+    row = (2 * obs_dim + act_dim + 2) * FLOAT  # bytes of one replayed transition
+    encoder, encoder_flops, frames = 0, 0.0, 0
+    if pixels:
+        cam = env.camera
+        channels = 3 * (1 if env.camera2 is None else 2) * cfg.frame_stack
+        row = 2 * channels * cam.width * cam.height + (act_dim + 2) * FLOAT  # uint8 s and s'
+        net, encoder = on_meta(
+            lambda: PixelEncoder((channels, cam.height, cam.width), cfg.feature_dim)
+        )
+        # s and s' as uint8 and float32, and the conv activations, about as large again
+        frames = batch * 2 * channels * cam.width * cam.height * (1 + 2 * FLOAT)
+        # s through the encoder and back (about 3 forwards), s' through its target
+        encoder_flops = batch * forward_flops(net, (cam.height, cam.width)) * (3 + 1)
 
     _, critic = on_meta(lambda: TwinQ(obs_dim, act_dim, cfg.hidden_sizes))
     # An MLP's forward is one multiply-add per weight and sample; the critics' forward and
     # backward (about twice the forward), then the target critics' forward.
     flops = batch * 2 * critic * (3 + 1)
     # online and target critics, the actor (about half a twin); Adam's two moments, gradients
-    params = critic * (2 + 4 + 1) + critic // 2 * (1 + 4)
+    params = critic * (2 + 4 + 1) + critic // 2 * (1 + 4) + encoder * (2 + 4)
     hidden = sum(cfg.hidden_sizes)
     upd = ("agent.updates_per_step", cfg.updates_per_step)
     if cfg.updates_per_step == 1:
@@ -33,12 +51,14 @@ def footprint(cfg: OffPolicyConfig, env: Any) -> Footprint:
                 "agent.replay_size",
                 cfg.replay_size,
                 "replay",
-                cfg.replay_size * (2 * obs_dim + act_dim + 2) * FLOAT,
+                cfg.replay_size * row,
             ),
             # activations of the critics and actor, kept for their backward passes
-            Part("agent.batch_size", batch, "update batches", batch * hidden * 3 * 3 * FLOAT),
+            Part(
+                "agent.batch_size", batch, "update batches", batch * hidden * 3 * 3 * FLOAT + frames
+            ),
             Part("agent.hidden_sizes", list(cfg.hidden_sizes), "networks", params * FLOAT),
         ],
         # the actor's update runs through the critics again: about twice the critics' update
-        flops=[Part(*upd, "updates", 2 * flops * cfg.updates_per_step)],
+        flops=[Part(*upd, "updates", (2 * flops + encoder_flops) * cfg.updates_per_step)],
     )

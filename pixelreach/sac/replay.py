@@ -1,7 +1,9 @@
-"""Circular float replay of (obs, action, reward, next_obs, terminated) with uniform sampling.
+"""Circular replay of (obs, action, reward, next_obs, terminated) with uniform sampling: float
+states, or uint8 frame stacks.
 
 Each row stores its own next_obs: vector observations are small, so storing them twice is
-simpler than sharing frames across rows and costs little.
+simpler than sharing frames across rows and costs little. A stack of frames is not small
+(2 x 36 KiB a row at 64 x 64 x 9); the pixel presets size the replay to their runs.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ class ReplayBuffer:
         obs_shape: tuple[int, ...],
         action_shape: tuple[int, ...],
         rng: np.random.Generator,
+        dtype: np.dtype | type = np.float32,
     ) -> None:
         if capacity < 1:
             raise ValueError(f"capacity={capacity!r} must be >= 1")
@@ -31,7 +34,7 @@ class ReplayBuffer:
         self.obs_shape = tuple(int(d) for d in obs_shape)
         self.action_shape = tuple(int(d) for d in action_shape)
         self.rng = rng  # shared with the owner, who also saves its state
-        self.obs = np.zeros((self.capacity, *self.obs_shape), np.float32)
+        self.obs = np.zeros((self.capacity, *self.obs_shape), dtype)  # uint8 for frames
         self.action = np.zeros((self.capacity, *self.action_shape), np.float32)
         self.reward = np.zeros(self.capacity, np.float32)
         self.next_obs = np.zeros_like(self.obs)
@@ -77,15 +80,17 @@ class ReplayBuffer:
     def load_state_dict(self, state: dict[str, Any]) -> None:
         obs_shape = tuple(state["obs"].shape[1:])
         action_shape = tuple(state["action"].shape[1:])
-        if (state["capacity"], obs_shape, action_shape) != (
+        dtype = str(state["obs"].dtype).removeprefix("torch.")
+        if (state["capacity"], obs_shape, action_shape, dtype) != (
             self.capacity,
             self.obs_shape,
             self.action_shape,
+            self.obs.dtype.name,
         ):
             raise ValueError(
-                f"replay state for capacity {state['capacity']}, obs {obs_shape}, action "
-                f"{action_shape} does not fit capacity {self.capacity}, obs {self.obs_shape}, "
-                f"action {self.action_shape}"
+                f"replay state for capacity {state['capacity']}, obs {obs_shape} {dtype}, "
+                f"action {action_shape} does not fit capacity {self.capacity}, obs "
+                f"{self.obs_shape} {self.obs.dtype.name}, action {self.action_shape}"
             )
         size = int(state["size"])
         load_arrays(self, self._ARRAYS, state, size)

@@ -10,7 +10,7 @@ import torch
 import torch.nn.functional as F
 
 from pixelreach.agent import register
-from pixelreach.rl import adam, descend, polyak_update, td_target
+from pixelreach.rl import adam, descend, td_target
 from pixelreach.sac.backprop import (
     adam_step,
     aten,
@@ -52,7 +52,7 @@ class SACAgent(OffPolicyAgent):
         self.log_alpha = torch.tensor(math.log(c.alpha_init), device=dev, requires_grad=True)
         self.target_entropy = -float(act_dim) if c.target_entropy is None else c.target_entropy
         self.actor_optimizer = adam(self.actor.parameters(), c.lr)
-        self.critic_optimizer = adam(self.critic.parameters(), c.lr)
+        self.critic_optimizer = adam(self._critic_parameters(), c.lr)
         self.alpha_optimizer = adam([self.log_alpha], c.lr)
 
     @property
@@ -88,7 +88,7 @@ class SACAgent(OffPolicyAgent):
         q = layers[-1].squeeze(-1)
         half = torch.tensor(0.5, device=q.device)
         d_q = torch.stack([aten.mse_loss_backward(half, qi, target, 1) for qi in q])
-        adam_step(self.critic_optimizer, twin_backward(self.critic, layers, d_q)[0])
+        self._critic_step(layers, d_q, b["obs"])
 
         # actor_loss = mean(alpha log pi(a|s) - min Q(s, a)), a drawn from pi, on the critic
         # just updated
@@ -109,7 +109,7 @@ class SACAgent(OffPolicyAgent):
                 torch.full_like(log_prob, -1.0 / n) * (log_prob + self.target_entropy)
             ).sum()
             adam_step(self.alpha_optimizer, [d_log_alpha])
-        polyak_update(self.critic_target, self.critic, c.tau)
+        self._update_critic_targets()
         if not report:
             return {}
         critic_loss = 0.5 * (F.mse_loss(q[0], target) + F.mse_loss(q[1], target))
@@ -127,7 +127,9 @@ class SACAgent(OffPolicyAgent):
 
     def _update_autograd(self, b: Batch, report: bool) -> dict[str, float]:
         """The same update as the paper writes it, differentiated by autograd: the readable
-        reference of _update (equal to it bit for bit, tests/sac/test_backprop.py)."""
+        reference of _update (equal to it bit for bit, tests/sac/test_backprop.py), and the
+        update from pixels, where b["obs"] carries the encoder's graph: the critic's loss
+        trains the encoder, the actor's and alpha's read the features detached."""
         c = self.cfg
         alpha = self.log_alpha.detach().exp()
         next_action, next_log_prob = self.actor.sample(b["next_obs"], self.generator)
@@ -137,15 +139,16 @@ class SACAgent(OffPolicyAgent):
             q1, q2 = self.critic(b["obs"], b["action"])
             critic_loss = 0.5 * (F.mse_loss(q1, target) + F.mse_loss(q2, target))
             descend(self.critic_optimizer, critic_loss)
-            action, log_prob = self.actor.sample(b["obs"], self.generator)
-            q_pi = torch.min(*self.critic(b["obs"], action))
+            obs = b["obs"].detach()
+            action, log_prob = self.actor.sample(obs, self.generator)
+            q_pi = torch.min(*self.critic(obs, action))
             actor_loss = (alpha * log_prob - q_pi).mean()
             descend(self.actor_optimizer, actor_loss)
             if c.autotune:
                 descend(
                     self.alpha_optimizer, alpha_loss(self.log_alpha, log_prob, self.target_entropy)
                 )
-        polyak_update(self.critic_target, self.critic, c.tau)
+        self._update_critic_targets()
         if not report:
             return {}
         figures = torch.stack(

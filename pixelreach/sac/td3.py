@@ -45,7 +45,7 @@ class TD3Agent(OffPolicyAgent):
         self.critic = TwinQ(obs_dim, act_dim, c.hidden_sizes).to(dev)
         self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
         self.actor_optimizer = adam(self.actor.parameters(), c.lr)
-        self.critic_optimizer = adam(self.critic.parameters(), c.lr)
+        self.critic_optimizer = adam(self._critic_parameters(), c.lr)
 
     @property
     def exploration(self) -> float:
@@ -78,7 +78,7 @@ class TD3Agent(OffPolicyAgent):
         q = layers[-1].squeeze(-1)
         one = torch.tensor(1.0, device=q.device)
         d_q = torch.stack([aten.mse_loss_backward(one, qi, target, 1) for qi in q])
-        adam_step(self.critic_optimizer, twin_backward(self.critic, layers, d_q)[0])
+        self._critic_step(layers, d_q, b["obs"])
         metrics = {}
         if report:
             metrics["loss"] = (F.mse_loss(q[0], target) + F.mse_loss(q[1], target)).item()
@@ -93,14 +93,16 @@ class TD3Agent(OffPolicyAgent):
             d_out = aten.tanh_backward(d_action, action)
             adam_step(self.actor_optimizer, mlp_backward(self.actor.net, actor_layers, d_out))
             polyak_update(self.actor_target, self.actor, c.tau)
-            polyak_update(self.critic_target, self.critic, c.tau)
+            self._update_critic_targets()
             if report:
                 metrics["actor_loss"] = -layers[-1].squeeze(-1)[0].mean().item()
         return metrics
 
     def _update_autograd(self, b: Batch, report: bool) -> dict[str, float]:
         """The same update as the paper writes it, differentiated by autograd: the readable
-        reference of _update (equal to it bit for bit, tests/sac/test_backprop.py)."""
+        reference of _update (equal to it bit for bit, tests/sac/test_backprop.py), and the
+        update from pixels: the critic's loss trains the encoder through b["obs"], the actor
+        reads the features detached."""
         c = self.cfg
         noise = target_policy_noise(
             b["action"].shape, c.policy_noise, c.noise_clip, self.generator, self.device
@@ -117,10 +119,11 @@ class TD3Agent(OffPolicyAgent):
                 metrics["loss"] = critic_loss.item()
                 metrics["q_mean"] = 0.5 * (q1.mean() + q2.mean()).item()
             if self.updates % c.policy_delay == 0:
-                actor_loss = -self.critic.first(b["obs"], self.actor(b["obs"])).mean()
+                obs = b["obs"].detach()
+                actor_loss = -self.critic.first(obs, self.actor(obs)).mean()
                 descend(self.actor_optimizer, actor_loss)
                 polyak_update(self.actor_target, self.actor, c.tau)
-                polyak_update(self.critic_target, self.critic, c.tau)
+                self._update_critic_targets()
                 if report:
                     metrics["actor_loss"] = actor_loss.item()
         return metrics

@@ -3,6 +3,7 @@
     pixelreach-bench env [--steps N] [--repeats R] [--out PATH]
     pixelreach-bench learn [--seeds ...] [--jobs 2] [--docs] [-- train.py overrides]
     pixelreach-bench sac [--seeds ...] [--episodes 300] [--docs] [-- train.py overrides]
+    pixelreach-bench sac-pixels [--seeds ...] [--steps 3000] [--docs]  (see bench_sac_pixels.py)
     pixelreach-bench learner [--repeats 5] [--no-sb3] [--no-lstm]   (see bench_learner.py)
     pixelreach-bench backward [--repeats 7] [--updates 200]          (see bench_backward.py)
     pixelreach-bench shortest [--random 20] [--runs RUN ...] [-- train.py overrides]
@@ -155,8 +156,9 @@ def build_parser() -> argparse.ArgumentParser:
     sac.add_argument("overrides", nargs="*", help="train.py overrides after +experiment=reach_sac")
     sac.set_defaults(func=cmd_sac)
 
-    from pixelreach.tools import bench_backward, bench_learner, shortest
+    from pixelreach.tools import bench_backward, bench_learner, bench_sac_pixels, shortest
 
+    bench_sac_pixels.add_parser(sub)
     bench_learner.add_parser(sub)
     bench_backward.add_parser(sub)
     shortest.add_parser(sub)

@@ -26,38 +26,12 @@ from pathlib import Path
 
 import gymnasium as gym
 
+from pixelreach.tools.peers import GreedySB3, Outcomes, sb3_settings
 from pixelreach.training.config import Config, env_kwargs
 
 WINDOW = 100  # episodes in the reach rate
 EVAL_EPISODES = 100  # held-out goals each final policy plays greedily
 TARGET_SPEEDUP = 2.0  # ours over SB3 in training steps/s
-
-
-class Outcomes(gym.Wrapper):
-    """Records each finished episode's outcome (SB3 sees a plain env)."""
-
-    def __init__(self, env: gym.Env):
-        super().__init__(env)
-        self.outcomes: list[str] = []
-
-    def step(self, action):
-        out = self.env.step(action)
-        if out[2] or out[3]:
-            self.outcomes.append(out[4]["outcome"])
-        return out
-
-
-class GreedySB3:
-    """An SB3 model behind the act/reset_hidden interface that play_greedy drives."""
-
-    def __init__(self, model):
-        self.model = model
-
-    def act(self, obs, greedy: bool = True):
-        return self.model.predict(obs, deterministic=greedy)[0]
-
-    def reset_hidden(self) -> None:
-        pass
 
 
 def reach_rate(outcomes: list[str]) -> float | None:
@@ -126,24 +100,7 @@ def run_sb3(cfg: Config, steps: int) -> dict:
     torch.set_num_threads(1)
     a = cfg.agent
     env = Outcomes(PixelReachEnv(**env_kwargs(cfg)))
-    model = SAC(
-        "MlpPolicy",
-        env,
-        learning_rate=a.lr,
-        buffer_size=a.replay_size,
-        learning_starts=a.learning_starts,
-        batch_size=a.batch_size,
-        tau=a.tau,
-        gamma=a.gamma,
-        train_freq=1,
-        gradient_steps=a.updates_per_step,
-        ent_coef="auto" if a.autotune else a.alpha_init,  # auto starts at 1.0, as ours
-        target_entropy="auto" if a.target_entropy is None else a.target_entropy,
-        policy_kwargs={"net_arch": list(a.hidden_sizes)},
-        seed=cfg.seed,
-        device="cpu",
-        verbose=0,
-    )
+    model = SAC("MlpPolicy", env, **sb3_settings(a), seed=cfg.seed)
     t0, cpu = time.perf_counter(), time.process_time()
     model.learn(total_timesteps=steps, progress_bar=False)
     wall, cpu = time.perf_counter() - t0, time.process_time() - cpu

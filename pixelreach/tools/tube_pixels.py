@@ -1,6 +1,8 @@
-"""How many pixels the 2-D field's tube covers in each camera tried, and a frame of each.
+"""How many pixels the 2-D field's tube covers in each camera tried, and a frame of each; with
+``--goal``, the same for the point task's goal sphere (what SAC from pixels must see).
 
     python -m pixelreach.tools.tube_pixels docs/task2d_tube_frames.png --docs
+    python -m pixelreach.tools.tube_pixels docs/point_goal_frames.png --goal --docs
 
 For each camera and each of the task's evaluation placements (the arm at rest), the tube's
 pixels are those that change when the tube is taken out of the scene. Its width is the widest
@@ -41,6 +43,17 @@ CAMERAS = {  # name -> (which camera's frame, the env's camera keywords)
     ),
 }
 AWAY = 100.0  # metres along x: a tube placed here is out of every view
+POINT = {"task": "point", "control": "torque", "reward": "shaped"}
+# +experiment=reach_sac_pixels's camera: 1.75 m from the arm's plane, framing its reach
+REACH_VIEW = {"eye": [0.7, -1.75, 0.95], "target": [0.7, 0.0, 0.95]}
+GOAL_CAMERAS = {  # name -> the point task env's keywords
+    "side, sphere 0.05 m (the report's camera, the tolerance's radius)": {},
+    "reach view, sphere 0.05 m": {"camera": REACH_VIEW},
+    "reach view, sphere 0.08 m (reach_sac_pixels)": {
+        "camera": REACH_VIEW,
+        "goal_marker_radius": 0.08,
+    },
+}
 
 
 def tube_mask(env: PixelReachEnv, which: str) -> tuple[np.ndarray, np.ndarray]:
@@ -53,6 +66,36 @@ def tube_mask(env: PixelReachEnv, which: str) -> tuple[np.ndarray, np.ndarray]:
     empty = camera.frame()
     world.place_tube(x, y)
     return frame, np.any(frame != empty, axis=2)
+
+
+def goal_mask(env: PixelReachEnv) -> tuple[np.ndarray, np.ndarray]:
+    """The frame, and where it changes when only the goal moves out of view."""
+    frame = env.camera.frame()
+    goal = env.task.goal.copy()
+    env.world.sim.move_body(env.task.marker, goal + np.array([AWAY, 0.0, 0.0]))
+    empty = env.camera.frame()
+    env.world.sim.move_body(env.task.marker, goal)
+    return frame, np.any(frame != empty, axis=2)
+
+
+def measure_goal(placements: int = 25, seed: int = 2026) -> tuple[list[dict], list[np.ndarray]]:
+    """Per camera and sphere: the goal's width and area over the point task's placements."""
+    rows, frames = [], []
+    for name, kwargs in GOAL_CAMERAS.items():
+        env = PixelReachEnv(**POINT, **kwargs)
+        try:
+            widths, areas = [], []
+            for i, placement in enumerate(env.evaluation_placements(placements, seed)):
+                env.reset(seed=i, options=placement)
+                mask = goal_mask(env)[1]
+                widths.append(int(mask.sum(axis=1).max()))
+                areas.append(int(mask.sum()))
+            env.reset(seed=0, options={"goal_radius": 1.2, "goal_angle": 1.0})
+            frames.append(goal_mask(env)[0])
+        finally:
+            env.close()
+        rows.append({"camera": name, "widths": widths, "areas": areas})
+    return rows, frames
 
 
 def measure(placements: int = 25, seed: int = 2026) -> tuple[list[dict], list[np.ndarray]]:
@@ -76,9 +119,13 @@ def measure(placements: int = 25, seed: int = 2026) -> tuple[list[dict], list[np
     return rows, frames
 
 
-def table(rows: list[dict]) -> dict:
+def table(rows: list[dict], goal: bool = False) -> dict:
     from pixelreach.tools import tables
     from pixelreach.tools.bench_env import now
+
+    what, task = ("goal", "the point task") if goal else ("tube", "+experiment=task_2d")
+    figure_path = "docs/point_goal_frames.png" if goal else "docs/task2d_tube_frames.png"
+    flag = " --goal" if goal else ""
 
     def spread(values: list[int]) -> list[float]:
         return [float(np.median(values)), min(values), max(values)]
@@ -86,13 +133,13 @@ def table(rows: list[dict]) -> dict:
     return tables.rows_table(
         [
             "camera",
-            {"title": "tube width, pixels: median (min-max)", "format": "{:.0f} ({}–{})"},
-            {"title": "tube area, pixels", "format": "{:.0f} ({}–{})"},
+            {"title": f"{what} width, pixels: median (min-max)", "format": "{:.0f} ({}–{})"},
+            {"title": f"{what} area, pixels", "format": "{:.0f} ({}–{})"},
             {"title": "placements where it is hidden", "format": "{}"},
         ],
         [[r["camera"], spread(r["widths"]), spread(r["areas"]), r["areas"].count(0)] for r in rows],
-        source="python -m pixelreach.tools.tube_pixels docs/task2d_tube_frames.png --docs",
-        note="the 25 held-out placements of +experiment=task_2d, the arm at rest",
+        source=f"python -m pixelreach.tools.tube_pixels {figure_path}{flag} --docs",
+        note=f"the 25 held-out placements of {task}, the arm at rest",
         when=now(),
     )
 
@@ -111,17 +158,18 @@ def figure(frames: list[np.ndarray], path: Path) -> Path:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("figure", type=Path, help="where to write the frames (png)")
+    parser.add_argument("--goal", action="store_true", help="the point task's goal, not the tube")
     parser.add_argument("--docs", action="store_true", help="write docs/data/<table>.json too")
     args = parser.parse_args(argv)
-    rows, frames = measure()
+    rows, frames = (measure_goal if args.goal else measure)()
     figure(frames, args.figure)
-    data = table(rows)
+    data = table(rows, args.goal)
     for row in data["rows"]:
         print(" | ".join(str(c) for c in row))
     if args.docs:
         from pixelreach.tools import tables
 
-        tables.save("task2d-tube-pixels", data)
+        tables.save("point-goal-pixels" if args.goal else "task2d-tube-pixels", data)
     return 0
 
 

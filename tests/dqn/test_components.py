@@ -8,10 +8,10 @@ import pytest
 import torch
 
 from pixelreach.dqn import AgentConfig, DQNAgent, QNetwork, ReplayMemory
-from pixelreach.dqn.augment import random_shift
 from pixelreach.dqn.network import dueling_q
 from pixelreach.dqn.per import PrioritizedReplay, SumTree
-from pixelreach.dqn.sampling import build_batch, n_step_returns, stack_frames, stack_slots
+from pixelreach.dqn.sampling import build_batch, n_step_returns, stack_slots
+from pixelreach.rl.frames import random_shift, stack_frames
 
 from . import test_checkpoint
 from .fake_env import DotLineEnv

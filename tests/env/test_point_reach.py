@@ -232,18 +232,39 @@ def test_step_seconds_sets_speeds_physics_and_fps(make_env):
     assert make_env(control="torque").sim.timestep == pytest.approx(0.1 / 12)
 
 
-def test_the_goal_shows_in_the_64x64_frame_wherever_it_is_placed(make_env):
-    """A policy from pixels needs the goal in the frame: for every evaluation placement, the
-    frame changes when only the goal moves, and the pixels that change are the goal's green.
-    (At 64 x 64 the sphere covers 1-4 pixels: seen, but barely.)"""
-    env = make_env(task="point", control="torque", reward="shaped")
+def goal_pixels(env) -> list[np.ndarray]:
+    """For each evaluation placement, where the frame changes when only the goal moves away,
+    after checking that those pixels are the goal's green (not an arm part or the ground)."""
+    from pixelreach.tools.tube_pixels import goal_mask
+
+    masks = []
     for i, placement in enumerate(env.evaluation_placements(25, seed=2026)):
         env.reset(seed=i, options=placement)
-        frame = env.camera.frame()
         goal = env.task.goal.copy()
-        env.world.sim.move_body(env.task.marker, goal + np.array([100.0, 0.0, 0.0]))
-        changed = np.any(env.camera.frame() != frame, axis=2)
-        env.world.sim.move_body(env.task.marker, goal)
-        assert changed.sum() >= 1, placement
+        frame, changed = goal_mask(env)
+        np.testing.assert_array_equal(env.task.goal, goal)  # put back
+        np.testing.assert_array_equal(env.camera.frame(), frame)
         r, g, b = (frame[changed][:, k].astype(int) for k in range(3))
-        assert np.all((g > r) & (g > b)), placement  # green, not an arm part or the ground
+        assert np.all((g > r) & (g > b)), placement
+        masks.append(changed)
+    return masks
+
+
+def test_the_goal_shows_in_the_64x64_frame_wherever_it_is_placed(make_env):
+    """A policy from pixels needs the goal in the frame. With the report's camera and a sphere
+    of the tolerance's radius it covers 1-4 pixels: seen, but barely."""
+    env = make_env(task="point", control="torque", reward="shaped")
+    assert all(mask.sum() >= 1 for mask in goal_pixels(env))
+
+
+@pytest.mark.slow
+def test_the_pixel_presets_goal_is_a_few_pixels_wide_in_every_placement(make_env):
+    """+experiment=reach_sac_pixels draws a larger sphere and frames the arm's reach: at least
+    4 pixels across and 12 in all, in each held-out placement."""
+    from pixelreach.training.config import env_kwargs
+    from pixelreach.training.preflight import config_of
+
+    kwargs = env_kwargs(config_of(["+experiment=reach_sac_pixels"]))
+    env = make_env(**kwargs)
+    for mask in goal_pixels(env):
+        assert mask.sum(axis=1).max() >= 4 and mask.sum() >= 12

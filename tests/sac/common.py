@@ -7,17 +7,21 @@ import numpy as np
 
 from pixelreach.sac import SACAgent, SACConfig, TD3Agent, TD3Config
 
-from .point_env import PointGoalEnv
+from .point_env import PixelPointEnv, PointGoalEnv
 
 AGENTS = {"sac": (SACAgent, SACConfig), "td3": (TD3Agent, TD3Config)}
 SMALL = {"hidden_sizes": (32, 32), "batch_size": 16, "learning_starts": 20, "replay_size": 500}
+# From pixels, also: a stack, a shift and a narrow encoder output
+PIXELS = {"frame_stack": 2, "augment_shift": 2, "feature_dim": 8}
+ENVS = {"state": PointGoalEnv, "pixels": PixelPointEnv}
 
 
 def make_agent(kind: str, env: gym.Env | None = None, seed: int = 0, **cfg):
     env = env or PointGoalEnv()
     agent_cls, cfg_cls = AGENTS[kind]
+    small = SMALL | (PIXELS if env.observation_space.dtype == np.uint8 else {})
     return agent_cls(
-        env.observation_space, env.action_space, cfg_cls(**{**SMALL, **cfg}), seed=seed
+        env.observation_space, env.action_space, cfg_cls(**{**small, **cfg}), seed=seed
     )
 
 

@@ -50,3 +50,26 @@ class PointGoalEnv(gym.Env):
         terminated = distance < self.radius
         truncated = not terminated and self.t >= self.max_steps
         return self._obs(), -distance, terminated, truncated, {"distance": distance}
+
+
+class PixelPointEnv(gym.ObservationWrapper):
+    """PointGoalEnv seen by a camera: a 32 x 32 RGB frame with the point as a red 3 x 3 square
+    and the goal as a green one (uint8), nothing else; the smallest frame the conv trunk takes
+    is 29 x 29."""
+
+    SIDE = 32
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(PointGoalEnv(dim=2, **kwargs))
+        self.observation_space = gym.spaces.Box(0, 255, (self.SIDE, self.SIDE, 3), np.uint8)
+
+    def observation(self, obs: np.ndarray) -> np.ndarray:
+        frame = np.zeros((self.SIDE, self.SIDE, 3), np.uint8)
+        for xy, channel in ((obs[:2], 0), (obs[2:], 1)):
+            col, row = np.round((xy + 1.0) / 2.0 * (self.SIDE - 3)).astype(int)
+            frame[row : row + 3, col : col + 3, channel] = 255
+        return frame
+
+    @property
+    def distance(self) -> float:
+        return self.env.distance

@@ -21,7 +21,7 @@ def test_rejects_spaces_it_cannot_handle(agent_cls):
         agent_cls(box, gym.spaces.Discrete(3))
     with pytest.raises(ValueError, match="Box\\(-1, 1\\) action"):
         agent_cls(box, gym.spaces.Box(-2, 2, (2,), np.float32))
-    with pytest.raises(ValueError, match="float32 Box observation"):
+    with pytest.raises(ValueError, match=r"float32 Box state or uint8 \(H, W, C\) Box frames"):
         agent_cls(gym.spaces.Box(0, 255, (4,), np.uint8), gym.spaces.Box(-1, 1, (2,)))
 
 

@@ -7,25 +7,30 @@ import torch
 
 from pixelreach.sac.backprop import minimum_backward
 
-from .common import make_agent, run
+from .common import ENVS, make_agent, run
 from .point_env import PointGoalEnv
 
 
 def learned_tensors(agent) -> dict[str, torch.Tensor]:
     out = {}
-    for name in agent._NETS:
-        out |= {f"{name}.{k}": v for k, v in getattr(agent, name).state_dict().items()}
+    for name, net in agent._modules().items():  # the encoders too, from pixels
+        out |= {f"{name}.{k}": v for k, v in net.state_dict().items()}
     return out | {name: getattr(agent, name) for name in agent._TENSORS}
 
 
 # batch 24: a mean's 1/N that is not a power of two; 2 updates per step: the first one's
 # figures are skipped
-@pytest.mark.parametrize("batch, updates_per_step", [(16, 1), (24, 1), (16, 2)])
+@pytest.mark.parametrize(
+    "obs_kind, batch, updates_per_step",
+    [("state", 16, 1), ("state", 24, 1), ("state", 16, 2), ("pixels", 16, 1)]
+    + [pytest.param("pixels", 24, 2, marks=pytest.mark.slow)],
+)
 @pytest.mark.parametrize("kind", ["sac", "td3"])
-def test_updates_equal_autograds_bit_for_bit(kind, batch, updates_per_step):
+def test_updates_equal_autograds_bit_for_bit(kind, obs_kind, batch, updates_per_step):
     """agent.backward=manual (the default) against autograd, from the same agent and batches:
-    the same parameters after every update, and the same logged figures."""
-    env = PointGoalEnv()
+    the same parameters after every update, and the same logged figures. From pixels the
+    critics' gradient reaches the encoder by hand, then through autograd's convolutions."""
+    env = ENVS[obs_kind]()
     cfg = {"batch_size": batch, "updates_per_step": updates_per_step}
     by_hand = make_agent(kind, env, **cfg)
     by_autograd = make_agent(kind, env, **cfg, backward="autograd")

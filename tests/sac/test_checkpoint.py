@@ -7,10 +7,11 @@ import numpy as np
 import pytest
 import torch
 
-from .common import AGENTS, make_agent, run
+from .common import AGENTS, ENVS, make_agent, run
 from .point_env import PointGoalEnv
 
 KINDS = sorted(AGENTS)
+OBS = sorted(ENVS)  # each test on the state and on frames (the encoders join the checkpoint)
 
 
 def assert_plain_data(value, where="state"):
@@ -39,8 +40,8 @@ def through_bytes(state: dict) -> dict:
 def parameters(agent) -> dict[str, torch.Tensor]:
     return {
         f"{net}.{name}": p
-        for net in agent._NETS
-        for name, p in getattr(agent, net).state_dict().items()
+        for net, module in agent._modules().items()
+        for name, p in module.state_dict().items()
     } | {n: getattr(agent, n) for n in agent._TENSORS}
 
 
@@ -51,9 +52,10 @@ def assert_same_parameters(a, b):
         assert torch.equal(pa[name], pb[name]), name
 
 
+@pytest.mark.parametrize("obs_kind", OBS)
 @pytest.mark.parametrize("kind", KINDS)
-def test_state_dict_is_plain_data(kind):
-    env = PointGoalEnv()
+def test_state_dict_is_plain_data(kind, obs_kind):
+    env = ENVS[obs_kind]()
     agent = make_agent(kind, env)
     obs, _ = run(agent, env, 40)  # mid-episode, after some updates
     agent.act(obs)
@@ -61,11 +63,13 @@ def test_state_dict_is_plain_data(kind):
     assert_plain_data(state)
     assert state["obs"] is not None and len(state["replay"]["obs"]) == 40
     assert state["algorithm"] == kind and state["cfg"]["hidden_sizes"] == (32, 32)
+    assert ("encoder" in state["nets"]) == (obs_kind == "pixels")
 
 
+@pytest.mark.parametrize("obs_kind", OBS)
 @pytest.mark.parametrize("kind", KINDS)
-def test_weights_only_reload_gives_the_same_next_action_and_loss(kind):
-    env = PointGoalEnv()
+def test_weights_only_reload_gives_the_same_next_action_and_loss(kind, obs_kind):
+    env = ENVS[obs_kind]()
     agent = make_agent(kind, env, seed=7)
     obs, _ = run(agent, env, 45)
     assert agent.updates > 0
@@ -91,10 +95,11 @@ def test_weights_only_reload_gives_the_same_next_action_and_loss(kind):
     assert out is not None and out == cloned_out  # bit-identical losses and q_mean
 
 
+@pytest.mark.parametrize("obs_kind", OBS)
 @pytest.mark.parametrize("kind", KINDS)
-def test_resume_equals_an_unbroken_run(kind, tmp_path):
+def test_resume_equals_an_unbroken_run(kind, obs_kind, tmp_path):
     n, m = 50, 41  # an odd split: TD3's delayed updates straddle it
-    unbroken_env, env = PointGoalEnv(), PointGoalEnv()
+    unbroken_env, env = ENVS[obs_kind](), ENVS[obs_kind]()
     unbroken = make_agent(kind, unbroken_env, seed=2)
     _, unbroken_out = run(unbroken, unbroken_env, n + m, seed=5)
 

@@ -5,7 +5,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from .common import AGENTS, mean_final_distance, run
-from .point_env import PointGoalEnv
+from .point_env import PixelPointEnv, PointGoalEnv
 
 
 def test_point_env_passes_the_gymnasium_checker():
@@ -48,3 +48,30 @@ def test_learns_to_reach_far_beyond_random(kind):
     learned = mean_final_distance(env, lambda obs: agent.act(obs, greedy=True))
     # one step moves at most 0.25 per axis: 0.2 means the goal was reached, not approached
     assert learned < 0.2, (learned, baselines)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kind", sorted(AGENTS))
+def test_learns_from_frames_alone(kind):
+    """The same task seen as 32 x 32 frames (PixelPointEnv): the encoder must find the point
+    and the goal. One seed, 4,000 steps; measured on an AMD EPYC (AVX2), SAC seeds 0 and 1
+    ended 0.53 (3,000 steps) and 0.29 (4,000) from the goal and TD3 seed 0 0.58 (3,000), where
+    acting at random ends 0.86 and staying still 0.96."""
+    env = PixelPointEnv()
+    agent_cls, cfg_cls = AGENTS[kind]
+    cfg = cfg_cls(
+        hidden_sizes=(64, 64),
+        batch_size=32,
+        learning_starts=200,
+        replay_size=4000,
+        lr=1e-3,
+        feature_dim=32,
+        augment_shift=2,
+    )
+    agent = agent_cls(env.observation_space, env.action_space, cfg, seed=1)
+    run(agent, env, 4000, seed=1)
+
+    def greedy(obs):
+        return agent.act(obs, greedy=True)
+
+    assert mean_final_distance(env, greedy) < 0.5

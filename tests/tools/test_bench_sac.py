@@ -2,7 +2,7 @@
 
 import pytest
 
-from pixelreach.tools import bench_sac
+from pixelreach.tools import bench_sac, peers
 
 TINY = [
     "train.episodes=1",
@@ -36,7 +36,7 @@ def test_both_sides_are_scored_on_the_same_heldout_episodes(tmp_path, monkeypatc
         agent = bench_sac.trained_agent(cfg, env, tmp_path)
         assert agent.updates > 0  # the checkpoint's learned agent, not a fresh one
         played.append(Replaying(agent))
-        return bench_sac.GreedySB3(played[-1])
+        return peers.GreedySB3(played[-1])
 
     # SB3's side of the evaluation, driving our agent: the same goals, resets and score
     assert bench_sac.heldout(cfg, replaying) == ours["eval_reach_rate"]

@@ -85,9 +85,15 @@ def test_the_preset_for_reaching_composes():
     assert cfg.agent.kind == "sac" and (cfg.env.control, cfg.env.obs) == ("torque", "state")
 
 
+@pytest.mark.parametrize("kind", ["sac", "td3"])
+def test_sac_and_td3_take_frames_with_torque_control(kind):
+    cfg = validate(compose_cfg(f"agent={kind}", "env.control=torque", "agent.replay_size=10000"))
+    assert cfg.agent.kind == kind and cfg.env.obs == "pixels"
+
+
 BAD = [
     (["agent=sac"], "env.control='position' is for agent=dqn; agent=sac takes torque"),
-    (["agent=td3", "env.control=torque"], "env.obs='pixels' is for agent=dqn; agent=td3 takes"),
+    (["agent=td3", "env.control=torque", "agent.frame_stack=0"], "agent.frame_stack=0 must be"),
     (["agent=sac", "env.control=velocity", "env.obs=state"], "env.control='velocity'"),
     (["env.control=torque"], "env.control='torque' is for agent=sac|td3"),
     (["agent=sac", *TORQUE, "agent.tau=2"], "agent.tau=2.0 must be in (0, 1]"),

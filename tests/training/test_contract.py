@@ -1,7 +1,8 @@
 """The failure paths every registered agent gets through the agent contract: a divergence stops
 in one line naming the agent's own knobs and keeps the last good checkpoint; a checkpoint with
 NaN anywhere in the agent's state is refused by evaluate and by resume. Parametrized over the
-registry, so a new agent inherits them without an edit here."""
+registry and over every observation each agent reads, so a new agent inherits them without an
+edit here."""
 
 from __future__ import annotations
 
@@ -23,6 +24,13 @@ from pixelreach.training.evaluate import load as eval_load
 from pixelreach.training.loop import NonFiniteError, train
 
 KINDS = agents.kinds()
+# (agent, observation): every kind each agent reads, so each input path meets the failures
+# The DQN's state path is slow-marked: tests/dqn/test_state.py and the CLI oracle run cover it
+# in the default suite, which must stay under 5 minutes on 2 cores.
+CASES = [
+    pytest.param(case, marks=pytest.mark.slow) if case == "dqn-state" else case
+    for case in (f"{kind}-{obs}" for kind in KINDS for obs in AGENTS[kind].observations)
+]
 # Smaller than the defaults, where the agent has such a field: a few seconds a run.
 SMALL = {
     "replay_memory": 300,
@@ -33,13 +41,14 @@ SMALL = {
 }
 
 
-def tiny_overrides(kind: str, episodes: int = 3) -> list[str]:
+def tiny_overrides(kind: str, episodes: int = 3, obs: str | None = None) -> list[str]:
+    """A tiny run of ``kind`` on ``obs`` (None: the agent's first observation kind)."""
     cls = AGENTS[kind]
     fields = {f.name for f in dataclasses.fields(cls.config_cls)}
     return [
         f"agent={kind}",
         f"env.control={next(c for c in CONTROLS if CONTROLS[c].actions == cls.actions)}",
-        f"env.obs={cls.observations[0]}",
+        f"env.obs={obs or cls.observations[0]}",
         "env.max_steps=8",
         f"train.episodes={episodes}",
         "train.checkpoint_every=1",
@@ -49,26 +58,31 @@ def tiny_overrides(kind: str, episodes: int = 3) -> list[str]:
     ]
 
 
-def tiny_cfg(kind: str, episodes: int = 3):
+def tiny_cfg(case: str, episodes: int = 3):
+    """The tiny run of ``case``: an agent kind, or "<kind>-<observation>"."""
+    kind, _, obs = case.partition("-")
     register()
     with initialize_config_module("pixelreach.conf", version_base="1.3"):
-        return validate(compose("config", overrides=tiny_overrides(kind, episodes)))
+        return validate(compose("config", overrides=tiny_overrides(kind, episodes, obs or None)))
 
 
 @pytest.fixture(scope="module")
 def finished(tmp_path_factory) -> dict[str, Path]:
-    """A finished tiny run of each agent."""
+    """A finished tiny run of each agent (its first observation kind, by its name alone) and
+    of each agent and observation ("<kind>-<obs>")."""
     root = tmp_path_factory.mktemp("finished")
-    for kind in KINDS:
-        train(tiny_cfg(kind), root / kind)
-    return {kind: root / kind for kind in KINDS}
+    cases = [c if isinstance(c, str) else c.values[0] for c in CASES]
+    for case in cases:
+        train(tiny_cfg(case), root / case)
+    runs = {case: root / case for case in cases}
+    return runs | {kind: runs[f"{kind}-{AGENTS[kind].observations[0]}"] for kind in KINDS}
 
 
-@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("case", CASES)
 def test_a_divergence_is_one_line_naming_the_agents_knobs_and_keeps_the_last_checkpoint(
-    kind, tmp_path, monkeypatch
+    case, tmp_path, monkeypatch
 ):
-    cls = AGENTS[kind]
+    cls = AGENTS[case.partition("-")[0]]
     real = cls.learn
 
     def diverging(self):  # the loss turns NaN in the third episode
@@ -77,7 +91,7 @@ def test_a_divergence_is_one_line_naming_the_agents_knobs_and_keeps_the_last_che
 
     monkeypatch.setattr(cls, "learn", diverging)
     with pytest.raises(NonFiniteError) as err:
-        train(tiny_cfg(kind), tmp_path)
+        train(tiny_cfg(case), tmp_path)
     message = str(err.value)
     assert "\n" not in message
     assert "the last good checkpoint (episode 2) is kept" in message, message
@@ -106,16 +120,16 @@ def _spoilt_parts(kind: str, finished: dict[str, Path]) -> list[tuple]:
     return list(first.values())
 
 
-@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("case", CASES)
 def test_nan_anywhere_in_the_agent_state_is_refused_by_evaluate_and_resume(
-    kind, finished, tmp_path
+    case, finished, tmp_path
 ):
-    parts = _spoilt_parts(kind, finished)
+    parts = _spoilt_parts(case, finished)
     tops = {keys[0] for keys in parts}
     assert "replay" in tops and len(tops) >= 3, parts  # networks, optimizers and replay at least
     for n, keys in enumerate(parts):
         run = tmp_path / str(n)
-        shutil.copytree(finished[kind], run)
+        shutil.copytree(finished[case], run)
         bundle = checkpoint.load(run)
         tensor = bundle["agent"]
         for key in keys:
@@ -133,10 +147,10 @@ def test_nan_anywhere_in_the_agent_state_is_refused_by_evaluate_and_resume(
         assert (run / "checkpoint.pt").read_bytes() == before
 
 
-@pytest.mark.parametrize("kind", KINDS)
-def test_a_sound_checkpoint_of_every_agent_passes_both(kind, finished):
-    eval_load(str(finished[kind]))
-    resume.check(finished[kind])
+@pytest.mark.parametrize("case", CASES)
+def test_a_sound_checkpoint_of_every_agent_passes_both(case, finished):
+    eval_load(str(finished[case]))
+    resume.check(finished[case])
 
 
 @pytest.mark.slow  # two CLI runs; the in-process divergence test above covers every agent
@@ -185,13 +199,13 @@ def test_a_checkpoint_of_another_run_is_refused_and_the_run_dir_is_untouched(fin
     assert tree(dqn) == before
 
 
-@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("case", CASES)
 def test_a_state_gone_non_finite_is_never_saved_over_the_last_good_checkpoint(
-    kind, tmp_path, monkeypatch
+    case, tmp_path, monkeypatch
 ):
     """NaN in the agent's state with finite losses (an optimizer moment, a replay reward): the
     next checkpoint is refused, and the one before it stays."""
-    cls = AGENTS[kind]
+    cls = AGENTS[case.partition("-")[0]]
     real = cls.state_dict
 
     def spoilt(self):
@@ -208,6 +222,6 @@ def test_a_state_gone_non_finite_is_never_saved_over_the_last_good_checkpoint(
     with pytest.raises(
         NonFiniteError, match="not saved; the last good checkpoint .episode 2. is kept"
     ):
-        train(tiny_cfg(kind), tmp_path)
+        train(tiny_cfg(case), tmp_path)
     bundle = checkpoint.load(tmp_path)
     assert bundle["progress"]["episode"] == 2 and agents.unsound(bundle) == []

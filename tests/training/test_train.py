@@ -261,3 +261,42 @@ def test_the_state_oracle_trains_on_the_2d_field_from_the_command_line(tmp_path)
     results = json.loads((run / "results.json").read_text())
     assert results["config"]["env"]["obs"] == "state" and results["episodes"] == 4
     assert results["eval_reach_rate"] is not None and len(results["eval_history"]) == 2
+
+
+@pytest.mark.parametrize("kind", ["sac", "td3"])
+def test_sac_and_td3_from_a_state_refuse_what_needs_frames(kind):
+    for args, needle in [
+        (["agent.frame_stack=3"], "agent.frame_stack=3 needs env.obs=pixels"),
+        (["agent.augment_shift=4"], "agent.augment_shift=4 needs env.obs=pixels"),
+    ]:
+        with pytest.raises(ValueError) as err:
+            validate(compose_cfg(f"+experiment=reach_{kind}", *args))
+        assert needle in str(err.value) and "\n" not in str(err.value)
+
+
+@pytest.mark.parametrize(
+    "preset, kind",
+    [  # slow: the contract tests train SAC and TD3 from pixels in process in the default suite
+        pytest.param("reach_sac_pixels", "sac", marks=pytest.mark.slow),
+        pytest.param("reach_sac_pixels", "td3", marks=pytest.mark.slow),
+        pytest.param("touch_sac_pixels", "sac", marks=pytest.mark.slow),
+        pytest.param("touch_sac_pixels", "td3", marks=pytest.mark.slow),
+    ],
+)
+def test_the_pixel_presets_train_from_the_command_line(tmp_path, preset, kind):
+    run = tmp_path / preset
+    proc = cli(
+        f"+experiment={preset}",
+        f"agent={kind}",
+        "env.max_steps=10",
+        "train.episodes=3",
+        "train.eval_every=3",
+        "train.eval_episodes=2",
+        "agent.learning_starts=10",
+        "agent.batch_size=4",
+        f"hydra.run.dir={run}",
+    )
+    assert proc.returncode == 0, proc.stderr
+    results = json.loads((run / "results.json").read_text())
+    assert results["config"]["env"]["obs"] == "pixels" and results["episodes"] == 3
+    assert results["config"]["agent"]["kind"] == kind and "eval_reach_rate" in results

@@ -1,0 +1,39 @@
+# @package _global_
+# SAC on the torque arm's point task from the camera alone, DrQ-style (a conv encoder trained
+# by the critic, a stack of 3 frames, random shifts of 4 pixels):
+#   python train.py +experiment=reach_sac_pixels              (agent=td3: the same for TD3)
+# Only keys both agents have, so agent=td3 swaps the learner and keeps the rest.
+defaults:
+  - override /agent: sac
+  - override /reward: shaped  # -distance per step, as +experiment=reach_sac
+
+lr: 1.0e-3  # Adam per optimizer step, as reach_sac
+env:
+  task: point
+  control: torque  # joint torques, fractions of max_torque
+  obs: pixels  # 64 x 64 RGB frames: the goal is seen, not given
+  max_steps: 100  # agent steps of 0.1 s: 10 s to reach, as reach_sac
+  # The goal drawn 0.08 m in radius (the tolerance stays 0.05 m) and a camera 1.75 m from the
+  # arm's plane framing its reach: the sphere is 4-6 pixels wide in every held-out placement,
+  # against 1-2 with the report's camera and the tolerance's radius (docs/agents.md).
+  goal_marker_radius: 0.08
+  camera:
+    eye: [0.7, -1.75, 0.95]
+    target: [0.7, 0.0, 0.95]
+agent:
+  frame_stack: 3  # frames: velocities show as motion between them
+  augment_shift: 4  # pixels of random shift (DrQ's at 84 x 84)
+  feature_dim: 50  # encoder outputs the actor and critics read
+  hidden_sizes: [256, 256]  # units per hidden layer, actor and each critic
+  # transitions per update: a 64 x 64 conv update of 32 stacks costs ~45 ms of one AVX2 core
+  # (128: ~170 ms), so 32 is what 30 minutes of CPU affords
+  batch_size: 32
+  learning_starts: 1000  # agent steps of uniform random torques first
+  replay_size: 40000  # transitions: every step of a run (2 x 36 KiB of uint8 stacks each)
+  gamma: 0.98  # per agent step, as reach_sac
+train:
+  episodes: 400
+  checkpoint_every: 400
+  eval_every: 50  # held-out greedy evaluations (episodes)
+  eval_episodes: 25
+  video_episodes: 0

@@ -1,0 +1,30 @@
+# @package _global_
+# SAC touching the tube with the gripper, under torque control, from the camera alone, with
+# the pixel learner of +experiment=reach_sac_pixels:
+#   python train.py +experiment=touch_sac_pixels              (agent=td3: the same for TD3)
+# The report's task, tube and reward; only the control and the learner differ.
+defaults:
+  - override /agent: sac
+  - override /objective: gripper
+
+lr: 1.0e-3
+env:
+  control: torque  # joint torques, fractions of max_torque
+  obs: pixels  # the report's 64 x 64 side camera
+agent:
+  frame_stack: 3
+  augment_shift: 4
+  feature_dim: 50
+  hidden_sizes: [256, 256]
+  batch_size: 32  # as reach_sac_pixels: what 30 minutes of CPU affords
+  learning_starts: 1000
+  replay_size: 40000
+  gamma: 0.98
+train:
+  # Episodes end early on a wrong link's contact, so 1,200 of them are ~19,000 agent steps
+  # (~19 minutes on one AVX2 core); at 400 neither of two seeds had learned (docs/agents.md).
+  episodes: 1200
+  checkpoint_every: 1200
+  eval_every: 100  # the report's tube is fixed: each evaluation reads 0 or 1
+  eval_episodes: 25
+  video_episodes: 0

@@ -1,0 +1,75 @@
+"""Image pieces every pixel agent shares: the conv block of its trunk, the uint8-to-float input,
+frame stacks and DrQ's random shift on uint8 (B, H, W, C) batches."""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+
+import numpy as np
+import torch
+from torch import nn
+
+from pixelreach.budget import conv_hw
+
+
+def conv_block(c_in: int, c_out: int, i: int, batch_norm: bool) -> list[tuple[str, nn.Module]]:
+    """One 5x5/stride-2 conv (and BatchNorm), then ReLU, named conv{i} / bn{i} / relu{i}."""
+    conv = [(f"conv{i}", nn.Conv2d(c_in, c_out, kernel_size=5, stride=2))]
+    norm = [(f"bn{i}", nn.BatchNorm2d(c_out))] if batch_norm else []
+    # In place: BatchNorm's backward (or the conv's, without it) needs its input, not its output,
+    # so the output's buffer can be reused (the same values, one allocation less per block).
+    return conv + norm + [(f"relu{i}", nn.ReLU(inplace=True))]
+
+
+def conv_trunk(channels: int, batch_norm: bool) -> nn.Sequential:
+    """The pixel agents' trunk: three conv blocks, channels -> 16 -> 32 -> 32, no padding, then
+    a flatten (800 features from 64 x 64). Every pixel agent's convolutions are these."""
+    blocks = (
+        conv_block(channels, 16, 1, batch_norm)
+        + conv_block(16, 32, 2, batch_norm)
+        + conv_block(32, 32, 3, batch_norm)
+    )
+    return nn.Sequential(OrderedDict([*blocks, ("flatten", nn.Flatten())]))
+
+
+def trunk_features(trunk: nn.Sequential, in_shape: tuple[int, int, int]) -> int:
+    """The trunk's output size for (C, H, W) frames, from the convolutions' shapes, not a dummy
+    forward: a network built on the meta device (pixelreach.budget sizes them there) has no
+    values to run."""
+    _, h, w = in_shape
+    hw = (h, w)
+    convs = [m for m in trunk if isinstance(m, nn.Conv2d)]
+    for conv in convs:
+        hw = conv_hw(conv, hw)
+    if min(hw) < 1:  # a conv kernel larger than its input
+        raise ValueError(f"input {h}x{w} is too small for three 5x5/stride-2 convs (min 29x29)")
+    return int(convs[-1].out_channels * hw[0] * hw[1])
+
+
+def to_input(frames: np.ndarray, device: torch.device, scale: bool) -> torch.Tensor:
+    """uint8 (..., H, W, C) → float (..., C, H, W) on the device, converted once; in [0, 1]
+    when ``scale`` (the original fed 0-255). A float state (..., D) goes as it is."""
+    if frames.dtype != np.uint8:
+        return torch.from_numpy(frames).to(device, torch.float32)
+    x = torch.from_numpy(frames).to(device).movedim(-1, -3).float()
+    return x.div_(255.0) if scale else x
+
+
+def stack_frames(frames: np.ndarray) -> np.ndarray:
+    """(..., k, H, W, C) → (..., H, W, k·C): frames as channel groups, oldest first."""
+    *lead, k, h, w, c = frames.shape
+    return np.moveaxis(frames, -4, -2).reshape(*lead, h, w, k * c)
+
+
+def random_shift(frames: np.ndarray, shift: int, rng: np.random.Generator) -> np.ndarray:
+    """Pad each image by ``shift`` pixels (edge replication) and crop back at a random offset,
+    drawn independently per sample from ``rng``: every output pixel is its source pixel moved
+    by at most ±shift rows and columns (clamped at the border). shift 0 returns ``frames``."""
+    if shift == 0:
+        return frames
+    b, h, w, _ = frames.shape
+    padded = np.pad(frames, ((0, 0), (shift, shift), (shift, shift), (0, 0)), mode="edge")
+    dy = rng.integers(0, 2 * shift + 1, size=b)
+    dx = rng.integers(0, 2 * shift + 1, size=b)
+    # One slice per sample: a (B, H, W) fancy index gathered pixel by pixel, 7x slower.
+    return np.stack([p[y : y + h, x : x + w] for p, y, x in zip(padded, dy, dx, strict=True)])

@@ -1,0 +1,110 @@
+"""What an off-policy agent adds to learn from frames: the stack it acts on and stores, the
+encoder and its target copy, and DrQ's random shift of the replayed frames.
+
+The replay stores each transition's stacks as uint8 (H, W, k·C), oldest frame first, as the
+DQN's stacks are laid out; an episode's first stack repeats its first frame.
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+from pixelreach import checks
+from pixelreach.rl import polyak_update
+from pixelreach.rl.frames import random_shift, to_input
+from pixelreach.sac.config import PIXELS_ONLY, OffPolicyConfig
+from pixelreach.sac.encoder import PixelEncoder
+
+
+def is_frames(space: gym.Space) -> bool:
+    """A uint8 (H, W, C) Box: camera frames."""
+    return isinstance(space, gym.spaces.Box) and space.dtype == np.uint8 and len(space.shape) == 3
+
+
+def check_env(cfg: OffPolicyConfig, env: Any) -> None:
+    """The pixel fields against the env's observation (OffPolicyAgent.check_env). A shift
+    within its bound (16) is always less than a frame's side (at least 29, the trunk's)."""
+    if env.obs != "pixels":
+        for key, default in PIXELS_ONLY.items():
+            value = getattr(cfg, key)
+            checks.require(f"agent.{key}", value, value == default, "needs env.obs=pixels")
+
+
+class PixelInput:
+    """The frame stack and the encoders of one agent on (H, W, C) uint8 frames."""
+
+    def __init__(
+        self, frame_shape: tuple[int, ...], cfg: OffPolicyConfig, device: torch.device
+    ) -> None:
+        h, w, c = frame_shape
+        self.channels, self.cfg, self.device = int(c), cfg, device
+        self.stored_shape = (int(h), int(w), int(c) * cfg.frame_stack)
+        encoder = PixelEncoder((self.stored_shape[2], h, w), cfg.feature_dim)
+        self.encoder = encoder.to(device, memory_format=torch.channels_last)
+        self.encoder_target = copy.deepcopy(self.encoder).requires_grad_(False)
+        self._recent: np.ndarray | None = None  # the greedy episode's stack
+
+    def modules(self) -> dict[str, torch.nn.Module]:
+        return {"encoder": self.encoder, "encoder_target": self.encoder_target}
+
+    # ----------------------------------------------------------------- stacks
+
+    def first(self, frame: np.ndarray) -> np.ndarray:
+        """An episode's first stack: its first frame k times."""
+        return np.concatenate([np.asarray(frame, np.uint8)] * self.cfg.frame_stack, axis=-1)
+
+    def then(self, stack: np.ndarray, frame: np.ndarray) -> np.ndarray:
+        """The stack after ``stack`` once ``frame`` arrives: the oldest frame leaves."""
+        return np.concatenate([stack[..., self.channels :], np.asarray(frame, np.uint8)], axis=-1)
+
+    def stored(self, frame: np.ndarray, previous: np.ndarray | None) -> np.ndarray:
+        """The stack the replay stores for ``frame``: after ``previous``, or an episode's first
+        when None."""
+        return self.first(frame) if previous is None else self.then(previous, frame)
+
+    def training_stack(self, frame: np.ndarray, stored: np.ndarray | None) -> np.ndarray:
+        """What an exploring act() reads: the stack observe() stored last, whose newest frame
+        must be ``frame`` (so acting and the replay see one stack)."""
+        if stored is None or not np.array_equal(stored[..., -self.channels :], frame):
+            raise RuntimeError(
+                "a training act(obs) from pixels needs obs to be the frame that begin_episode() "
+                "or observe() stored last"
+            )
+        return stored
+
+    def greedy_stack(self, frame: np.ndarray) -> np.ndarray:
+        """The stack of a greedy episode (its own, stored nowhere) with ``frame`` newest."""
+        self._recent = self.first(frame) if self._recent is None else self.then(self._recent, frame)
+        return self._recent
+
+    def reset(self) -> None:
+        self._recent = None
+
+    # --------------------------------------------------------------- encoding
+
+    def encode(self, stacks: np.ndarray, target: bool = False) -> torch.Tensor:
+        """(N, H, W, k·C) uint8 stacks -> (N, feature_dim) features, with the target copy when
+        ``target``; the caller's grad mode decides whether a graph is kept."""
+        frames = to_input(np.ascontiguousarray(stacks), self.device, scale=True)
+        return (self.encoder_target if target else self.encoder)(frames)
+
+    def features(
+        self, obs: np.ndarray, next_obs: np.ndarray, rng: np.random.Generator
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """A replayed batch's features: s through the online encoder, keeping its graph for the
+        critic's loss, and s' through the target encoder; each frame shifted first (DrQ),
+        s and s' independently, from the agent's rng."""
+        shift = self.cfg.augment_shift
+        obs, next_obs = random_shift(obs, shift, rng), random_shift(next_obs, shift, rng)
+        with torch.enable_grad():
+            features = self.encode(obs)
+        with torch.no_grad():
+            return features, self.encode(next_obs, target=True)
+
+    def update_target(self) -> None:
+        polyak_update(self.encoder_target, self.encoder, self.cfg.encoder_tau)
