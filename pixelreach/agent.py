@@ -91,8 +91,9 @@ class Agent(abc.ABC):
         update ran. A non-finite figure stops the run (training/diverged.py says why)."""
 
     @classmethod
-    def divergence_causes(cls, cfg: Any) -> list[str]:
-        """Settings of ``cfg`` likelier than the learning rate to make the loss non-finite."""
+    def divergence_causes(cls, cfg: Any, env: Any) -> list[str]:
+        """Settings of ``cfg`` (with the env's config ``env``) likelier than the learning rate
+        to make the loss non-finite."""
         return []
 
     @classmethod

@@ -240,8 +240,8 @@ class DQNAgent(Agent):
         return footprint(cfg, env)
 
     @classmethod
-    def divergence_causes(cls, cfg: AgentConfig) -> list[str]:
-        return divergence_causes(cfg)
+    def divergence_causes(cls, cfg: AgentConfig, env: Any) -> list[str]:
+        return divergence_causes(cfg, env)
 
     def sync_target(self) -> None:
         """Hard copy of the online network (weights and BatchNorm buffers) into the target."""

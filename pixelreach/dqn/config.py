@@ -273,11 +273,11 @@ def check_env(cfg: AgentConfig, env: Any) -> None:
     )
 
 
-def divergence_causes(cfg: AgentConfig) -> list[str]:
+def divergence_causes(cfg: AgentConfig, env: Any) -> list[str]:
     """Settings likelier than the learning rate to make the DQN's loss non-finite."""
     causes = []
     if cfg.grad_clip == "none":
         causes.append("gradients are not clipped (agent.grad_clip=none)")
-    if not cfg.scale_input:
+    if not cfg.scale_input and env.obs == "pixels":  # a state is never scaled
         causes.append("the network sees 0-255 pixels (agent.scale_input=false)")
     return causes

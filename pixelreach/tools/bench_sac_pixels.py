@@ -36,7 +36,8 @@ ARMS = {  # our arms: overrides on top of the preset
     "pixels, no shift": ["agent.augment_shift=0"],
 }
 SB3 = "SB3 CnnPolicy"
-FIGURES = ("steps_per_second", "steps_per_cpu_second", "eval_reach_rate")  # summarised per arm
+# summarised per arm and rendered in this order
+FIGURES = ("wall_seconds", "steps_per_second", "steps_per_cpu_second", "eval_reach_rate")
 TARGET_SPEEDUP = 2.0  # our pixel SAC over SB3's CnnPolicy SAC, in agent steps per second
 
 
@@ -149,11 +150,10 @@ def bench_sac_pixels(
         print(f"  seed {seed} {SB3}: {summary_line(row[SB3])}", flush=True)
         runs.append(row)
     arms = [*ARMS, SB3]
-    keys = ("steps_per_second", "steps_per_cpu_second", "eval_reach_rate")
     spread = {
         arm: {
             k: [min(v), statistics.median(v), max(v)]
-            for k in keys
+            for k in FIGURES
             if (v := [r[arm][k] for r in runs])
         }
         for arm in arms
@@ -212,7 +212,8 @@ def docs_table(report: dict) -> dict:
     return rows_table(
         [
             "arm",
-            {"title": "agent steps/s, median (range)", **spread},
+            {"title": "training wall s, median (range)", "format": "{:.0f} ({:.0f}–{:.0f})"},
+            {"title": "agent steps/s", **spread},
             {"title": "per CPU second", **spread},
             {"title": "held-out reach", "format": "{:.2f} ({:.2f}–{:.2f})"},
             {"title": "share in env.step", "format": "{:.0%}"},

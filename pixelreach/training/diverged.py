@@ -18,7 +18,7 @@ def advice(cfg: Config, reward: float) -> str:
     if not math.isfinite(reward):
         return f"cause: the env returned a non-finite reward ({reward})"
     env, cls = cfg.env, agents.agent_class(cfg.agent)
-    causes = cls.divergence_causes(cfg.agent)
+    causes = cls.divergence_causes(cfg.agent, env)
     if 2 * env.reward_k > LARGE_REWARD:
         causes.append(f"rewards reach ±{2 * env.reward_k:g} (env.reward_k={env.reward_k:g})")
     if env.reward_beta is not None and env.reward_beta > LARGE_REWARD:

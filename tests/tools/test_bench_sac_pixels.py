@@ -54,5 +54,5 @@ def test_every_arm_runs_equal_steps_and_the_table_renders(monkeypatch):
     table = bench_sac_pixels.docs_table(report)
     assert [row[0] for row in table["rows"]] == arms
     low, mid, high = report["summary"]["arms"]["pixels"]["steps_per_second"]
-    assert table["rows"][1][1] == [mid, low, high]  # the median first, then the range
+    assert table["rows"][1][2] == [mid, low, high]  # the median first, then the range
     assert "--steps 10 --preset reach_sac_pixels" in table["source"]

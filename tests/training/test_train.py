@@ -56,6 +56,13 @@ def cli(*args: str, **kw) -> subprocess.CompletedProcess:
     )
 
 
+def trained(run: Path, *args: str) -> dict:
+    """Train through the CLI into ``run``; its results.json."""
+    proc = cli(*args, f"hydra.run.dir={run}")
+    assert proc.returncode == 0, proc.stderr
+    return json.loads((run / "results.json").read_text())
+
+
 def strip_volatile(results: dict) -> dict:
     out = {k: v for k, v in results.items() if k not in ("wall_seconds", "steps_per_second")}
     out["config"] = {**out["config"], "train": None}
@@ -246,8 +253,8 @@ def test_resume_from_nothing_is_one_line(tmp_path):
 
 
 def test_the_state_oracle_trains_on_the_2d_field_from_the_command_line(tmp_path):
-    run = tmp_path / "oracle"
-    proc = cli(
+    results = trained(
+        tmp_path / "oracle",
         "+experiment=task_2d",
         "agent=dqn",
         "env.obs=state",
@@ -255,10 +262,7 @@ def test_the_state_oracle_trains_on_the_2d_field_from_the_command_line(tmp_path)
         "train.eval_every=2",
         "train.eval_episodes=2",
         "train.video_episodes=0",
-        f"hydra.run.dir={run}",
     )
-    assert proc.returncode == 0, proc.stderr
-    results = json.loads((run / "results.json").read_text())
     assert results["config"]["env"]["obs"] == "state" and results["episodes"] == 4
     assert results["eval_reach_rate"] is not None and len(results["eval_history"]) == 2
 
@@ -284,8 +288,8 @@ def test_sac_and_td3_from_a_state_refuse_what_needs_frames(kind):
     ],
 )
 def test_the_pixel_presets_train_from_the_command_line(tmp_path, preset, kind):
-    run = tmp_path / preset
-    proc = cli(
+    results = trained(
+        tmp_path / preset,
         f"+experiment={preset}",
         f"agent={kind}",
         "env.max_steps=10",
@@ -294,9 +298,6 @@ def test_the_pixel_presets_train_from_the_command_line(tmp_path, preset, kind):
         "train.eval_episodes=2",
         "agent.learning_starts=10",
         "agent.batch_size=4",
-        f"hydra.run.dir={run}",
     )
-    assert proc.returncode == 0, proc.stderr
-    results = json.loads((run / "results.json").read_text())
     assert results["config"]["env"]["obs"] == "pixels" and results["episodes"] == 3
     assert results["config"]["agent"]["kind"] == kind and "eval_reach_rate" in results

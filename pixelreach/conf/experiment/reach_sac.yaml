@@ -2,7 +2,8 @@
 # SAC tuned to reach on the torque arm's point task within 300 episodes and a few minutes of
 # 1-thread CPU:
 #   python train.py +experiment=reach_sac reward=shaped
-# (agent=td3 after it swaps the agent; +experiment=reach_td3 is TD3's own tuning).
+# (+experiment=reach_td3 is TD3's own tuning: agent=td3 here is refused, TD3 has no
+# agent.target_entropy).
 # The papers' SAC (256-256 nets, batch 256, 10^4 random steps) spends ~5 min of CPU on the random
 # phase and its first updates alone; this arm has 7 state numbers and 2 torques, so smaller
 # networks and batches learn as fast per step at a fraction of the cost.

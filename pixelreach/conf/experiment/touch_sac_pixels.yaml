@@ -21,8 +21,9 @@ agent:
   replay_size: 40000
   gamma: 0.98
 train:
-  # Episodes end early on a wrong link's contact, so 1,200 of them are ~19,000 agent steps
-  # (~19 minutes on one AVX2 core); at 400 neither of two seeds had learned (docs/agents.md).
+  # Episodes end early on a wrong link's contact, so 1,200 of them are ~18,000-20,000 agent
+  # steps (14-25 minutes on one AVX2 core). At 400 neither of two seeds had learned; at 1,200,
+  # 2 of 5 touch the tube held-out, the others settle on wrong contacts (docs/agents.md).
   episodes: 1200
   checkpoint_every: 1200
   eval_every: 100  # the report's tube is fixed: each evaluation reads 0 or 1
