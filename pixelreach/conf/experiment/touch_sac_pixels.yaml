@@ -1,6 +1,6 @@
 # @package _global_
 # SAC touching the tube with the gripper, under torque control, from the camera alone, with
-# the pixel learner of +experiment=reach_sac_pixels:
+# the pixel learner of +experiment=reach_sac_pixels less its random shift:
 #   python train.py +experiment=touch_sac_pixels              (agent=td3: the same for TD3)
 # The report's task, tube and reward; only the control and the learner differ.
 defaults:
@@ -13,7 +13,10 @@ env:
   obs: pixels  # the report's 64 x 64 side camera
 agent:
   frame_stack: 3
-  augment_shift: 4
+  # No random shift: the tube and the camera never move, so exact pixel positions are the
+  # signal. Over seeds 0-4, 4 of 5 touch the tube held-out at 1,200 episodes without it, 2 of 5
+  # with a shift of 4 (docs/agents.md).
+  augment_shift: 0
   feature_dim: 50
   hidden_sizes: [256, 256]
   batch_size: 32  # as reach_sac_pixels: what 30 minutes of CPU affords
@@ -21,9 +24,8 @@ agent:
   replay_size: 40000
   gamma: 0.98
 train:
-  # Episodes end early on a wrong link's contact, so 1,200 of them are ~18,000-20,000 agent
-  # steps (14-25 minutes on one AVX2 core). At 400 neither of two seeds had learned; at 1,200,
-  # 2 of 5 touch the tube held-out, the others settle on wrong contacts (docs/agents.md).
+  # Episodes end early on a wrong link's contact, so 1,200 of them are ~18,000-19,000 agent
+  # steps (11-14 minutes on one AVX2 core); at 400 neither of two shifted seeds had learned.
   episodes: 1200
   checkpoint_every: 1200
   eval_every: 100  # the report's tube is fixed: each evaluation reads 0 or 1
