@@ -12,9 +12,13 @@ from torch import nn
 
 
 def td_target(
-    reward: torch.Tensor, terminated: torch.Tensor, next_value: torch.Tensor, gamma: float
+    reward: torch.Tensor,
+    terminated: torch.Tensor,
+    next_value: torch.Tensor,
+    gamma: float | torch.Tensor,
 ) -> torch.Tensor:
-    """r + γ·(1 − terminated)·V(s'): terminated transitions don't bootstrap, truncated do."""
+    """r + γ·(1 − terminated)·V(s'): terminated transitions don't bootstrap, truncated do. γ a
+    float, or one per transition (n-step rows: γ^k)."""
     return reward + gamma * (~terminated.bool()).to(reward.dtype) * next_value
 
 

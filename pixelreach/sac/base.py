@@ -12,12 +12,14 @@ import gymnasium as gym
 import numpy as np
 import torch
 
+from pixelreach import checks
 from pixelreach.agent import Agent, UpdatesStopped
 from pixelreach.budget import Footprint
 from pixelreach.rl import polyak_update
 from pixelreach.sac.backprop import adam_step, twin_backward
 from pixelreach.sac.config import OffPolicyConfig
 from pixelreach.sac.footprint import footprint
+from pixelreach.sac.nstep import NStepWindow
 from pixelreach.sac.pixels import PixelInput, check_env, is_frames
 from pixelreach.sac.replay import ReplayBuffer
 
@@ -89,9 +91,11 @@ class OffPolicyAgent(Agent):
         self.generator.manual_seed(self.seed)
         self.rng = np.random.Generator(np.random.PCG64(self.seed))
         dtype = np.uint8 if self.pixels else np.float32
+        n_step = self.cfg.n_step > 1  # rows of several steps carry their own discount
         self.replay = ReplayBuffer(
-            self.cfg.replay_size, self.obs_shape, self.action_shape, self.rng, dtype
+            self.cfg.replay_size, self.obs_shape, self.action_shape, self.rng, dtype, n_step
         )
+        self.window = NStepWindow(self.cfg.n_step, self.cfg.gamma) if n_step else None
         self.steps = 0  # non-greedy act() calls, never reset
         self.updates = 0  # gradient updates (critic steps) taken
         self._obs: np.ndarray | None = None  # the state the next observe() leaves from
@@ -103,6 +107,12 @@ class OffPolicyAgent(Agent):
     @classmethod
     def check_env(cls, cfg: OffPolicyConfig, env: Any) -> None:
         check_env(cfg, env)
+        checks.require(
+            "agent.n_step",
+            cfg.n_step,
+            cfg.n_step <= env.max_steps,
+            f"must be <= env.max_steps={env.max_steps} (it spans agent steps of one episode)",
+        )
 
     def _critic_parameters(self) -> list[torch.Tensor]:
         """What the critic's optimizer trains: the critics, and from pixels the encoder."""
@@ -177,7 +187,10 @@ class OffPolicyAgent(Agent):
         return np.array(obs, dtype=np.float32).reshape(self.obs_shape)
 
     def begin_episode(self, obs: np.ndarray) -> None:
-        """Call at every training env reset; greedy evaluation episodes need not."""
+        """Call at every training env reset; greedy evaluation episodes need not. An episode
+        left unfinished (no terminated or truncated step) ends as truncated where it stopped."""
+        for row in self.window.flush(self._obs) if self.window else ():
+            self.replay.add(*row)
         self._obs = self._stored(obs)
 
     def act(self, obs: np.ndarray, greedy: bool = False) -> np.ndarray:
@@ -208,8 +221,13 @@ class OffPolicyAgent(Agent):
         if self._obs is None:
             raise RuntimeError("observe() before begin_episode() of this episode")
         next_obs = self._stored(next_obs, self._obs)
-        self.replay.add(self._obs, np.asarray(action), reward, next_obs, terminated)
-        self._obs = None if terminated or truncated else next_obs
+        ended = terminated or truncated
+        if self.window:
+            for row in self.window.push(self._obs, action, reward, next_obs, terminated, ended):
+                self.replay.add(*row)
+        else:
+            self.replay.add(self._obs, np.asarray(action), reward, next_obs, terminated)
+        self._obs = None if ended else next_obs
 
     # ---------------------------------------------------------------- learning
 
@@ -227,6 +245,10 @@ class OffPolicyAgent(Agent):
         for key in ("obs", "next_obs", "action"):  # the networks see flat vectors
             out[key] = out[key].flatten(1)
         return out
+
+    def _discount(self, batch: Batch) -> float | torch.Tensor:
+        """What V(s') is discounted by: gamma, or each n-step row's own gamma ** k."""
+        return batch.get("discount", self.cfg.gamma)
 
     def learn(self) -> dict[str, float] | None:
         """updates_per_step gradient updates; the last one's metrics ("loss": critic loss,
@@ -262,6 +284,7 @@ class OffPolicyAgent(Agent):
             "steps": self.steps,
             "updates": self.updates,
             "obs": None if self._obs is None else torch.from_numpy(self._obs),
+            "window": self.window.state_dict() if self.window else None,
             "rng": self.rng.bit_generator.state,
             "torch_rng": self.generator.get_state(),
         }
@@ -280,6 +303,11 @@ class OffPolicyAgent(Agent):
                 f"a checkpoint of networks {sorted(state['nets'])} cannot load into "
                 f"{type(self).__name__} with {sorted(nets)} (pixels and state differ)"
             )
+        if (state.get("window") is None) != (self.window is None):
+            raise ValueError(
+                "an n-step checkpoint (agent.n_step > 1) cannot load into a one-step agent, "
+                "nor the other way round"
+            )
         for n, net in nets.items():
             net.load_state_dict(state["nets"][n])
         for n in self._OPTIMIZERS:
@@ -292,6 +320,8 @@ class OffPolicyAgent(Agent):
         self.updates = int(state["updates"])
         obs = state["obs"]
         self._obs = None if obs is None else obs.cpu().numpy().copy()
+        if self.window:
+            self.window.load_state_dict(state["window"], self.obs_shape, self.action_shape)
         self.rng.bit_generator.state = state["rng"]  # the replay shares this generator
         self.generator.set_state(state["torch_rng"].cpu())
         self.replay.load_state_dict(state["replay"])

@@ -24,6 +24,9 @@ MAX_FRAME_STACK = 16  # frames: 1.6 s of motion at 0.1 s a step
 MAX_SHIFT = 16  # pixels: a quarter of a 64 x 64 frame
 MAX_FEATURES = 4096  # encoder outputs: a 64 x 64 frame's trunk gives 800
 TARGET_ENTROPY_BOUND = 1e3  # nats: a squashed Gaussian's is within ±22 per joint
+# agent steps: a window holds its stacks until it is written (36 KiB each from 64 x 64 pixels),
+# and past ~1/(1 - gamma) steps the return is mostly the exploring policy's, not the learner's
+MAX_N_STEP = 100
 
 
 @dataclass
@@ -46,6 +49,10 @@ class OffPolicyConfig:
     """Agent steps of uniform random actions before learning starts (agent steps); TD3: 10^4."""
     updates_per_step: int = 1
     """Gradient updates per learn() call, i.e. per agent step (count); 1 in both papers."""
+    n_step: int = 1
+    """Rewards summed before bootstrapping (agent steps); 1 = the papers' one-step target,
+    DrQ-v2: 3. Cut at an episode's end: terminated stops bootstrapping, truncated bootstraps
+    from the last observation."""
     backward: str = "manual"
     """How an update's gradients are computed: "manual" (sac/backprop.py, the fast default) or
     "autograd" (the losses as the papers write them; the same numbers, bit for bit). From
@@ -86,6 +93,7 @@ class OffPolicyConfig:
             f"must be <= replay_size={self.replay_size}",
         )
         checks.integer(f"{p}updates_per_step", self.updates_per_step, 1)
+        checks.integer(f"{p}n_step", self.n_step, 1, MAX_N_STEP)
         checks.choice(f"{p}backward", self.backward, ("manual", "autograd"))
         checks.integer(f"{p}frame_stack", self.frame_stack, 1, MAX_FRAME_STACK)
         checks.integer(f"{p}augment_shift", self.augment_shift, 0, MAX_SHIFT)

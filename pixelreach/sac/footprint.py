@@ -21,12 +21,13 @@ def footprint(cfg: OffPolicyConfig, env: Any) -> Footprint:
     obs_dim = cfg.feature_dim if pixels else env.state_size
     act_dim = env.dof
     batch = cfg.batch_size
-    row = (2 * obs_dim + act_dim + 2) * FLOAT  # bytes of one replayed transition
+    scalars = 2 + (cfg.n_step > 1)  # reward, terminated (and an n-step row's discount)
+    row = (2 * obs_dim + act_dim + scalars) * FLOAT  # bytes of one replayed transition
     encoder, encoder_flops, frames = 0, 0.0, 0
     if pixels:
         cam = env.camera
         channels = 3 * (1 if env.camera2 is None else 2) * cfg.frame_stack
-        row = 2 * channels * cam.width * cam.height + (act_dim + 2) * FLOAT  # uint8 s and s'
+        row = 2 * channels * cam.width * cam.height + (act_dim + scalars) * FLOAT  # uint8 s, s'
         net, encoder = on_meta(
             lambda: PixelEncoder((channels, cam.height, cam.width), cfg.feature_dim)
         )

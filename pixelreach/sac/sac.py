@@ -81,7 +81,8 @@ class SACAgent(OffPolicyAgent):
         # the soft value of s' under the current policy
         next_action, next_log_prob = self.actor.sample(b["next_obs"], self.generator)
         next_q = torch.min(*self.critic_target(b["next_obs"], next_action))
-        target = td_target(b["reward"], b["terminated"], next_q - alpha * next_log_prob, c.gamma)
+        soft_next = next_q - alpha * next_log_prob
+        target = td_target(b["reward"], b["terminated"], soft_next, self._discount(b))
 
         # critic_loss = (mse(q1, target) + mse(q2, target)) / 2
         layers = self.critic.activations(b["obs"], b["action"], 2)
@@ -134,7 +135,8 @@ class SACAgent(OffPolicyAgent):
         alpha = self.log_alpha.detach().exp()
         next_action, next_log_prob = self.actor.sample(b["next_obs"], self.generator)
         next_q = torch.min(*self.critic_target(b["next_obs"], next_action))
-        target = td_target(b["reward"], b["terminated"], next_q - alpha * next_log_prob, c.gamma)
+        soft_next = next_q - alpha * next_log_prob
+        target = td_target(b["reward"], b["terminated"], soft_next, self._discount(b))
         with torch.enable_grad():
             q1, q2 = self.critic(b["obs"], b["action"])
             critic_loss = 0.5 * (F.mse_loss(q1, target) + F.mse_loss(q2, target))

@@ -71,7 +71,7 @@ class TD3Agent(OffPolicyAgent):
         )
         next_action = (self.actor_target(b["next_obs"]) + noise).clamp(-1.0, 1.0)
         next_q = torch.min(*self.critic_target(b["next_obs"], next_action))
-        target = td_target(b["reward"], b["terminated"], next_q, c.gamma)
+        target = td_target(b["reward"], b["terminated"], next_q, self._discount(b))
 
         # critic_loss = mse(q1, target) + mse(q2, target)
         layers = self.critic.activations(b["obs"], b["action"], 2)
@@ -109,7 +109,7 @@ class TD3Agent(OffPolicyAgent):
         )
         next_action = (self.actor_target(b["next_obs"]) + noise).clamp(-1.0, 1.0)
         next_q = torch.min(*self.critic_target(b["next_obs"], next_action))
-        target = td_target(b["reward"], b["terminated"], next_q, c.gamma)
+        target = td_target(b["reward"], b["terminated"], next_q, self._discount(b))
         metrics = {}
         with torch.enable_grad():
             q1, q2 = self.critic(b["obs"], b["action"])

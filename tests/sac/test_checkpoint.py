@@ -95,18 +95,20 @@ def test_weights_only_reload_gives_the_same_next_action_and_loss(kind, obs_kind)
     assert out is not None and out == cloned_out  # bit-identical losses and q_mean
 
 
+@pytest.mark.parametrize("n_step", [1, 3])  # 3: the checkpoint holds a partial window
 @pytest.mark.parametrize("obs_kind", OBS)
 @pytest.mark.parametrize("kind", KINDS)
-def test_resume_equals_an_unbroken_run(kind, obs_kind, tmp_path):
+def test_resume_equals_an_unbroken_run(kind, obs_kind, n_step, tmp_path):
     n, m = 50, 41  # an odd split: TD3's delayed updates straddle it
     unbroken_env, env = ENVS[obs_kind](), ENVS[obs_kind]()
-    unbroken = make_agent(kind, unbroken_env, seed=2)
+    unbroken = make_agent(kind, unbroken_env, seed=2, n_step=n_step)
     _, unbroken_out = run(unbroken, unbroken_env, n + m, seed=5)
 
-    first = make_agent(kind, env, seed=2)
+    first = make_agent(kind, env, seed=2, n_step=n_step)
     obs, first_out = run(first, env, n, seed=5)
     path = tmp_path / "agent.pt"
     first.save(path)
+    assert n_step == 1 or first.window.steps  # mid-episode: steps whose rows wait
     del first
     resumed = AGENTS[kind][0].load(path, env.observation_space, env.action_space)
     _, resumed_out = run(resumed, env, m, obs=obs)
@@ -114,6 +116,7 @@ def test_resume_equals_an_unbroken_run(kind, obs_kind, tmp_path):
     assert first_out + resumed_out == unbroken_out
     assert_same_parameters(resumed, unbroken)
     assert (resumed.steps, resumed.updates) == (unbroken.steps, unbroken.updates)
+    assert np.array_equal(resumed.replay.reward, unbroken.replay.reward)
     for opt in resumed._OPTIMIZERS:
         a = getattr(resumed, opt).state_dict()["state"]
         b = getattr(unbroken, opt).state_dict()["state"]

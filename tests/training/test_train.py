@@ -268,10 +268,14 @@ def test_the_state_oracle_trains_on_the_2d_field_from_the_command_line(tmp_path)
 
 
 @pytest.mark.parametrize("kind", ["sac", "td3"])
-def test_sac_and_td3_from_a_state_refuse_what_needs_frames(kind):
+def test_sac_and_td3_from_a_state_refuse_what_needs_frames_or_a_longer_episode(kind):
     for args, needle in [
         (["agent.frame_stack=3"], "agent.frame_stack=3 needs env.obs=pixels"),
         (["agent.augment_shift=4"], "agent.augment_shift=4 needs env.obs=pixels"),
+        (
+            ["agent.n_step=60", "env.max_steps=50"],
+            "agent.n_step=60 must be <= env.max_steps=50 (it spans agent steps of one episode)",
+        ),
     ]:
         with pytest.raises(ValueError) as err:
             validate(compose_cfg(f"+experiment=reach_{kind}", *args))
