@@ -85,8 +85,32 @@ def needless_keys(jobs: list[Job], keys: list[str], leave_out: tuple[str, ...]) 
     return set(keys) - set(kept)
 
 
-def summarise(sweep_dir: Path, ignore: tuple[str, ...] = ()) -> dict:
-    """The jobs grouped by their swept keys, less the needless ones and the ``ignore``d."""
+def within_budget(evals: list[Job], minutes: float) -> dict:
+    """Each run's last held-out evaluation begun within ``minutes`` of training wall time: their
+    median and range, and how many runs had one of at least 90 % by then. Runs from before
+    evaluations kept their time are left out (the count says of how many)."""
+    m = f"{minutes:g}min"
+    timed = [j for j in evals if None not in j.results.get("eval_wall_seconds", [None])]
+    rates, reached = [], 0
+    for j in timed:
+        pairs = zip(j.results["eval_wall_seconds"], j.results["eval_history"], strict=True)
+        by_then = [rate for wall, (_, rate, _) in pairs if wall <= minutes * 60]
+        rates.append(by_then[-1] if by_then else 0.0)  # none yet: nothing was shown to work
+        reached += any(r >= 0.9 for r in by_then)
+    if not timed:
+        return {}
+    return {
+        f"median_eval_at_{m}": float(np.median(rates)),
+        f"eval_at_{m}_range": f"{min(rates):.2f}-{max(rates):.2f}",
+        f"reached_eval_90_by_{m}": f"{reached}/{len(timed)}",
+    }
+
+
+def summarise(
+    sweep_dir: Path, ignore: tuple[str, ...] = (), budget_minutes: float | None = None
+) -> dict:
+    """The jobs grouped by their swept keys, less the needless ones and the ``ignore``d; with
+    ``budget_minutes``, the held-out figures within that much training time too."""
     dirs = sorted((p for p in sweep_dir.iterdir() if (p / ".hydra").is_dir()), key=_job_number)
     jobs = [read_job(p) for p in dirs]
     skip = REPLICATE_KEYS + BOOKKEEPING_KEYS + tuple(ignore)
@@ -132,6 +156,8 @@ def summarise(sweep_dir: Path, ignore: tuple[str, ...] = ()) -> dict:
             reached = [e for e in reached if e is not None]
             row["mean_episodes_to_eval_90"] = _mean(reached)
             row["reached_eval_90"] = f"{len(reached)}/{len(evals)}"
+            if budget_minutes is not None:
+                row.update(within_budget(evals, budget_minutes))
         row.update(played_later(done))
         minutes = [j.results["wall_seconds"] / 60 for j in done if "wall_seconds" in j.results]
         row["median_wall_minutes"] = float(np.median(minutes)) if minutes else None
@@ -255,7 +281,16 @@ def main(argv=None) -> int:
         "--columns", nargs="+", metavar="COLUMN", help="with --docs: only these columns"
     )
     parser.add_argument("--note", help="with --docs: a note kept with the data (the command...)")
+    parser.add_argument(
+        "--budget-minutes",
+        type=float,
+        metavar="M",
+        help="also the held-out figures each run had within M minutes of training wall time",
+    )
     args = parser.parse_args(argv)
+    if args.budget_minutes is not None and not 0 < args.budget_minutes < math.inf:
+        print(f"error: --budget-minutes={args.budget_minutes} must be > 0", file=sys.stderr)
+        return 2
     try:
         sweep = latest_sweep() if args.sweep_dir == "latest" else Path(args.sweep_dir)
         if not sweep.is_dir():
@@ -263,7 +298,7 @@ def main(argv=None) -> int:
     except FileNotFoundError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    summary = summarise(sweep, tuple(args.ignore))
+    summary = summarise(sweep, tuple(args.ignore), args.budget_minutes)
     if not summary["jobs"]:
         print(f"error: no Hydra job directories in {sweep}", file=sys.stderr)
         return 2

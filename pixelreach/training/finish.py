@@ -19,6 +19,10 @@ from pixelreach.training.runlog import RunLog
 from pixelreach.training.stop import Interrupted, StopFlag
 
 
+# results.json's figures that time the machine, not the run: two runs of one seed differ there
+TIMINGS = ("wall_seconds", "steps_per_second", "eval_wall_seconds")
+
+
 def finish(cfg: Config, run_dir: Path, prog: Progress, agent, log: RunLog, stop: StopFlag) -> dict:
     """episodes.csv, a few greedy episodes as video and frame strips, then results.json: a run
     with results.json is complete, and finishing it again (a resume) records nothing twice."""

@@ -23,6 +23,8 @@ class EvalRecord:
     episodes: list[int] = field(default_factory=list)  # training episode of each evaluation
     reach_rates: list[float] = field(default_factory=list)  # on the full held-out set
     levels: list[float] = field(default_factory=list)  # curriculum level trained at
+    # training wall seconds when each evaluation began (None: a run from before they were kept)
+    wall_seconds: list[float | None] = field(default_factory=list)
 
     def first_at(self, rate: float) -> int | None:
         """The first training episode whose evaluation reached ``rate``."""
@@ -37,6 +39,7 @@ class EvalRecord:
             "eval_history": [
                 list(x) for x in zip(self.episodes, self.reach_rates, self.levels, strict=True)
             ],
+            "eval_wall_seconds": list(self.wall_seconds),
         }
 
 
@@ -60,9 +63,12 @@ class HeldOut:
     def due(self, episode: int) -> bool:
         return self.cfg.eval_every > 0 and episode % self.cfg.eval_every == 0
 
-    def evaluate(self, agent, episode: int, record: EvalRecord) -> dict[str, float]:
-        """Play the held-out set; with a curriculum, widen the training range when the policy
-        reaches ``curriculum_threshold`` on placements of the range it trains on."""
+    def evaluate(
+        self, agent, episode: int, record: EvalRecord, wall_seconds: float
+    ) -> dict[str, float]:
+        """Play the held-out set (``wall_seconds`` of training so far); with a curriculum, widen
+        the training range when the policy reaches ``curriculum_threshold`` on placements of
+        the range it trains on."""
         c, level = self.cfg, self.train_env.task.level
         rate = reach_rate(self.env, agent, self.placements, c.eval_seed)
         out = {"reach_rate": rate, "level": level}
@@ -74,6 +80,7 @@ class HeldOut:
         record.episodes.append(episode)
         record.reach_rates.append(rate)
         record.levels.append(level)
+        record.wall_seconds.append(round(wall_seconds, 3))
         return out
 
     def close(self) -> None:

@@ -167,7 +167,7 @@ class Run:
         stats = prog.end_episode(info, reward, agent.exploration)
         end_episode(prog, stats, self.log, self.bar)
         if self.heldout is not None and self.heldout.due(prog.episode):
-            figures = self.heldout.evaluate(agent, prog.episode, prog.evals)
+            figures = self.heldout.evaluate(agent, prog.episode, prog.evals, self.clock.total())
             self.log.evaluation(prog.episode, figures, prog.steps)
         if prog.episode % self.cfg.train.checkpoint_every == 0:
             self.save()

@@ -79,9 +79,12 @@ class Progress:
 
     @classmethod
     def from_dict(cls, saved: dict[str, Any]) -> Progress:
+        evals = saved["evals"]
+        if "wall_seconds" not in evals:  # a checkpoint from before evaluations kept their time
+            evals = {**evals, "wall_seconds": [None] * len(evals["episodes"])}
         return cls(
             **{k: v for k, v in saved.items() if k not in ("current", "tally", "evals")},
             current=Episode(**saved["current"]),
             tally=Tally(**saved["tally"]),
-            evals=EvalRecord(**saved["evals"]),
+            evals=EvalRecord(**evals),
         )

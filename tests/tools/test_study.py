@@ -160,6 +160,35 @@ def test_held_out_evaluations_get_their_columns_and_curve(tmp_path):
     assert (sweep / "eval_reach_rate.png").stat().st_size > 1000
 
 
+def test_a_budget_reads_each_runs_last_evaluation_within_it(tmp_path, capsys):
+    """--budget-minutes 30: the evaluation each run had begun by then; a run without the
+    evaluations' times (from before they were kept) is left out and counted out."""
+    sweep = tmp_path / "sweep"
+    runs = {  # seed: (eval_history, eval_wall_seconds)
+        0: ([[50, 0.5, 1.0], [100, 0.92, 1.0], [150, 1.0, 1.0]], [600.0, 1500.0, 1900.0]),
+        1: ([[50, 0.2, 1.0], [100, 0.6, 1.0]], [1700.0, 1800.0]),  # 1800 s: within 30 min
+        2: ([[50, 0.96, 1.0]], [1800.5]),  # after the budget: none within it counts as 0
+        3: ([[50, 1.0, 1.0]], None),
+    }
+    for seed, (history, walls) in runs.items():
+        job = sweep / str(seed)
+        (job / ".hydra").mkdir(parents=True)
+        (job / ".hydra" / "overrides.yaml").write_text(f"- seed={seed}\n")
+        results = {"accuracy_last100": 0.5, "eval_history": history}
+        results["eval_reach_rate"] = history[-1][1]
+        if walls is not None:
+            results["eval_wall_seconds"] = walls
+        (job / "results.json").write_text(json.dumps(results))
+    assert study_main([str(sweep), "--budget-minutes", "30"]) == 0
+    with open(sweep / "study.csv") as f:
+        (row,) = list(csv.DictReader(f))
+    assert float(row["median_eval_at_30min"]) == pytest.approx(0.6)  # of 0.92, 0.6 and 0
+    assert row["eval_at_30min_range"] == "0.00-0.92" and row["reached_eval_90_by_30min"] == "1/3"
+    assert "median_eval_at_30min" not in summarise(sweep)["rows"][0]  # only when asked
+    assert study_main([str(sweep), "--budget-minutes", "nan"]) == 2
+    assert "--budget-minutes=nan must be > 0" in capsys.readouterr().err
+
+
 def study_of(sweep, jobs: dict, default_config: str) -> list[dict]:
     """study.csv's rows for finished jobs {name: (overrides.yaml, group choices, config.yaml)}."""
     for name, (overrides, choices, config) in jobs.items():

@@ -24,6 +24,8 @@ from pixelreach.training.evaluate import EvalConfig, evaluate
 from pixelreach.training.loop import train
 from pixelreach.training.progress import Episode
 
+from .test_train import strip_volatile
+
 ROOT = Path(__file__).resolve().parents[2]
 SMALL = ["+experiment=debug_sac", "train.video_episodes=0"]
 TORQUE = ["env.control=torque", "env.obs=state"]
@@ -39,11 +41,6 @@ def cli(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run(
         [sys.executable, "train.py", *args], cwd=ROOT, capture_output=True, text=True, timeout=300
     )
-
-
-def strip_volatile(results: dict) -> dict:
-    out = {k: v for k, v in results.items() if k not in ("wall_seconds", "steps_per_second")}
-    return {**out, "config": {**out["config"], "train": None}}
 
 
 # -- the schema ---------------------------------------------------------------------------------

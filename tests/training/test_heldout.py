@@ -9,8 +9,10 @@ from tensorboard.backend.event_processing.event_accumulator import EventAccumula
 from pixelreach.env import PixelReachEnv
 from pixelreach.training.episodes import play_greedy
 from pixelreach.training.evaluate import EvalConfig, EvalError, evaluate
+from pixelreach.training.finish import TIMINGS
 from pixelreach.training.heldout import EvalRecord
 from pixelreach.training.loop import train
+from pixelreach.training.progress import Progress
 
 from .test_train import small_cfg
 
@@ -22,7 +24,7 @@ def line_cfg(**train_kw):
 
 
 def strip(results: dict) -> dict:
-    drop = {"wall_seconds", "steps_per_second", "config"}
+    drop = {*TIMINGS, "config"}
     return {k: v for k, v in results.items() if k not in drop and not k.startswith("eval")}
 
 
@@ -35,6 +37,8 @@ def test_evaluating_changes_nothing_in_training(tmp_path):
     ).read_text()
     history = evaluated["eval_history"]
     assert [h[0] for h in history] == [2, 4] and evaluated["eval_reach_rate"] == history[-1][1]
+    walls = evaluated["eval_wall_seconds"]  # training time when each evaluation began
+    assert len(walls) == 2 and 0 < walls[0] < walls[1] <= evaluated["wall_seconds"]
     events = EventAccumulator(str(tmp_path / "eval")).Reload()
     assert [e.step for e in events.Scalars("eval/reach_rate")] == [2, 4]
 
@@ -136,3 +140,11 @@ def test_evaluate_on_the_heldout_set_honours_episodes_or_refuses_more_than_it_ha
     ]
     with pytest.raises(EvalError, match=r"^episodes=5 exceeds the 3 placements of placements="):
         evaluate(EvalConfig(checkpoint=str(run), placements="heldout", episodes=5))
+
+
+def test_a_checkpoint_from_before_evaluations_kept_their_time_still_loads():
+    saved = Progress(evals=EvalRecord([10, 20], [0.5, 0.9], [1.0, 1.0], [3.0, 6.0])).to_dict()
+    del saved["evals"]["wall_seconds"]
+    evals = Progress.from_dict(saved).evals
+    assert evals.wall_seconds == [None, None]
+    assert evals.summary()["eval_wall_seconds"] == [None, None]

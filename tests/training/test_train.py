@@ -16,6 +16,7 @@ from hydra import compose, initialize_config_dir
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
 from pixelreach.training.config import register, validate
+from pixelreach.training.finish import TIMINGS
 from pixelreach.training.loop import NonFiniteError, train
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -64,7 +65,8 @@ def trained(run: Path, *args: str) -> dict:
 
 
 def strip_volatile(results: dict) -> dict:
-    out = {k: v for k, v in results.items() if k not in ("wall_seconds", "steps_per_second")}
+    """results.json less its timings and train.* config: what two runs of one seed share."""
+    out = {k: v for k, v in results.items() if k not in TIMINGS}
     out["config"] = {**out["config"], "train": None}
     return out
 
