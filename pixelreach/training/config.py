@@ -66,6 +66,10 @@ class TrainConfig:
     repeats: int = 1
     """Seeds trained in this job, seed..seed+repeats-1, each in seed_<n>/; the job returns
     their mean accuracy (for sweepers that should score a setting over several seeds)."""
+    max_minutes: float | None = None
+    """Training wall time after which the run ends at the next episode's end, evaluations
+    included (minutes; None = no limit): it finishes there as at train.episodes, and
+    results.json's stopped_by says which ended it. How far it gets depends on the machine."""
 
     def validate(self, prefix: str = "train.") -> TrainConfig:
         checks.integer(f"{prefix}episodes", self.episodes, 1, 10_000_000)
@@ -79,6 +83,8 @@ class TrainConfig:
         checks.positive(f"{prefix}curriculum_start", self.curriculum_start, 1.0)
         checks.positive(f"{prefix}curriculum_step", self.curriculum_step, 1.0)
         checks.within(f"{prefix}curriculum_threshold", self.curriculum_threshold, 0.0, 1.0)
+        if self.max_minutes is not None:  # a year: past it, a limit in minutes means none
+            checks.positive(f"{prefix}max_minutes", self.max_minutes, 525_600)
         checks.require(
             f"{prefix}curriculum",
             self.curriculum,

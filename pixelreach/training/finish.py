@@ -18,7 +18,6 @@ from pixelreach.training.progress import Progress
 from pixelreach.training.runlog import RunLog
 from pixelreach.training.stop import Interrupted, StopFlag
 
-
 # results.json's figures that time the machine, not the run: two runs of one seed differ there
 TIMINGS = ("wall_seconds", "steps_per_second", "eval_wall_seconds")
 
@@ -30,6 +29,7 @@ def finish(cfg: Config, run_dir: Path, prog: Progress, agent, log: RunLog, stop:
         "episodes": prog.episode,
         "steps": prog.steps,
         "wall_seconds": round(prog.wall_seconds, 3),
+        "stopped_by": "episodes" if prog.episode >= cfg.train.episodes else "max_minutes",
         "steps_per_second": round(prog.steps / max(prog.wall_seconds, 1e-9), 1),
         **prog.tally.summary(),
         **prog.evals.summary(),

@@ -63,7 +63,7 @@ def train(
     try:
         with StopFlag() as stop:
             run.agent.stop_requested = lambda: stop.raised
-            while run.prog.episode < cfg.train.episodes:
+            while run.prog.episode < cfg.train.episodes and not run.out_of_time():
                 try:
                     run.step()
                 except UpdatesStopped as err:  # partway through a step: nothing to save
@@ -138,6 +138,13 @@ class Run:
             dynamic_ncols=True,
             disable=not shown or self.lines,
         )
+
+    def out_of_time(self) -> bool:
+        """At an episode's end (the first one's at the earliest), past train.max_minutes."""
+        limit, prog = self.cfg.train.max_minutes, self.prog
+        if limit is None or prog.in_episode or prog.episode == 0:
+            return False
+        return self.clock.total() >= limit * 60
 
     def step(self) -> None:
         """One agent step: act, env step, store, learn; and the episode's end when it ends."""

@@ -94,7 +94,10 @@ def runs_two_episodes(cfg: Config, run_dir) -> None:
     finally:
         signal.alarm(0)
         signal.signal(signal.SIGALRM, old)
-    assert result["episodes"] == cfg.train.episodes
+    if result["stopped_by"] == "max_minutes":  # a limit shorter than an episode: one is played
+        assert 1 <= result["episodes"] <= cfg.train.episodes
+    else:
+        assert result["episodes"] == cfg.train.episodes
 
 
 @settings(

@@ -182,6 +182,24 @@ def test_same_seed_same_results(tmp_path):
     ).read_text()
 
 
+def test_max_minutes_ends_the_run_at_an_episodes_end_and_says_so(tmp_path):
+    whole = train(small_cfg(), tmp_path / "whole")
+    assert whole["stopped_by"] == "episodes" and whole["episodes"] == 4
+    short = train(small_cfg(max_minutes=1e-9), tmp_path / "short")  # past it after one step
+    assert short["stopped_by"] == "max_minutes" and short["episodes"] == 1
+    first = [
+        (tmp_path / r / "episodes.csv").read_text().splitlines()[:2] for r in ("whole", "short")
+    ]
+    assert first[0] == first[1]  # the same first episode, then the end
+    assert (tmp_path / "short" / "checkpoint.pt").is_file()
+
+
+@pytest.mark.parametrize("value", [0.0, -1.0, float("nan"), 1e6])
+def test_max_minutes_bounds(value):
+    with pytest.raises(ValueError, match=rf"^train.max_minutes={value!r} must"):
+        validate(compose_cfg(f"train.max_minutes={value}"))
+
+
 def test_non_finite_loss_stops_without_writing_a_checkpoint(tmp_path, monkeypatch):
     from pixelreach.dqn import DQNAgent
 
