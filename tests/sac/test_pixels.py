@@ -148,7 +148,8 @@ def test_the_footprint_counts_uint8_stacks_and_the_encoders_work():
     cfg = config_of(["+experiment=reach_sac_pixels"])
     fp = footprint(cfg.agent, cfg.env)
     replay = next(p for p in fp.memory if p.what == "replay")
-    assert replay.amount == 40_000 * (2 * 64 * 64 * 9 + (2 + 2) * 4)  # s, s' uint8; a, r, done
+    # s, s' uint8; a, r, done and the 3-step rows' discount
+    assert replay.amount == 40_000 * (2 * 64 * 64 * 9 + (2 + 3) * 4)
     state = config_of(
         [
             "+experiment=reach_sac_pixels",

@@ -1,6 +1,7 @@
 # @package _global_
 # SAC on the torque arm's point task from the camera alone, DrQ-style (a conv encoder trained
-# by the critic, a stack of 3 frames, random shifts of 4 pixels):
+# by the critic, a stack of 3 frames, random shifts of 4 pixels, 3-step returns), for 30
+# minutes of training:
 #   python train.py +experiment=reach_sac_pixels              (agent=td3: the same for TD3)
 # Only keys both agents have, so agent=td3 swaps the learner and keeps the rest.
 defaults:
@@ -22,7 +23,11 @@ env:
     target: [0.7, 0.0, 0.95]
 agent:
   frame_stack: 3  # frames: velocities show as motion between them
+  # The shift and 3-step returns (DrQ-v2's) together: seeds 1 and 2 reached 0.68 and 0.76
+  # held-out at 30 min with both, 0.32 and 0.36 without the shift, and seed 1 0.36 with the
+  # shift alone (docs/agents.md has every arm and this preset's five seeds)
   augment_shift: 4  # pixels of random shift (DrQ's at 84 x 84)
+  n_step: 3  # rewards summed before bootstrapping (agent steps)
   feature_dim: 50  # encoder outputs the actor and critics read
   hidden_sizes: [256, 256]  # units per hidden layer, actor and each critic
   # transitions per update: a 64 x 64 conv update of 32 stacks costs ~45 ms of one AVX2 core
@@ -32,8 +37,11 @@ agent:
   replay_size: 40000  # transitions: every step of a run (2 x 36 KiB of uint8 stacks each)
   gamma: 0.98  # per agent step, as reach_sac
 train:
-  episodes: 400
-  checkpoint_every: 400
+  # The target is a time: 30 minutes of training, or 1,000 episodes if they come first (about
+  # 29 minutes of one AVX2 core once it reaches; a faster machine trains further in 30 minutes)
+  max_minutes: 30
+  episodes: 1000
+  checkpoint_every: 500  # a checkpoint holds the replay's stacks: ~3 GB at 40,000 transitions
   eval_every: 50  # held-out greedy evaluations (episodes)
   eval_episodes: 25
   video_episodes: 0
