@@ -3,8 +3,6 @@ exact checkpoints. A subclass builds its networks and writes one gradient update
 
 from __future__ import annotations
 
-import copy
-import dataclasses
 import math
 from typing import Any, ClassVar
 
@@ -16,6 +14,7 @@ from pixelreach import checks
 from pixelreach.agent import Agent, UpdatesStopped
 from pixelreach.budget import Footprint
 from pixelreach.rl import polyak_update
+from pixelreach.sac import checkpoint
 from pixelreach.sac.backprop import adam_step, twin_backward
 from pixelreach.sac.config import OffPolicyConfig
 from pixelreach.sac.footprint import footprint
@@ -269,59 +268,10 @@ class OffPolicyAgent(Agent):
     # ------------------------------------------------------------- checkpoints
 
     def state_dict(self) -> dict[str, Any]:
-        """A deep copy of everything that shapes future behaviour, for an exact resume.
-
-        Only tensors, Python scalars/str/None and containers of them, so
-        torch.load(..., weights_only=True) reads it back.
-        """
-        state = {
-            "algorithm": self.name,
-            "cfg": dataclasses.asdict(self.cfg),
-            "seed": self.seed,
-            "nets": {n: dict(net.state_dict()) for n, net in self._modules().items()},
-            "optimizers": {n: getattr(self, n).state_dict() for n in self._OPTIMIZERS},
-            "tensors": {n: getattr(self, n).detach() for n in self._TENSORS},
-            "steps": self.steps,
-            "updates": self.updates,
-            "obs": None if self._obs is None else torch.from_numpy(self._obs),
-            "window": self.window.state_dict() if self.window else None,
-            "rng": self.rng.bit_generator.state,
-            "torch_rng": self.generator.get_state(),
-        }
-        state = copy.deepcopy(state)  # tensors are live references otherwise
-        state["replay"] = self.replay.state_dict()  # already a copy
-        return state
+        """A deep copy of everything that shapes future behaviour, for an exact resume: only
+        tensors, Python scalars/str/None and containers of them, so
+        torch.load(..., weights_only=True) reads it back (sac/checkpoint.py)."""
+        return checkpoint.agent_state(self)
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        if state["algorithm"] != self.name:
-            raise ValueError(
-                f"a {state['algorithm']!r} checkpoint cannot load into {type(self).__name__}"
-            )
-        nets = self._modules()
-        if set(state["nets"]) != set(nets):
-            raise ValueError(
-                f"a checkpoint of networks {sorted(state['nets'])} cannot load into "
-                f"{type(self).__name__} with {sorted(nets)} (pixels and state differ)"
-            )
-        if (state.get("window") is None) != (self.window is None):
-            raise ValueError(
-                "an n-step checkpoint (agent.n_step > 1) cannot load into a one-step agent, "
-                "nor the other way round"
-            )
-        for n, net in nets.items():
-            net.load_state_dict(state["nets"][n])
-        for n in self._OPTIMIZERS:
-            getattr(self, n).load_state_dict(state["optimizers"][n])
-        with torch.no_grad():
-            for n in self._TENSORS:
-                getattr(self, n).copy_(state["tensors"][n])
-        self.seed = int(state["seed"])
-        self.steps = int(state["steps"])
-        self.updates = int(state["updates"])
-        obs = state["obs"]
-        self._obs = None if obs is None else obs.cpu().numpy().copy()
-        if self.window:
-            self.window.load_state_dict(state["window"], self.obs_shape, self.action_shape)
-        self.rng.bit_generator.state = state["rng"]  # the replay shares this generator
-        self.generator.set_state(state["torch_rng"].cpu())
-        self.replay.load_state_dict(state["replay"])
+        checkpoint.load_agent_state(self, state)

@@ -20,7 +20,6 @@ render it (pixelreach.tools.tables).
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from pathlib import Path
@@ -30,6 +29,7 @@ import yaml
 
 from pixelreach.tools.jobs import Job, read_job
 from pixelreach.tools.study_figures import write_figures
+from pixelreach.tools.study_heldout import heldout_columns, mean
 from pixelreach.training.files import write_csv, write_text
 from pixelreach.training.metrics import rolling_accuracy
 
@@ -85,27 +85,6 @@ def needless_keys(jobs: list[Job], keys: list[str], leave_out: tuple[str, ...]) 
     return set(keys) - set(kept)
 
 
-def within_budget(evals: list[Job], minutes: float) -> dict:
-    """Each run's last held-out evaluation begun within ``minutes`` of training wall time: their
-    median and range, and how many runs had one of at least 90 % by then. Runs from before
-    evaluations kept their time are left out (the count says of how many)."""
-    m = f"{minutes:g}min"
-    timed = [j for j in evals if None not in j.results.get("eval_wall_seconds", [None])]
-    rates, reached = [], 0
-    for j in timed:
-        pairs = zip(j.results["eval_wall_seconds"], j.results["eval_history"], strict=True)
-        by_then = [rate for wall, (_, rate, _) in pairs if wall <= minutes * 60]
-        rates.append(by_then[-1] if by_then else 0.0)  # none yet: nothing was shown to work
-        reached += any(r >= 0.9 for r in by_then)
-    if not timed:
-        return {}
-    return {
-        f"median_eval_at_{m}": float(np.median(rates)),
-        f"eval_at_{m}_range": f"{min(rates):.2f}-{max(rates):.2f}",
-        f"reached_eval_90_by_{m}": f"{reached}/{len(timed)}",
-    }
-
-
 def summarise(
     sweep_dir: Path, ignore: tuple[str, ...] = (), budget_minutes: float | None = None
 ) -> dict:
@@ -125,44 +104,24 @@ def summarise(
         acc = [j.results["accuracy_last100"] for j in done]
         row = {
             **dict(zip(keys, value, strict=True)),
-            "mean_accuracy": _mean(acc),
+            "mean_accuracy": mean(acc),
             "std": float(np.std(acc)) if acc else None,
             "runs": len(done),
         }
         for n in (100, 200):  # the report's checkpoints: ~100 runs (arm), ~200 (gripper)
             at = [float(rolling_accuracy(j.wins, 100)[n - 1]) for j in done if len(j.wins) >= n]
-            row[f"accuracy_at_{n}"] = _mean(at)
+            row[f"accuracy_at_{n}"] = mean(at)
             row[f"std_at_{n}"] = float(np.std(at)) if at else None
         for level in (80, 90, 95):
             reached = [j.results.get(f"episodes_to_{level}") for j in done]
             reached = [e for e in reached if e is not None]
-            row[f"mean_episodes_to_{level}"] = _mean(reached)
+            row[f"mean_episodes_to_{level}"] = mean(reached)
             row[f"reached_{level}"] = f"{len(reached)}/{len(done)}"
-        evals = [j for j in done if j.results.get("eval_history")]
-        if evals:  # held-out evaluation (train.eval_every): the last rate and the first >= 90 %
-            rates = [j.results["eval_reach_rate"] for j in evals]
-            row["mean_eval_reach_rate"] = _mean(rates)
-            row["std_eval"] = float(np.std(rates))
-            # The targets are medians over seeds. A greedy policy swings between evaluations:
-            # each run's best one and the mean of its last five say more than its last alone.
-            row["median_eval_reach_rate"] = float(np.median(rates))
-            row["eval_range"] = f"{min(rates):.2f}-{max(rates):.2f}"
-            histories = [[rate for _, rate, _ in j.results["eval_history"]] for j in evals]
-            row["median_best_eval"] = float(np.median([max(h) for h in histories]))
-            row["median_last5_eval"] = float(np.median([np.mean(h[-5:]) for h in histories]))
-            # ...and how far those five swing: their standard deviation, the swing's measure
-            row["median_last5_std"] = float(np.median([np.std(h[-5:]) for h in histories]))
-            reached = [j.results.get("episodes_to_eval_90") for j in evals]
-            reached = [e for e in reached if e is not None]
-            row["mean_episodes_to_eval_90"] = _mean(reached)
-            row["reached_eval_90"] = f"{len(reached)}/{len(evals)}"
-            if budget_minutes is not None:
-                row.update(within_budget(evals, budget_minutes))
-        row.update(played_later(done))
+        row.update(heldout_columns(done, budget_minutes))
         minutes = [j.results["wall_seconds"] / 60 for j in done if "wall_seconds" in j.results]
         row["median_wall_minutes"] = float(np.median(minutes)) if minutes else None
-        row["mean_final_distance"] = _mean([j.results.get("final_distance_last100") for j in done])
-        row["mean_max_tip_speed"] = _mean([j.results.get("max_tip_speed_last100") for j in done])
+        row["mean_final_distance"] = mean([j.results.get("final_distance_last100") for j in done])
+        row["mean_max_tip_speed"] = mean([j.results.get("max_tip_speed_last100") for j in done])
         row["failed"] = sum(j.status == "failed" for j in members)
         row["unfinished"] = sum(j.status in ("unfinished", "not started") for j in members)
         rows.append(row)
@@ -173,31 +132,6 @@ def summarise(
         "jobs": jobs,
         "missing": max(0, expected - len(jobs)) if expected else 0,
     }
-
-
-def played_later(jobs: list[Job]) -> dict:
-    """What evaluate.py found afterwards, where it was run on a job (its eval_clean.json:
-    seeded placements drawn as in training, none of them the held-out set's): the median reach
-    rate over the jobs, the range, and how many jobs and episodes each."""
-    found = [
-        json.loads((j.path / "eval_clean.json").read_text())
-        for j in jobs
-        if (j.path / "eval_clean.json").is_file()
-    ]
-    if not found:
-        return {}
-    rates = [f["reach_rate"] for f in found]
-    return {
-        "median_evaluate_reach_rate": float(np.median(rates)),
-        "evaluate_range": f"{min(rates):.2f}-{max(rates):.2f}",
-        "evaluate_runs_episodes": f"{len(found)} x "
-        + "/".join(sorted({str(f["episodes"]) for f in found})),
-    }
-
-
-def _mean(values) -> float | None:
-    values = [v for v in values if v is not None]
-    return float(np.mean(values)) if values else None
 
 
 def _fmt(v) -> str:

@@ -1,0 +1,85 @@
+"""pixelreach-study's held-out columns: what the evaluations during training (train.eval_every)
+and evaluate.py's runs afterwards found, per group of jobs."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from pixelreach.tools.jobs import Job
+
+
+def mean(values) -> float | None:
+    """The mean of the values that are not None; None when none is."""
+    values = [v for v in values if v is not None]
+    return float(np.mean(values)) if values else None
+
+
+def heldout_columns(done: list[Job], budget_minutes: float | None = None) -> dict:
+    """The held-out columns of one group's finished jobs: the last rate, the first >= 90 %, the
+    best and the last five; with ``budget_minutes``, each run's figure within that much
+    training; and evaluate.py's later figures."""
+    row: dict = {}
+    evals = [j for j in done if j.results.get("eval_history")]
+    if evals:
+        rates = [j.results["eval_reach_rate"] for j in evals]
+        row["mean_eval_reach_rate"] = mean(rates)
+        row["std_eval"] = float(np.std(rates))
+        # The targets are medians over seeds. A greedy policy swings between evaluations:
+        # each run's best one and the mean of its last five say more than its last alone.
+        row["median_eval_reach_rate"] = float(np.median(rates))
+        row["eval_range"] = f"{min(rates):.2f}-{max(rates):.2f}"
+        histories = [[rate for _, rate, _ in j.results["eval_history"]] for j in evals]
+        row["median_best_eval"] = float(np.median([max(h) for h in histories]))
+        row["median_last5_eval"] = float(np.median([np.mean(h[-5:]) for h in histories]))
+        # ...and how far those five swing: their standard deviation, the swing's measure
+        row["median_last5_std"] = float(np.median([np.std(h[-5:]) for h in histories]))
+        reached = [j.results.get("episodes_to_eval_90") for j in evals]
+        reached = [e for e in reached if e is not None]
+        row["mean_episodes_to_eval_90"] = mean(reached)
+        row["reached_eval_90"] = f"{len(reached)}/{len(evals)}"
+        if budget_minutes is not None:
+            row.update(within_budget(evals, budget_minutes))
+    return row | played_later(done)
+
+
+def within_budget(evals: list[Job], minutes: float) -> dict:
+    """Each run's last held-out evaluation begun within ``minutes`` of training wall time: their
+    median and range, and how many runs had one of at least 90 % by then. Runs from before
+    evaluations kept their time are left out (the count says of how many)."""
+    m = f"{minutes:g}min"
+    timed = [j for j in evals if None not in j.results.get("eval_wall_seconds", [None])]
+    rates, reached = [], 0
+    for j in timed:
+        pairs = zip(j.results["eval_wall_seconds"], j.results["eval_history"], strict=True)
+        by_then = [rate for wall, (_, rate, _) in pairs if wall <= minutes * 60]
+        rates.append(by_then[-1] if by_then else 0.0)  # none yet: nothing was shown to work
+        reached += any(r >= 0.9 for r in by_then)
+    if not timed:
+        return {}
+    return {
+        f"median_eval_at_{m}": float(np.median(rates)),
+        f"eval_at_{m}_range": f"{min(rates):.2f}-{max(rates):.2f}",
+        f"reached_eval_90_by_{m}": f"{reached}/{len(timed)}",
+    }
+
+
+def played_later(jobs: list[Job]) -> dict:
+    """What evaluate.py found afterwards, where it was run on a job (its eval_clean.json:
+    seeded placements drawn as in training, none of them the held-out set's): the median reach
+    rate over the jobs, the range, and how many jobs and episodes each."""
+    found = [
+        json.loads((j.path / "eval_clean.json").read_text())
+        for j in jobs
+        if (j.path / "eval_clean.json").is_file()
+    ]
+    if not found:
+        return {}
+    rates = [f["reach_rate"] for f in found]
+    return {
+        "median_evaluate_reach_rate": float(np.median(rates)),
+        "evaluate_range": f"{min(rates):.2f}-{max(rates):.2f}",
+        "evaluate_runs_episodes": f"{len(found)} x "
+        + "/".join(sorted({str(f["episodes"]) for f in found})),
+    }
