@@ -40,6 +40,16 @@ def integer(key: str, value, low: int, high: int | None = None) -> None:
         require(key, value, ok and value <= high, f"must be a whole number in [{low}, {high}]")
 
 
+def within_episode(key: str, value: int, max_steps: int) -> None:
+    """A count of agent steps one episode must hold (a return, a stack, a sequence)."""
+    require(
+        key,
+        value,
+        value <= max_steps,
+        f"must be <= env.max_steps={max_steps} (it spans agent steps of one episode)",
+    )
+
+
 def positive(key: str, value, high: float | None = None) -> None:
     """A finite number > 0 (and <= high when given)."""
     finite(key, value)

@@ -258,12 +258,7 @@ def check_env(cfg: AgentConfig, env: Any) -> None:
     for name, on in () if pixels else PIXELS_ONLY.items():
         checks.require(f"agent.{name}", getattr(cfg, name), not on(cfg), "needs env.obs=pixels")
     for name in ("seq_len", "n_step", "frame_stack"):  # a sequence, a return, a stack
-        checks.require(
-            f"agent.{name}",
-            getattr(cfg, name),
-            getattr(cfg, name) <= env.max_steps,
-            f"must be <= env.max_steps={env.max_steps} (it spans agent steps of one episode)",
-        )
+        checks.within_episode(f"agent.{name}", getattr(cfg, name), env.max_steps)
     side = min(cam.width, cam.height)
     checks.require(
         "agent.augment_shift",

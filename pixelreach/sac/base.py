@@ -106,12 +106,7 @@ class OffPolicyAgent(Agent):
     @classmethod
     def check_env(cls, cfg: OffPolicyConfig, env: Any) -> None:
         check_env(cfg, env)
-        checks.require(
-            "agent.n_step",
-            cfg.n_step,
-            cfg.n_step <= env.max_steps,
-            f"must be <= env.max_steps={env.max_steps} (it spans agent steps of one episode)",
-        )
+        checks.within_episode("agent.n_step", cfg.n_step, env.max_steps)
 
     def _critic_parameters(self) -> list[torch.Tensor]:
         """What the critic's optimizer trains: the critics, and from pixels the encoder."""
