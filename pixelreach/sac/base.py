@@ -15,6 +15,7 @@ from pixelreach.agent import Agent, UpdatesStopped
 from pixelreach.budget import Footprint
 from pixelreach.rl import polyak_update
 from pixelreach.sac import checkpoint
+from pixelreach.sac.average import PolicyAverage
 from pixelreach.sac.backprop import adam_step, twin_backward
 from pixelreach.sac.config import OffPolicyConfig
 from pixelreach.sac.footprint import footprint
@@ -86,6 +87,9 @@ class OffPolicyAgent(Agent):
             # what the actor and critics read: the encoder's features, or the flat state
             self.obs_dim = self.cfg.feature_dim if self.pixels else math.prod(self.obs_shape)
             self._build(self.obs_dim, self.act_dim)
+        encoder = self.pixels.encoder if self.pixels else None
+        tau = self.cfg.policy_average
+        self.average = PolicyAverage(self.actor, encoder, tau) if tau else None
         self.generator = torch.Generator(device=self.device)
         self.generator.manual_seed(self.seed)
         self.rng = np.random.Generator(np.random.PCG64(self.seed))
@@ -135,6 +139,7 @@ class OffPolicyAgent(Agent):
     def _modules(self) -> dict[str, torch.nn.Module]:
         """Every network a checkpoint holds, by name."""
         nets = {n: getattr(self, n) for n in self._NETS}
+        nets |= self.average.modules() if self.average else {}
         return nets | (self.pixels.modules() if self.pixels else {})
 
     # ------------------------------------------------------------ subclass API
@@ -147,8 +152,8 @@ class OffPolicyAgent(Agent):
         """An exploring action for a (1, obs_dim) observation, once learning has started."""
         raise NotImplementedError
 
-    def _greedy_action(self, obs: torch.Tensor) -> torch.Tensor:
-        """The noise-free action (1, act_dim)."""
+    def _greedy_action(self, actor: torch.nn.Module, obs: torch.Tensor) -> torch.Tensor:
+        """``actor``'s noise-free action (1, act_dim): the online actor's or its average's."""
         raise NotImplementedError
 
     def _update(self, batch: Batch, report: bool) -> dict[str, float]:
@@ -158,11 +163,11 @@ class OffPolicyAgent(Agent):
 
     # ------------------------------------------------------------------ acting
 
-    def _obs_tensor(self, obs: np.ndarray) -> torch.Tensor:
+    def _obs_tensor(self, obs: np.ndarray, encoder: torch.nn.Module | None = None) -> torch.Tensor:
         """What the networks read for one observation (1, obs_dim): the flat state, or the
-        encoder's features of a stack."""
+        features of a stack (from ``encoder``, the online encoder when None)."""
         if self.pixels:
-            return self.pixels.encode(np.asarray(obs)[None])
+            return self.pixels.encode(np.asarray(obs)[None], encoder)
         flat = np.asarray(obs, dtype=np.float32).reshape(1, self.obs_dim)
         return torch.tensor(flat, device=self.device)  # a copy: read-only arrays are fine
 
@@ -189,12 +194,15 @@ class OffPolicyAgent(Agent):
 
     def act(self, obs: np.ndarray, greedy: bool = False) -> np.ndarray:
         """An action in [-1, 1] for ``obs``: uniform random for the first learning_starts
-        steps, then the policy with exploration noise. greedy=True: the noise-free policy,
-        no random draws, steps unchanged."""
+        steps, then the policy with exploration noise. greedy=True: the noise-free policy (the
+        averaged one with agent.policy_average), no random draws, steps unchanged."""
         if greedy:
             stack = self.pixels.greedy_stack(obs) if self.pixels else obs
+            average = self.average
+            actor, encoder = (average.actor, average.encoder) if average else (self.actor, None)
             with torch.inference_mode():
-                return self._to_action(self._greedy_action(self._obs_tensor(stack)))
+                features = self._obs_tensor(stack, encoder)
+                return self._to_action(self._greedy_action(actor, features))
         obs = self.pixels.training_stack(obs, self._obs) if self.pixels else obs
         random_phase = self.steps < self.cfg.learning_starts
         self.steps += 1
@@ -258,6 +266,8 @@ class OffPolicyAgent(Agent):
             self.updates += 1
             with torch.no_grad():  # the updates write their own gradients (sac/backprop.py)
                 metrics = self._update(batch, report=i == c.updates_per_step - 1)
+            if self.average:
+                self.average.update()
         return metrics
 
     # ------------------------------------------------------------- checkpoints

@@ -42,7 +42,8 @@ def load_agent_state(agent, state: dict[str, Any]) -> None:
     if set(state["nets"]) != set(nets):
         raise ValueError(
             f"a checkpoint of networks {sorted(state['nets'])} cannot load into "
-            f"{type(agent).__name__} with {sorted(nets)} (pixels and state differ)"
+            f"{type(agent).__name__} with {sorted(nets)} (pixels and state differ, or "
+            "agent.policy_average on and off)"
         )
     if (state.get("window") is None) != (agent.window is None):
         raise ValueError(

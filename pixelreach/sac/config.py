@@ -53,6 +53,10 @@ class OffPolicyConfig:
     """Rewards summed before bootstrapping (agent steps); 1 = the papers' one-step target,
     DrQ-v2: 3. Cut at an episode's end: terminated stops bootstrapping, truncated bootstraps
     from the last observation."""
+    policy_average: float = 0.0
+    """Polyak weight of the online actor (and encoder) in each update of averaged copies that
+    greedy episodes act with (fraction per update; sac/average.py); 0 = greedy episodes act
+    with the online actor. Training never reads the copies."""
     backward: str = "manual"
     """How an update's gradients are computed: "manual" (sac/backprop.py, the fast default) or
     "autograd" (the losses as the papers write them; the same numbers, bit for bit). From
@@ -94,6 +98,7 @@ class OffPolicyConfig:
         )
         checks.integer(f"{p}updates_per_step", self.updates_per_step, 1)
         checks.integer(f"{p}n_step", self.n_step, 1, MAX_N_STEP)
+        checks.within(f"{p}policy_average", self.policy_average, 0.0, 1.0)
         checks.choice(f"{p}backward", self.backward, ("manual", "autograd"))
         checks.integer(f"{p}frame_stack", self.frame_stack, 1, MAX_FRAME_STACK)
         checks.integer(f"{p}augment_shift", self.augment_shift, 0, MAX_SHIFT)

@@ -87,11 +87,11 @@ class PixelInput:
 
     # --------------------------------------------------------------- encoding
 
-    def encode(self, stacks: np.ndarray, target: bool = False) -> torch.Tensor:
-        """(N, H, W, k·C) uint8 stacks -> (N, feature_dim) features, with the target copy when
-        ``target``; the caller's grad mode decides whether a graph is kept."""
+    def encode(self, stacks: np.ndarray, encoder: torch.nn.Module | None = None) -> torch.Tensor:
+        """(N, H, W, k·C) uint8 stacks -> (N, feature_dim) features, through ``encoder`` (the
+        online encoder when None); the caller's grad mode decides whether a graph is kept."""
         frames = to_input(np.ascontiguousarray(stacks), self.device, scale=True)
-        return (self.encoder_target if target else self.encoder)(frames)
+        return (self.encoder if encoder is None else encoder)(frames)
 
     def features(
         self, obs: np.ndarray, next_obs: np.ndarray, rng: np.random.Generator
@@ -104,7 +104,7 @@ class PixelInput:
         with torch.enable_grad():
             features = self.encode(obs)
         with torch.no_grad():
-            return features, self.encode(next_obs, target=True)
+            return features, self.encode(next_obs, self.encoder_target)
 
     def update_target(self) -> None:
         polyak_update(self.encoder_target, self.encoder, self.cfg.encoder_tau)

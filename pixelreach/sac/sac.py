@@ -68,8 +68,8 @@ class SACAgent(OffPolicyAgent):
     def _explore_action(self, obs: torch.Tensor) -> np.ndarray:
         return self._to_action(self.actor.sample(obs, self.generator)[0])
 
-    def _greedy_action(self, obs: torch.Tensor) -> torch.Tensor:
-        return self.actor.deterministic(obs)
+    def _greedy_action(self, actor: torch.nn.Module, obs: torch.Tensor) -> torch.Tensor:
+        return actor.deterministic(obs)
 
     def _update(self, b: Batch, report: bool) -> dict[str, float]:
         if self.cfg.backward == "autograd":

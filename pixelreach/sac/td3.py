@@ -57,8 +57,8 @@ class TD3Agent(OffPolicyAgent):
         noise = self.rng.normal(0.0, self.cfg.exploration_noise, self.action_shape)
         return np.clip(action + noise, -1.0, 1.0).astype(np.float32)
 
-    def _greedy_action(self, obs: torch.Tensor) -> torch.Tensor:
-        return self.actor(obs)
+    def _greedy_action(self, actor: torch.nn.Module, obs: torch.Tensor) -> torch.Tensor:
+        return actor(obs)
 
     def _update(self, b: Batch, report: bool) -> dict[str, float]:
         if self.cfg.backward == "autograd":

@@ -137,8 +137,12 @@ def bench_sac_pixels(
     when not given."""
     import torch
 
+    from pixelreach.training import heap
+
     torch.set_num_threads(1)
     base = base or arm_configs(preset, overrides)
+    # process-wide, as in training (train.keep_heap): every arm, SB3's included, runs under it
+    kept = base["pixels"].train.keep_heap and heap.keep_freed_memory()
     runs = []
     started = time.perf_counter()
     for seed in seeds:
@@ -175,6 +179,7 @@ def bench_sac_pixels(
             "learning_starts": a.learning_starts,
             "eval_episodes": base["pixels"].train.eval_episodes,
             "torch_threads": 1,
+            "keep_heap": kept,
         },
         "total_wall_seconds": round(time.perf_counter() - started, 1),
         "summary": {
@@ -223,10 +228,17 @@ def docs_table(report: dict) -> dict:
         source=f"pixelreach-bench sac-pixels --seeds {' '.join(map(str, st['seeds']))} "
         f"--steps {st['steps']} --preset {st['preset']} --docs",
         note=f"{st['steps']:,} agent steps per arm and seed, {len(st['seeds'])} seeds, one torch "
-        f"thread; speedup of pixels over SB3 CnnPolicy, median "
+        f"thread, {heap_words(st.get('keep_heap'))}; speedup of pixels over SB3 CnnPolicy, median "
         f"{report['summary']['speedup_median']:.2f}×",
         machine=report.get("machine", {}).get("cpu", "not recorded"),
         when=report.get("when", "not recorded"),
+    )
+
+
+def heap_words(kept: bool | None) -> str:
+    """How the run's malloc treated freed memory (train.keep_heap), for the table's note."""
+    return {True: "freed memory kept", False: "the system's malloc defaults"}.get(
+        kept, "malloc settings not recorded"
     )
 
 

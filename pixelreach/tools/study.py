@@ -3,6 +3,8 @@
     pixelreach-study outputs/multirun/2026-12-13_20-00-00
     pixelreach-study latest            # the newest sweep under outputs/multirun
     pixelreach-study DIR --ignore train.episodes   # not grouped by a key
+    pixelreach-study DIR --budget-minutes 30  # each run's held-out figures by 30 min of training
+    pixelreach-study DIR --by-episode 400     # ... and by its training episode 400
 
 Reads every job directory (results.json, the TensorBoard events, .hydra/overrides.yaml: the
 job's own overrides, which a resume leaves as they were), groups the jobs by the swept keys other
@@ -86,10 +88,14 @@ def needless_keys(jobs: list[Job], keys: list[str], leave_out: tuple[str, ...]) 
 
 
 def summarise(
-    sweep_dir: Path, ignore: tuple[str, ...] = (), budget_minutes: float | None = None
+    sweep_dir: Path,
+    ignore: tuple[str, ...] = (),
+    budget_minutes: float | None = None,
+    by_episode: int | None = None,
 ) -> dict:
     """The jobs grouped by their swept keys, less the needless ones and the ``ignore``d; with
-    ``budget_minutes``, the held-out figures within that much training time too."""
+    ``budget_minutes`` (``by_episode``), the held-out figures within that much training time
+    (those training episodes) too."""
     dirs = sorted((p for p in sweep_dir.iterdir() if (p / ".hydra").is_dir()), key=_job_number)
     jobs = [read_job(p) for p in dirs]
     skip = REPLICATE_KEYS + BOOKKEEPING_KEYS + tuple(ignore)
@@ -117,7 +123,7 @@ def summarise(
             reached = [e for e in reached if e is not None]
             row[f"mean_episodes_to_{level}"] = mean(reached)
             row[f"reached_{level}"] = f"{len(reached)}/{len(done)}"
-        row.update(heldout_columns(done, budget_minutes))
+        row.update(heldout_columns(done, budget_minutes, by_episode))
         minutes = [j.results["wall_seconds"] / 60 for j in done if "wall_seconds" in j.results]
         row["median_wall_minutes"] = float(np.median(minutes)) if minutes else None
         row["mean_final_distance"] = mean([j.results.get("final_distance_last100") for j in done])
@@ -221,9 +227,18 @@ def main(argv=None) -> int:
         metavar="M",
         help="also the held-out figures each run had within M minutes of training wall time",
     )
+    parser.add_argument(
+        "--by-episode",
+        type=int,
+        metavar="E",
+        help="also the held-out figures each run had by training episode E",
+    )
     args = parser.parse_args(argv)
     if args.budget_minutes is not None and not 0 < args.budget_minutes < math.inf:
         print(f"error: --budget-minutes={args.budget_minutes} must be > 0", file=sys.stderr)
+        return 2
+    if args.by_episode is not None and args.by_episode < 1:
+        print(f"error: --by-episode={args.by_episode} must be >= 1", file=sys.stderr)
         return 2
     try:
         sweep = latest_sweep() if args.sweep_dir == "latest" else Path(args.sweep_dir)
@@ -232,7 +247,7 @@ def main(argv=None) -> int:
     except FileNotFoundError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    summary = summarise(sweep, tuple(args.ignore), args.budget_minutes)
+    summary = summarise(sweep, tuple(args.ignore), args.budget_minutes, args.by_episode)
     if not summary["jobs"]:
         print(f"error: no Hydra job directories in {sweep}", file=sys.stderr)
         return 2

@@ -16,10 +16,12 @@ def mean(values) -> float | None:
     return float(np.mean(values)) if values else None
 
 
-def heldout_columns(done: list[Job], budget_minutes: float | None = None) -> dict:
+def heldout_columns(
+    done: list[Job], budget_minutes: float | None = None, by_episode: int | None = None
+) -> dict:
     """The held-out columns of one group's finished jobs: the last rate, the first >= 90 %, the
-    best and the last five; with ``budget_minutes``, each run's figure within that much
-    training; and evaluate.py's later figures."""
+    best and the last five; with ``budget_minutes`` (``by_episode``), each run's figures within
+    that much training time (those training episodes); and evaluate.py's later figures."""
     row: dict = {}
     evals = [j for j in done if j.results.get("eval_history")]
     if evals:
@@ -41,27 +43,44 @@ def heldout_columns(done: list[Job], budget_minutes: float | None = None) -> dic
         row["reached_eval_90"] = f"{len(reached)}/{len(evals)}"
         if budget_minutes is not None:
             row.update(within_budget(evals, budget_minutes))
+        if by_episode is not None:
+            row.update(within_episodes(evals, by_episode))
     return row | played_later(done)
 
 
 def within_budget(evals: list[Job], minutes: float) -> dict:
-    """Each run's last held-out evaluation begun within ``minutes`` of training wall time: their
-    median and range, and how many runs had one of at least 90 % by then. Runs from before
-    evaluations kept their time are left out (the count says of how many)."""
-    m = f"{minutes:g}min"
+    """Each run's held-out evaluations begun within ``minutes`` of training wall time (by_then's
+    columns). Runs from before evaluations kept their time are left out (the count says of how
+    many)."""
     timed = [j for j in evals if None not in j.results.get("eval_wall_seconds", [None])]
-    rates, reached = [], 0
+    cut = []
     for j in timed:
         pairs = zip(j.results["eval_wall_seconds"], j.results["eval_history"], strict=True)
-        by_then = [rate for wall, (_, rate, _) in pairs if wall <= minutes * 60]
-        rates.append(by_then[-1] if by_then else 0.0)  # none yet: nothing was shown to work
-        reached += any(r >= 0.9 for r in by_then)
-    if not timed:
-        return {}
+        cut.append([rate for wall, (_, rate, _) in pairs if wall <= minutes * 60])
+    return by_then(cut, f"{minutes:g}min") if timed else {}
+
+
+def within_episodes(evals: list[Job], episodes: int) -> dict:
+    """Each run's held-out evaluations at training episodes up to ``episodes`` (by_then's
+    columns): runs of one seed and training compared where each had trained as long."""
+    cut = [[rate for ep, rate, _ in j.results["eval_history"] if ep <= episodes] for j in evals]
+    return by_then(cut, f"ep{episodes}")
+
+
+def by_then(cut: list[list[float]], label: str) -> dict:
+    """From each run's evaluations up to a limit: the median and range of the last, the median
+    mean and standard deviation of the last five (how far the greedy policy swings), and how
+    many runs had one of at least 90 %. A run with none by then counts as 0: nothing was shown
+    to work."""
+    last = [rates[-1] if rates else 0.0 for rates in cut]
+    five = [rates[-5:] or [0.0] for rates in cut]
+    reached = sum(any(r >= 0.9 for r in rates) for rates in cut)
     return {
-        f"median_eval_at_{m}": float(np.median(rates)),
-        f"eval_at_{m}_range": f"{min(rates):.2f}-{max(rates):.2f}",
-        f"reached_eval_90_by_{m}": f"{reached}/{len(timed)}",
+        f"median_eval_at_{label}": float(np.median(last)),
+        f"eval_at_{label}_range": f"{min(last):.2f}-{max(last):.2f}",
+        f"median_last5_at_{label}": float(np.median([np.mean(f) for f in five])),
+        f"median_last5_std_at_{label}": float(np.median([np.std(f) for f in five])),
+        f"reached_eval_90_by_{label}": f"{reached}/{len(cut)}",
     }
 
 

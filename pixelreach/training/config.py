@@ -41,6 +41,10 @@ class TrainConfig:
     """Greedy episodes recorded at the end (mp4 + TensorBoard frame strips)."""
     torch_threads: int = 0
     """torch intra-op threads; 0 = 1 (fastest for this small net, and safe in parallel sweeps)."""
+    keep_heap: bool = True
+    """Keep freed memory mapped in the process (glibc's malloc; training/heap.py), so an update's
+    large tensors reuse pages instead of faulting in fresh ones: the same numbers, a pixel SAC
+    update about a quarter faster; false: the system's defaults. Process-wide once set."""
     progress: bool = True
     """Show a progress bar on a terminal; into a log file (stderr not a terminal), one line per
     checkpoint instead of the bar's redraws."""

@@ -16,7 +16,7 @@ from tqdm import tqdm
 
 from pixelreach.agent import UpdatesStopped
 from pixelreach.env import PixelReachEnv
-from pixelreach.training import checkpoint, diverged, resume
+from pixelreach.training import checkpoint, diverged, heap, resume
 from pixelreach.training.agents import make_agent
 from pixelreach.training.config import Config, env_kwargs
 from pixelreach.training.files import remove_orphans
@@ -102,6 +102,8 @@ class Run:
     def __init__(self, cfg: Config, run_dir: Path, bundle: dict | None, quiet: bool = False):
         self.cfg, self.run_dir = cfg, run_dir
         torch.set_num_threads(cfg.train.torch_threads or 1)
+        if cfg.train.keep_heap:
+            heap.keep_freed_memory()
         device = pick_device(cfg.device)
         random.seed(cfg.seed)
         np.random.seed(cfg.seed)

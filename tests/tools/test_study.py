@@ -188,6 +188,18 @@ def test_a_budget_reads_each_runs_last_evaluation_within_it(tmp_path, capsys):
     assert study_main([str(sweep), "--budget-minutes", "nan"]) == 2
     assert "--budget-minutes=nan must be > 0" in capsys.readouterr().err
 
+    # --by-episode 100: the evaluations at training episodes up to 100, every run's, timed or not
+    assert study_main([str(sweep), "--by-episode", "100"]) == 0
+    with open(sweep / "study.csv") as f:
+        (row,) = list(csv.DictReader(f))
+    assert float(row["median_eval_at_ep100"]) == pytest.approx(0.94)  # of 0.92, 0.6, 0.96, 1
+    assert row["eval_at_ep100_range"] == "0.60-1.00" and row["reached_eval_90_by_ep100"] == "3/4"
+    # the last five by then: (0.5, 0.92), (0.2, 0.6), (0.96,), (1.0,)
+    assert float(row["median_last5_at_ep100"]) == pytest.approx((0.71 + 0.96) / 2)
+    assert float(row["median_last5_std_at_ep100"]) == pytest.approx((0.0 + 0.2) / 2)
+    assert study_main([str(sweep), "--by-episode", "0"]) == 2
+    assert "--by-episode=0 must be >= 1" in capsys.readouterr().err
+
 
 def study_of(sweep, jobs: dict, default_config: str) -> list[dict]:
     """study.csv's rows for finished jobs {name: (overrides.yaml, group choices, config.yaml)}."""
