@@ -43,8 +43,8 @@ class TrainConfig:
     """torch intra-op threads; 0 = 1 (fastest for this small net, and safe in parallel sweeps)."""
     keep_heap: bool = True
     """Keep freed memory mapped in the process (glibc's malloc; training/heap.py), so an update's
-    large tensors reuse pages instead of faulting in fresh ones: the same numbers, a pixel SAC
-    update about a quarter faster; false: the system's defaults. Process-wide once set."""
+    large tensors reuse pages instead of faulting in fresh ones: the same numbers, about 1.3x
+    the agent steps/s of reach_sac_pixels; false: the system's defaults. Process-wide once set."""
     progress: bool = True
     """Show a progress bar on a terminal; into a log file (stderr not a terminal), one line per
     checkpoint instead of the bar's redraws."""

@@ -1,11 +1,10 @@
 """The pixel SAC benchmark's arms, its SB3 frame stack and its table (figures never asserted)."""
 
-import sys
-
 import numpy as np
 import pytest
 
 from pixelreach.tools import bench_sac_pixels, peers
+from pixelreach.training import heap
 
 TINY = [
     "env.max_steps=6",
@@ -58,7 +57,7 @@ def test_every_arm_runs_equal_steps_and_the_table_renders(monkeypatch):
     low, mid, high = report["summary"]["arms"]["pixels"]["steps_per_second"]
     assert table["rows"][1][2] == [mid, low, high]  # the median first, then the range
     assert "--steps 10 --preset reach_sac_pixels" in table["source"]
-    # train.keep_heap (on by default) reaches the benchmark and its note, on glibc
+    # train.keep_heap (on by default) reaches the benchmark and its note, where malloc is glibc's
     kept = report["settings"]["keep_heap"]
-    assert kept is sys.platform.startswith("linux")
+    assert kept is heap.keep_freed_memory()
     assert bench_sac_pixels.heap_words(kept) in table["note"]

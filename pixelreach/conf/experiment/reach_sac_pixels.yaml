@@ -1,7 +1,7 @@
 # @package _global_
 # SAC on the torque arm's point task from the camera alone, DrQ-style (a conv encoder trained
-# by the critic, a stack of 3 frames, random shifts of 4 pixels, 3-step returns), for 30
-# minutes of training:
+# by the critic, a stack of 3 frames, random shifts of 4 pixels, 3-step returns), with an
+# averaged policy for greedy episodes, for 30 minutes of training:
 #   python train.py +experiment=reach_sac_pixels              (agent=td3: the same for TD3)
 # Only keys both agents have, so agent=td3 swaps the learner and keeps the rest.
 defaults:
@@ -28,10 +28,15 @@ agent:
   # shift alone (docs/agents.md has every arm and this preset's five seeds)
   augment_shift: 4  # pixels of random shift (DrQ's at 84 x 84)
   n_step: 3  # rewards summed before bootstrapping (agent steps)
+  # Greedy episodes act with actor and encoder copies averaged over ~1,000 updates: on the same
+  # training, the held-out reach swings less and stands higher than the online actor's
+  # (docs/agents.md compares them seed by seed)
+  policy_average: 0.001  # Polyak weight per update
   feature_dim: 50  # encoder outputs the actor and critics read
   hidden_sizes: [256, 256]  # units per hidden layer, actor and each critic
-  # transitions per update: a 64 x 64 conv update of 32 stacks costs ~45 ms of one AVX2 core
-  # (128: ~170 ms), so 32 is what 30 minutes of CPU affords
+  # transitions per update: a 64 x 64 conv update of 32 stacks costs ~35 ms of one AVX2 core
+  # (~45 ms with train.keep_heap=false, and 128 stacks ~170 ms then), so 32 is what 30 minutes
+  # of CPU affords
   batch_size: 32
   learning_starts: 1000  # agent steps of uniform random torques first
   replay_size: 40000  # transitions: every step of a run (2 x 36 KiB of uint8 stacks each)
