@@ -1,40 +1,40 @@
-"""train.keep_heap: glibc's malloc keeps freed pages mapped, so a loop that frees and
-allocates tens of MiB, as an update does, stops faulting its pages in afresh."""
+"""train.keep_heap: glibc's malloc keeps freed pages mapped, so the next update's buffers reuse
+them instead of faulting fresh ones in."""
 
 import subprocess
 import sys
 
 import pytest
 
-# Three 20 MiB blocks freed together, twenty times over, counting the minor page faults of the
-# rounds after the first: under glibc's defaults the heap's free top is given back to the OS
-# from time to time and faulted in again (how often depends on the kernel's huge pages).
-CHURN = """
-import resource, sys
+# Three 20 MiB blocks written and freed, then how much more memory the process holds than before
+# (its resident set, MiB). Under glibc's defaults blocks that large are mmap'd and unmapped on
+# free, so nothing stays; with the thresholds fixed they come from the heap and stay mapped.
+HELD = """
+import sys
 import numpy as np
 from pixelreach.training import heap
+
+def resident() -> float:
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * 4096 / 2**20
+
 if sys.argv[1] == "keep":
     assert heap.keep_freed_memory()
-def rounds(n):
-    for _ in range(n):
-        blocks = [np.ones(20 * 2**20 // 8) for _ in range(3)]
-        del blocks
-rounds(1)
-before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
-rounds(20)
-print(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before)
+before = resident()
+blocks = [np.ones(20 * 2**20 // 8) for _ in range(3)]
+del blocks
+print(resident() - before)
 """
 
 
-def faults(mode: str) -> int:
+def held_mib(mode: str) -> float:
     out = subprocess.run(
-        [sys.executable, "-c", CHURN, mode], capture_output=True, text=True, check=True
+        [sys.executable, "-c", HELD, mode], capture_output=True, text=True, check=True
     )
-    return int(out.stdout)
+    return float(out.stdout)
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's malloc")
-def test_kept_pages_are_not_faulted_in_again():
-    system, kept = faults("system"), faults("keep")
-    assert system > 1000  # the defaults fault pages in again (about 20,000 on the EPYC)
-    assert kept * 10 < system  # kept: none, or hardly any
+def test_freed_blocks_stay_mapped_only_when_kept():
+    assert held_mib("system") < 10  # given back to the OS at once
+    assert held_mib("keep") > 50  # 60 MiB kept for the next round
