@@ -46,11 +46,7 @@ def test_greedy_episodes_act_with_the_average(kind, obs_kind):
     # The same action by hand: the averaged encoder's features, the averaged actor's output
     stack = agent.pixels.first(obs)[None] if agent.pixels else obs[None]
     with torch.no_grad():
-        features = (
-            agent.pixels.encode(stack, average.encoder)
-            if agent.pixels
-            else (torch.as_tensor(stack, dtype=torch.float32))
-        )
+        features = agent._obs_tensor(stack[0], average.encoder)
         by_hand = agent._greedy_action(average.actor, features).numpy().reshape(-1)
         online_action = agent._greedy_action(agent.actor, agent._obs_tensor(stack[0]))
     np.testing.assert_array_equal(greedy, by_hand)
