@@ -6,6 +6,7 @@ from pixelreach.camera.video import frame_strip, side_by_side, upscale, write_mp
 from pixelreach.camera.view import (
     CameraSpec,
     TopCameraSpec,
+    carried,
     gl_list,
     project,
     projection_matrix,
@@ -15,6 +16,7 @@ from pixelreach.camera.view import (
 __all__ = [
     "CameraSpec",
     "TopCameraSpec",
+    "carried",
     "gl_list",
     "project",
     "projection_matrix",

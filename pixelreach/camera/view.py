@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import math
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 MIN_PIXELS = 8  # per side: smaller frames show nothing of the arm
 MAX_PIXELS = 1024  # per side: TinyRenderer's cost grows with the area (a 1024^2 frame takes ~0.1 s)
 MAX_METRES = 100.0  # eye and look-at within this box around the origin; the world is ~2 m across
+MOUNTS = ("world", "gripper")
 
 
 def _point(value):
@@ -43,6 +45,10 @@ class CameraSpec:
     """Near clip plane (metres)."""
     far: float = 100.0
     """Far clip plane (metres)."""
+    mount: str = "world"
+    """What eye, target and up are given in: world = the world's frame, a fixed camera;
+    gripper = offsets from the gripper's centre (the tip on the point task) in the arm's
+    heading, +x along the arm away from the base: a level camera carried on the wrist."""
 
     def __post_init__(self):
         self.eye, self.target, self.up = _point(self.eye), _point(self.target), _point(self.up)
@@ -86,6 +92,7 @@ class CameraSpec:
             "must be > 0 and below far",
         )
         require("far", isinstance(self.far, (int, float)) and self.far <= 1e4, "must be <= 10000")
+        require("mount", self.mount in MOUNTS, f"must be one of {', '.join(MOUNTS)}")
         return self
 
     @property
@@ -110,6 +117,19 @@ class TopCameraSpec(CameraSpec):
     """Image up direction: +x, the arm's rest reach direction."""
     fov: float = 50.0
     """Vertical field of view (degrees)."""
+
+
+def carried(spec: CameraSpec, at) -> CameraSpec:
+    """The world pose of a gripper-mounted ``spec`` whose mount point is ``at`` (metres): its
+    offsets turned about the vertical by the mount's azimuth around the base (the arm's
+    heading), then moved to ``at``."""
+    x, y, _ = (float(v) for v in at)
+    c, s = math.cos(math.atan2(y, x)), math.sin(math.atan2(y, x))
+    turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    eye, target, up = (
+        turn @ np.asarray(v, dtype=np.float64) for v in (spec.eye, spec.target, spec.up)
+    )
+    return replace(spec, eye=list(eye + at), target=list(target + at), up=list(up), mount="world")
 
 
 def view_matrix(spec: CameraSpec) -> np.ndarray:

@@ -55,9 +55,10 @@ class PixelReachEnv(gym.Env):
         self.arm = self.world.arm
         self.task = task_cls(self.world, cfg)
         self.actuator = actuator(self.world, cfg, self.task.stop_links, self.task.stop_on_ground)
-        self.camera = Camera(self.sim, cfg.camera, cfg.render_size)
+        mount = self.task.reach_point  # where a gripper-mounted camera sits
+        self.camera = Camera(self.sim, cfg.camera, cfg.render_size, mount)
         self.camera2 = (
-            None if cfg.camera2 is None else Camera(self.sim, cfg.camera2, cfg.render_size)
+            None if cfg.camera2 is None else Camera(self.sim, cfg.camera2, cfg.render_size, mount)
         )
         if cfg.obs == "state":
             offset = self.task.reach_point if cfg.state_offset else None

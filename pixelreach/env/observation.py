@@ -9,6 +9,7 @@ import numpy as np
 
 from pixelreach.camera import (
     CameraSpec,
+    carried,
     gl_list,
     perturb_frame,
     projection_matrix,
@@ -24,13 +25,19 @@ STATE_BOUNDS = (np.pi, 50.0, 5.0)
 
 
 class Camera:
-    """The nominal camera and the one that renders (a sim gap may move it), as GL matrices."""
+    """The nominal camera and the one that renders (a sim gap may move it), as GL matrices.
 
-    def __init__(self, sim: BulletSim, spec: CameraSpec, render_size: int):
+    A gripper-mounted camera (``spec.mount``) is posed again at every frame from ``mount``, a
+    callable giving the gripper's centre (x, y, z) in metres.
+    """
+
+    def __init__(self, sim: BulletSim, spec: CameraSpec, render_size: int, mount=None):
         self.sim, self.spec, self.render_size = sim, spec, render_size
+        self.mount = mount if spec.mount == "gripper" else None
         self.aim(spec)
 
     def aim(self, spec: CameraSpec) -> None:
+        self.pose = spec  # nominal, or moved by a sim gap; a carried camera's offsets
         self.view = gl_list(view_matrix(spec))
         self.proj = gl_list(projection_matrix(spec))
         self.big = replace(spec, width=self.render_size, height=self.render_size)
@@ -47,15 +54,20 @@ class Camera:
             )
         self.aim(spec)
 
+    def _view(self) -> list[float]:
+        if self.mount is None:
+            return self.view
+        return gl_list(view_matrix(carried(self.pose, self.mount())))
+
     def frame(self) -> np.ndarray:
         """The observation: (height, width, 3) uint8 from the rendering camera."""
         w, h = self.spec.width, self.spec.height
-        return to_rgb_uint8(self.sim.render(w, h, self.view, self.proj), w, h)
+        return to_rgb_uint8(self.sim.render(w, h, self._view(), self.proj), w, h)
 
     def view_frame(self) -> np.ndarray:
         """render()'s larger rgb_array view from the same pose."""
         n = self.render_size
-        return to_rgb_uint8(self.sim.render(n, n, self.view, self.big_proj), n, n)
+        return to_rgb_uint8(self.sim.render(n, n, self._view(), self.big_proj), n, n)
 
 
 class Pixels:

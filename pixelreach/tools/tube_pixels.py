@@ -32,10 +32,19 @@ FIELD = {  # the 2-D field as +experiment=task_2d sets it
 # The top view over the annulus alone (x 0.4-1.35 m, y +-1.15 m at the tube's top, 0.15 m):
 # centred on it, from the same height, with a narrower field of view.
 TOP_CLOSE = {"eye": [0.85, 0.0, 3.6], "target": [0.85, 0.0, 0.0], "fov": 38.0}
+# cameras=side_wrist's second camera: level, 0.7 m above the gripper, looking straight down
+WRIST = {
+    "mount": "gripper",
+    "eye": [0.0, 0.0, 0.7],
+    "target": [0.0, 0.0, -1.0],
+    "up": [1.0, 0.0, 0.0],
+    "fov": 60.0,
+}
 CAMERAS = {  # name -> (which camera's frame, the env's camera keywords)
     "side, 64 x 64 (the report's)": ("camera", {}),
     "top, 64 x 64 (task_2d's second)": ("camera2", {"camera2": {}}),
     "top close, 64 x 64": ("camera2", {"camera2": TOP_CLOSE}),
+    "wrist, 64 x 64": ("camera2", {"camera2": WRIST}),
     "side, 128 x 128": ("camera", {"camera": {"width": 128, "height": 128}}),
     "top, 128 x 128": (
         "camera2",

@@ -1,9 +1,11 @@
 """What the env's camera shows: the arm moving, the teal tube where the maths says, no physics."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
-from pixelreach.camera import project
+from pixelreach.camera import carried, project
 
 TUBE_RGB = np.array([0.01, 0.5, 0.5]) * 255  # (2.55, 127.5, 127.5) before shading
 
@@ -130,3 +132,50 @@ def test_sim_gap_moves_both_cameras(make_env):
     assert gapped.camera2.view != clean.camera2.view and gapped.camera.view != clean.camera.view
     for channels in (slice(0, 3), slice(3, 6)):
         assert np.any(a[..., channels] != b[..., channels])
+
+
+# -- a camera carried on the wrist ----------------------------------------------------------------
+WRIST = {
+    "camera2": {
+        "mount": "gripper",
+        "eye": [0.0, 0.0, 0.7],
+        "target": [0.0, 0.0, -1.0],
+        "up": [1.0, 0.0, 0.0],
+        "fov": 60.0,
+    },
+    "target_placement": "annulus",
+    "dof": 3,
+    "base_limit": 1.2,
+}
+
+
+def wrist_pose(env):
+    return carried(env.camera2.spec, env.task.reach_point())
+
+
+@pytest.mark.parametrize("angles", [None, [0.6, 0.3, 0.4], [-0.9, 0.5, 0.2]])
+def test_a_wrist_camera_follows_the_gripper(make_env, angles):
+    env = make_env(**WRIST)
+    obs, _ = env.reset(seed=0, options={"angles": angles})
+    grip = env.task.reach_point()
+    np.testing.assert_allclose(project(wrist_pose(env), grip)[0], [32, 32], atol=1e-6)
+    x, y, _ = grip  # image up is the arm's heading: a point farther out along it is up the image
+    ahead = project(wrist_pose(env), [1.2 * x, 1.2 * y, grip[2] - 0.5])[0]
+    assert ahead[1] < 32 and abs(ahead[0] - 32) < 1e-6
+    # and it is what renders: the same frame as a fixed camera put at that pose by hand
+    field = {k: v for k, v in WRIST.items() if k != "camera2"}
+    fixed = make_env(camera2=dataclasses.asdict(wrist_pose(env)), **field)
+    fixed.reset(seed=0, options={"angles": angles})
+    np.testing.assert_array_equal(env.camera2.frame(), fixed.camera2.frame())
+
+
+def test_a_wrist_camera_frame_moves_with_the_arm_and_the_tube_where_project_says(make_env):
+    env = make_env(**WRIST)
+    options = {"target_radius": 1.1, "target_angle": 0.5}
+    rest, _ = env.reset(seed=0, options=options)
+    tube_top = [env.world.tube_x, env.world.tube_y, env.world.spec.length]
+    top = project(wrist_pose(env), tube_top)[0]
+    inside, outside = near(teal(rest[..., 3:]), top, radius=2.5)
+    assert inside >= 2 and outside == 0
+    moved, _ = env.reset(seed=0, options={**options, "angles": [0.5, 0.3, 0.3]})
+    assert np.any(rest[..., 3:] != moved[..., 3:])  # the wrist view moved with the arm

@@ -6,7 +6,14 @@ import numpy as np
 import pybullet
 import pytest
 
-from pixelreach.camera import CameraSpec, gl_list, project, projection_matrix, view_matrix
+from pixelreach.camera import (
+    CameraSpec,
+    carried,
+    gl_list,
+    project,
+    projection_matrix,
+    view_matrix,
+)
 
 SPECS = [
     CameraSpec(),
@@ -86,3 +93,20 @@ def test_tiny_image_rejected():
 def test_impossible_cameras_are_refused_naming_the_key(kwargs, key):
     with pytest.raises(ValueError, match=rf"^env\.camera\.{key}="):
         CameraSpec(**kwargs).validate("env.camera.")
+
+
+def test_a_carried_camera_turns_with_the_arms_heading():
+    spec = CameraSpec(eye=[-0.2, 0.0, 0.5], target=[0.3, 0.0, -1.0], up=[1.0, 0.0, 0.0])
+    spec.mount = "gripper"
+    ahead = carried(spec, [1.0, 0.0, 0.4])  # heading 0: the offsets as given
+    np.testing.assert_allclose(ahead.eye, [0.8, 0.0, 0.9])
+    np.testing.assert_allclose(ahead.target, [1.3, 0.0, -0.6])
+    assert ahead.mount == "world"
+    left = carried(spec, [0.0, 2.0, 0.4])  # heading +90 degrees: +x offsets point along +y
+    np.testing.assert_allclose(left.eye, [0.0, 1.8, 0.9], atol=1e-12)
+    np.testing.assert_allclose(left.up, [0.0, 1.0, 0.0], atol=1e-12)
+
+
+def test_an_unknown_mount_is_refused_naming_the_key():
+    with pytest.raises(ValueError, match=r"^env\.camera2\.mount='hand' must be one of world, "):
+        CameraSpec(mount="hand").validate("env.camera2.")

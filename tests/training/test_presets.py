@@ -54,7 +54,7 @@ def test_every_preset_composes_and_validates(override):
     if group in ("objective", "reward"):
         assert getattr(typed.env, group) == name
     if group == "cameras":
-        assert (typed.env.camera2 is not None) == name.startswith("side_top")
+        assert (typed.env.camera2 is not None) == (name != "side")  # side_<second camera>
     if group == "agent":
         assert typed.agent.kind == name
     if group == "learner":  # not the report's: Adam, Double DQN with a target network
@@ -67,7 +67,7 @@ def test_every_preset_composes_and_validates(override):
 
 def test_the_groups_are_all_there():
     assert presets("objective") == ["arm", "gripper"]
-    assert sorted(presets("cameras")) == ["side", "side_top", "side_top_close"]
+    assert sorted(presets("cameras")) == ["side", "side_top", "side_top_close", "side_wrist"]
     assert set(presets("reward")) == set(REWARDS)  # a YAML per registered mode, no other
     assert {"debug", "report", "lr_study", "tune", "original", "quirks"} <= set(
         presets("experiment")
