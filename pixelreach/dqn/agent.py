@@ -220,10 +220,25 @@ class DQNAgent(Agent):
         if self.target is not None and self.updates % c.target_update == 0:
             self.sync_target()
         if self.averaged is not None:
-            polyak_update(self.averaged, self.online, 1.0 - c.eval_ema)
-            for mine, theirs in zip(self.averaged.buffers(), self.online.buffers(), strict=True):
-                mine.copy_(theirs)  # BatchNorm's running statistics: the online net's own
+            self._follow(batch)
         return {"loss": loss.item(), "q_mean": q_sa.detach().mean().item()}
+
+    def _follow(self, batch: dict[str, np.ndarray]) -> None:
+        """Move the evaluation net's weights toward the online ones by 1 - eval_ema, and its
+        BatchNorm running statistics by the update's frames through its own trunk: averaged
+        weights give other activations than the online net's, which its statistics would
+        normalise wrongly (the greedy policy then swings more than the online one's). Training
+        never reads this net, so it trains bit for bit as without it."""
+        polyak_update(self.averaged, self.online, 1.0 - self.cfg.eval_ema)
+        net = self.averaged
+        if not any(isinstance(m, torch.nn.BatchNorm2d) for m in net.modules()):
+            return
+        frames = batch["frames"] if self.loss.on_sequences else batch["obs"]
+        was_training = net.training
+        net.train()  # forward in train mode: BatchNorm folds this batch into its statistics
+        with torch.no_grad():
+            net.trunk_statistics(self.loss.input(frames))
+        net.train(was_training)
 
     @property
     def per_beta(self) -> float:

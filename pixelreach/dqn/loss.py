@@ -40,7 +40,8 @@ class TDLoss:
             return self._sequence_loss(batch)
         return self._transition_loss(batch)
 
-    def _input(self, frames: np.ndarray) -> torch.Tensor:
+    def input(self, frames: np.ndarray) -> torch.Tensor:
+        """uint8 frames from the replay as the networks' float input on the device."""
         return to_input(frames, self.device, self.cfg.scale_input)
 
     def autocast(self) -> contextlib.AbstractContextManager:
@@ -72,12 +73,12 @@ class TDLoss:
         terminated = self._terminated(batch)
         discount = batch.get("discount")  # n-step etc.: γ^m, 0 where terminated
         with self.autocast():
-            q, _ = self.online(self._input(batch["obs"]))  # LSTM: hidden None, a zero state
+            q, _ = self.online(self.input(batch["obs"]))  # LSTM: hidden None, a zero state
         q_sa = q.float().gather(1, action[:, None]).squeeze(1)  # (B,): no B×B broadcast
         # s' in separate no-grad passes: cheaper than one grad pass over [s; s'], whose backward
         # would cover 2B frames.
         with torch.no_grad():
-            next_x = self._input(batch["next_obs"])
+            next_x = self.input(batch["next_obs"])
             with self.autocast():
                 if self.target is None:
                     online_next = None  # Double DQN without a target net is plain DQN
@@ -105,7 +106,7 @@ class TDLoss:
         # backward is most of the saving), and the loss covers steps b..L-1.
         dev = self.device
         b = self.cfg.burn_in
-        frames = self._input(batch["frames"])  # (B, L+1, C, H, W)
+        frames = self.input(batch["frames"])  # (B, L+1, C, H, W)
         mask = torch.from_numpy(batch["mask"]).to(dev)
         action = torch.from_numpy(batch["action"][:, b:]).to(dev)
         reward = torch.from_numpy(batch["reward"][:, b:]).to(dev)

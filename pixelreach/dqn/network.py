@@ -95,6 +95,14 @@ class QNetwork(nn.Module):
         features = self._trunk_frames(x).view(b, t, -1)
         return self._unroll(features, keep, None)[1]
 
+    def trunk_statistics(self, x: torch.Tensor) -> None:
+        """Run frames (N, C, H, W) or sequences (B, T, C, H, W) through the trunk alone: in
+        train mode, what moves BatchNorm's running statistics and nothing else."""
+        if x.dim() == 4:
+            self.trunk(x)
+        else:
+            self._trunk_frames(x)
+
     def _trunk_frames(self, x: torch.Tensor) -> torch.Tensor:
         # The agent's frames arrive channels_last; a time slice of them (burn-in) flattens into
         # a copy, which must keep that layout or the convolutions take another kernel (other
