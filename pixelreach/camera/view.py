@@ -123,8 +123,9 @@ def carried(spec: CameraSpec, at) -> CameraSpec:
     """The world pose of a gripper-mounted ``spec`` whose mount point is ``at`` (metres): its
     offsets turned about the vertical by the mount's azimuth around the base (the arm's
     heading), then moved to ``at``."""
-    x, y, _ = (float(v) for v in at)
-    c, s = math.cos(math.atan2(y, x)), math.sin(math.atan2(y, x))
+    at = np.asarray(at, dtype=np.float64)
+    heading = math.atan2(at[1], at[0])
+    c, s = math.cos(heading), math.sin(heading)
     turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
     eye, target, up = (
         turn @ np.asarray(v, dtype=np.float64) for v in (spec.eye, spec.target, spec.up)
