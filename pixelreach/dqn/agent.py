@@ -20,7 +20,7 @@ import torch
 
 from pixelreach.agent import Agent, UpdatesStopped, register
 from pixelreach.budget import Footprint
-from pixelreach.dqn import build
+from pixelreach.dqn import average, build
 from pixelreach.dqn.config import AgentConfig, check_env, divergence_causes
 from pixelreach.dqn.footprint import footprint
 from pixelreach.dqn.loss import TDLoss
@@ -28,7 +28,6 @@ from pixelreach.dqn.network import Hidden
 from pixelreach.dqn.quirks import LateTransitions
 from pixelreach.dqn.sampling import component_batch, uses_components
 from pixelreach.dqn.schedule import epsilon_at
-from pixelreach.rl import polyak_update
 from pixelreach.rl.frames import stack_frames, to_input
 
 
@@ -220,25 +219,9 @@ class DQNAgent(Agent):
         if self.target is not None and self.updates % c.target_update == 0:
             self.sync_target()
         if self.averaged is not None:
-            self._follow(batch)
+            frames = batch["frames"] if self.loss.on_sequences else batch["obs"]
+            average.follow(self.averaged, self.online, c.eval_ema, lambda: self.loss.input(frames))
         return {"loss": loss.item(), "q_mean": q_sa.detach().mean().item()}
-
-    def _follow(self, batch: dict[str, np.ndarray]) -> None:
-        """Move the evaluation net's weights toward the online ones by 1 - eval_ema, and its
-        BatchNorm running statistics by the update's frames through its own trunk: averaged
-        weights give other activations than the online net's, which its statistics would
-        normalise wrongly (the greedy policy then swings more than the online one's). Training
-        never reads this net, so it trains bit for bit as without it."""
-        polyak_update(self.averaged, self.online, 1.0 - self.cfg.eval_ema)
-        net = self.averaged
-        if not any(isinstance(m, torch.nn.BatchNorm2d) for m in net.modules()):
-            return
-        frames = batch["frames"] if self.loss.on_sequences else batch["obs"]
-        was_training = net.training
-        net.train()  # forward in train mode: BatchNorm folds this batch into its statistics
-        with torch.no_grad():
-            net.trunk_statistics(self.loss.input(frames))
-        net.train(was_training)
 
     @property
     def per_beta(self) -> float:

@@ -27,15 +27,15 @@ def test_the_averaged_nets_statistics_are_of_its_own_activations(components):
     agent, env = make(eval_ema=0.9, **components)
     run(agent, env, 60)
     before = [bn.running_mean.clone() for bn in norms(agent.averaged)]
-    seen = {}
-    agent._follow = (lambda follow: lambda batch: (seen.update(batch=batch), follow(batch)))(
-        agent._follow
-    )
+    seen = []
+    statistics = agent.averaged.trunk_statistics
+    agent.averaged.trunk_statistics = lambda x: (seen.append(x), statistics(x))
     agent.averaged.eval()  # as acting greedily leaves it
     agent.learn()
     # By hand: the update's frames through the averaged weights' first conv, as BatchNorm
     # folds a train-mode batch's channel means into its running mean (momentum 0.1).
-    x = agent.loss.input(seen["batch"]["obs"])
+    ((x,),) = [seen]
+    assert x.shape[0] == agent.cfg.batch_size
     with torch.no_grad():
         conv1 = agent.averaged.trunk.conv1(x)
     want = 0.9 * before[0] + 0.1 * conv1.mean(dim=(0, 2, 3))
