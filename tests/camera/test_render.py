@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 
 from pixelreach.camera import carried, project
+from pixelreach.tools.tube_pixels import FIELD
+from pixelreach.tools.tube_pixels import WRIST as WRIST_CAMERA
 
 TUBE_RGB = np.array([0.01, 0.5, 0.5]) * 255  # (2.55, 127.5, 127.5) before shading
 
@@ -135,18 +137,7 @@ def test_sim_gap_moves_both_cameras(make_env):
 
 
 # -- a camera carried on the wrist ----------------------------------------------------------------
-WRIST = {
-    "camera2": {
-        "mount": "gripper",
-        "eye": [0.0, 0.0, 0.7],
-        "target": [0.0, 0.0, -1.0],
-        "up": [1.0, 0.0, 0.0],
-        "fov": 60.0,
-    },
-    "target_placement": "annulus",
-    "dof": 3,
-    "base_limit": 1.2,
-}
+WRIST = {**FIELD, "camera2": WRIST_CAMERA}  # the 2-D field seen as cameras=side_wrist sets it
 
 
 def wrist_pose(env):
