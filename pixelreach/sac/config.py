@@ -122,6 +122,8 @@ class SACConfig(OffPolicyConfig):
     """Learn alpha so the entropy tracks target_entropy (flag); False keeps alpha_init."""
     alpha_init: float = 1.0
     """Entropy temperature at the start (reward units per nat of entropy); log alpha = 0."""
+    alpha_lr: float | None = None
+    """Adam learning rate of log alpha (per optimizer step); None = lr."""
     target_entropy: float | None = None
     """Entropy the tuning aims for (nats); None = -dim(A), the paper's heuristic."""
     log_std_min: float = -20.0
@@ -138,6 +140,8 @@ class SACConfig(OffPolicyConfig):
         # alpha weighs entropy (nats) against reward; past these bounds the entropy term, not
         # the task, is the loss, and alpha's own loss overflows float32 within a few updates
         checks.positive(f"{p}alpha_init", self.alpha_init, ALPHA_MAX)
+        if self.alpha_lr is not None:
+            checks.positive32(f"{p}alpha_lr", self.alpha_lr)
         if self.target_entropy is not None:
             checks.within(
                 f"{p}target_entropy",

@@ -53,7 +53,7 @@ class SACAgent(OffPolicyAgent):
         self.target_entropy = -float(act_dim) if c.target_entropy is None else c.target_entropy
         self.actor_optimizer = adam(self.actor.parameters(), c.lr)
         self.critic_optimizer = adam(self._critic_parameters(), c.lr)
-        self.alpha_optimizer = adam([self.log_alpha], c.lr)
+        self.alpha_optimizer = adam([self.log_alpha], c.lr if c.alpha_lr is None else c.alpha_lr)
 
     @property
     def alpha(self) -> float:

@@ -1,3 +1,4 @@
+import math
 import random
 
 import gymnasium as gym
@@ -152,6 +153,19 @@ def test_sac_exploration_is_alpha_and_is_tuned():
     fixed = make_agent("sac", env, alpha_init=0.5, autotune=False)
     run(fixed, env, 60)
     assert fixed.exploration == pytest.approx(0.5)
+
+
+def test_sac_alpha_lr_paces_the_temperature_alone():
+    # log alpha moves by about its Adam rate per update while the entropy is above target, so a
+    # tenth of the rate moves it a tenth as far; the networks keep lr either way
+    env = PointGoalEnv()
+    steps = []
+    for alpha_lr in (None, 1e-3):
+        agent = make_agent("sac", env, lr=1e-2, alpha_lr=alpha_lr, target_entropy=-20.0)
+        assert agent.actor_optimizer.param_groups[0]["lr"] == 1e-2
+        run(agent, env, 30)
+        steps.append(abs(math.log(agent.exploration)))
+    assert steps[1] == pytest.approx(steps[0] / 10, rel=0.2)
 
 
 def test_td3_exploration_is_the_noise_std():

@@ -50,6 +50,8 @@ NAN, INF = math.nan, math.inf
         (SACConfig, "alpha_init", 1e300, "alpha_init=1e+300 must be in (0, 1000000.0]"),
         (SACConfig, "target_entropy", 1e4, "target_entropy=10000.0 must be in [-1000.0, 1000.0]"),
         (SACConfig, "alpha_init", NAN, "alpha_init=nan must be a finite number"),
+        (SACConfig, "alpha_lr", 0.0, "alpha_lr=0.0 must be > 0"),
+        (SACConfig, "alpha_lr", 1e39, "alpha_lr=1e+39 must be <= 3.4e38, the largest float32"),
         (SACConfig, "target_entropy", NAN, "target_entropy=nan must be a finite number"),
         (SACConfig, "target_entropy", -INF, "target_entropy=-inf must be a finite number"),
         (SACConfig, "log_std_min", NAN, "log_std_min=nan must be a finite number"),
