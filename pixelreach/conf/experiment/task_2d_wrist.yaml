@@ -6,3 +6,10 @@
 defaults:
   - task_2d_tuned
   - override /cameras: side_wrist
+
+agent:
+  # Held-out episodes are played by weights averaged over ~500 updates (with BatchNorm
+  # statistics of their own); training never reads them. On the same training, seeds 0-4
+  # reached 0.92 (0.80-0.96) held-out at 1,500 episodes with it, 0.88 (0.68-0.96) with the
+  # online weights (docs/task2d.md).
+  eval_ema: 0.998  # Polyak weight per update
