@@ -34,7 +34,7 @@ def test_the_averaged_nets_statistics_are_of_its_own_activations(components):
     agent.learn()
     # By hand: the update's frames through the averaged weights' first conv, as BatchNorm
     # folds a train-mode batch's channel means into its running mean (momentum 0.1).
-    ((x,),) = [seen]
+    (x,) = seen  # one pass through the averaged trunk per update
     assert x.shape[0] == agent.cfg.batch_size
     with torch.no_grad():
         conv1 = agent.averaged.trunk.conv1(x)
