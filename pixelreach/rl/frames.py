@@ -4,6 +4,7 @@ frame stacks and DrQ's random shift on uint8 (B, H, W, C) batches."""
 from __future__ import annotations
 
 from collections import OrderedDict
+from collections.abc import Callable
 
 import numpy as np
 import torch
@@ -11,23 +12,35 @@ from torch import nn
 
 from pixelreach.budget import conv_hw
 
+# The trunk's nonlinearities, by name. "leaky_relu" keeps a slope of 0.01 below zero, so a
+# unit whose input is negative for every frame still passes a gradient: a ReLU trunk can die
+# whole (every output 0 for every frame, no gradient back) and never recover.
+ACTIVATIONS: dict[str, Callable[[], nn.Module]] = {
+    "relu": lambda: nn.ReLU(inplace=True),
+    "leaky_relu": lambda: nn.LeakyReLU(0.01, inplace=True),
+}
 
-def conv_block(c_in: int, c_out: int, i: int, batch_norm: bool) -> list[tuple[str, nn.Module]]:
-    """One 5x5/stride-2 conv (and BatchNorm), then ReLU, named conv{i} / bn{i} / relu{i}."""
+
+def conv_block(
+    c_in: int, c_out: int, i: int, batch_norm: bool, activation: str = "relu"
+) -> list[tuple[str, nn.Module]]:
+    """One 5x5/stride-2 conv (and BatchNorm), then the activation, named conv{i} / bn{i} /
+    relu{i} (the name kept whichever activation, so checkpoints' keys do not depend on it)."""
     conv = [(f"conv{i}", nn.Conv2d(c_in, c_out, kernel_size=5, stride=2))]
     norm = [(f"bn{i}", nn.BatchNorm2d(c_out))] if batch_norm else []
     # In place: BatchNorm's backward (or the conv's, without it) needs its input, not its output,
     # so the output's buffer can be reused (the same values, one allocation less per block).
-    return conv + norm + [(f"relu{i}", nn.ReLU(inplace=True))]
+    # A leaky ReLU's backward reads its output's sign, which is its input's.
+    return conv + norm + [(f"relu{i}", ACTIVATIONS[activation]())]
 
 
-def conv_trunk(channels: int, batch_norm: bool) -> nn.Sequential:
+def conv_trunk(channels: int, batch_norm: bool, activation: str = "relu") -> nn.Sequential:
     """The pixel agents' trunk: three conv blocks, channels -> 16 -> 32 -> 32, no padding, then
     a flatten (800 features from 64 x 64). Every pixel agent's convolutions are these."""
     blocks = (
-        conv_block(channels, 16, 1, batch_norm)
-        + conv_block(16, 32, 2, batch_norm)
-        + conv_block(32, 32, 3, batch_norm)
+        conv_block(channels, 16, 1, batch_norm, activation)
+        + conv_block(16, 32, 2, batch_norm, activation)
+        + conv_block(32, 32, 3, batch_norm, activation)
     )
     return nn.Sequential(OrderedDict([*blocks, ("flatten", nn.Flatten())]))
 

@@ -268,6 +268,8 @@ class OffPolicyAgent(Agent):
                 metrics = self._update(batch, report=i == c.updates_per_step - 1)
             if self.average:
                 self.average.update()
+        if metrics and self.pixels:  # the trunk's health, beside the losses
+            metrics["encoder_live"] = self.pixels.live.item()
         return metrics
 
     # ------------------------------------------------------------- checkpoints

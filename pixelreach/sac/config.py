@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from pixelreach import checks
+from pixelreach.rl.frames import ACTIVATIONS
 
 LOG_STD_BOUND = 20.0  # exp(±40) is a normal float32; exp(±89) is not
 ALPHA_MAX = 1e6  # entropy temperature (reward units per nat)
@@ -72,6 +73,9 @@ class OffPolicyConfig:
     encoder_tau: float = 0.05
     """Polyak weight of the online encoder in each update of its target copy (fraction per
     target update); DrQ: 0.05, faster than the critic's."""
+    encoder_activation: str = "relu"
+    """The conv trunk's nonlinearity: "relu" (the DQN's) or "leaky_relu" (slope 0.01 below
+    zero: the trunk cannot die whole, every output 0 for every frame)."""
 
     def validate(self, prefix: str = "") -> OffPolicyConfig:
         """Raise ConfigError naming the first bad field; return self for chaining."""
@@ -107,6 +111,7 @@ class OffPolicyConfig:
         checks.require(
             f"{p}encoder_tau", self.encoder_tau, 0.0 < self.encoder_tau <= 1.0, "must be in (0, 1]"
         )
+        checks.choice(f"{p}encoder_activation", self.encoder_activation, tuple(ACTIVATIONS))
         return self
 
 

@@ -1,5 +1,6 @@
 """The pixel agents' encoder, as in DrQ: the conv trunk every pixel agent uses (without
-BatchNorm), then a linear projection to ``feature_dim`` features, LayerNorm and tanh.
+BatchNorm; its activation a choice), then a linear projection to ``feature_dim`` features,
+LayerNorm and tanh.
 
 Only the critic's loss trains it: the actor reads its features detached, so the policy's
 gradient never reshapes what the critic sees. A target copy encodes s' for the target critic
@@ -17,10 +18,12 @@ from pixelreach.rl.frames import conv_trunk, trunk_features
 class PixelEncoder(nn.Module):
     """float (N, C, H, W) frames in [0, 1] -> (N, feature_dim) features in (-1, 1)."""
 
-    def __init__(self, in_shape: tuple[int, int, int], feature_dim: int) -> None:
+    def __init__(
+        self, in_shape: tuple[int, int, int], feature_dim: int, activation: str = "relu"
+    ) -> None:
         super().__init__()
         self.in_shape = tuple(int(d) for d in in_shape)
-        self.trunk = conv_trunk(self.in_shape[0], batch_norm=False)
+        self.trunk = conv_trunk(self.in_shape[0], batch_norm=False, activation=activation)
         n = trunk_features(self.trunk, self.in_shape)
         # LayerNorm then tanh bound the features, so the critics' inputs keep one scale while
         # the convolutions learn.
@@ -29,5 +32,15 @@ class PixelEncoder(nn.Module):
         )
 
     def forward(self, frames: torch.Tensor) -> torch.Tensor:
+        return self.project(self.hidden(frames))
+
+    def hidden(self, frames: torch.Tensor) -> torch.Tensor:
+        """The trunk's flat output (N, 800 at 64 x 64), before the projection."""
         # channels_last: the layout the conv kernels are fastest in on the CPU (the DQN's too)
-        return self.project(self.trunk(frames.contiguous(memory_format=torch.channels_last)))
+        return self.trunk(frames.contiguous(memory_format=torch.channels_last))
+
+
+def live_fraction(hidden: torch.Tensor) -> torch.Tensor:
+    """The fraction of the trunk's outputs above 0 for at least one frame of the batch: 0 once
+    a ReLU trunk has died, when the features are the same constant for every frame."""
+    return (hidden > 0).any(0).float().mean()

@@ -18,7 +18,7 @@ from pixelreach import checks
 from pixelreach.rl import polyak_update
 from pixelreach.rl.frames import random_shift, to_input
 from pixelreach.sac.config import PIXELS_ONLY, OffPolicyConfig
-from pixelreach.sac.encoder import PixelEncoder
+from pixelreach.sac.encoder import PixelEncoder, live_fraction
 
 
 def is_frames(space: gym.Space) -> bool:
@@ -44,10 +44,13 @@ class PixelInput:
         h, w, c = frame_shape
         self.channels, self.cfg, self.device = int(c), cfg, device
         self.stored_shape = (int(h), int(w), int(c) * cfg.frame_stack)
-        encoder = PixelEncoder((self.stored_shape[2], h, w), cfg.feature_dim)
+        encoder = PixelEncoder(
+            (self.stored_shape[2], h, w), cfg.feature_dim, cfg.encoder_activation
+        )
         self.encoder = encoder.to(device, memory_format=torch.channels_last)
         self.encoder_target = copy.deepcopy(self.encoder).requires_grad_(False)
         self._recent: np.ndarray | None = None  # the greedy episode's stack
+        self.live: torch.Tensor | None = None  # live_fraction of the last replayed batch
 
     def modules(self) -> dict[str, torch.nn.Module]:
         return {"encoder": self.encoder, "encoder_target": self.encoder_target}
@@ -101,8 +104,11 @@ class PixelInput:
         s and s' independently, from the agent's rng."""
         shift = self.cfg.augment_shift
         obs, next_obs = random_shift(obs, shift, rng), random_shift(next_obs, shift, rng)
+        frames = to_input(np.ascontiguousarray(obs), self.device, scale=True)
         with torch.enable_grad():
-            features = self.encode(obs)
+            hidden = self.encoder.hidden(frames)
+            features = self.encoder.project(hidden)
+        self.live = live_fraction(hidden)  # read (one sync) only when an update reports
         with torch.no_grad():
             return features, self.encode(next_obs, self.encoder_target)
 

@@ -60,7 +60,9 @@ SEEDS = range(5)
 @pytest.mark.parametrize(
     "cfg, steps",
     [  # the report's hyperparameters, feed-forward and recurrent
-        (AgentConfig(replay_memory=3000), 1800),
+        # slow with the others: 50 s of the default suite's one core, and SAC's learning test
+        # (tests/sac/test_learning.py) keeps a learner in the default suite
+        pytest.param(AgentConfig(replay_memory=3000), 1800, marks=pytest.mark.slow),
         pytest.param(
             AgentConfig(replay_memory=3000, batch_norm=False), 1800, marks=pytest.mark.slow
         ),

@@ -82,6 +82,7 @@ def test_docs_writes_the_study_table_as_data_that_renders_it(tmp_path, monkeypat
     assert json.loads((tmp_path / "data" / "lrs.json").read_text())["rows"][0][1] == 0.0456
 
 
+@pytest.mark.slow  # 16 s of a second sweep; the default suite keeps the failing-point one
 def test_study_names_unfinished_and_missing_jobs(tmp_path):
     sweep = tmp_path / "sweep"
     assert multirun(sweep, "seed=0,1").returncode == 0

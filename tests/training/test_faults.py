@@ -223,6 +223,7 @@ def test_a_write_stopped_by_the_file_size_limit_says_so(tmp_path):
         assert write_failure(tmp_path / "checkpoint.pt")[1] == "Input/output error"
 
 
+@pytest.mark.slow  # 18 s; a kill and its resume stay in the default suite (the temporaries)
 def test_after_a_kill_and_a_resume_tensorboard_holds_each_episode_once(tmp_path):
     """SIGKILL: no handler runs, so episodes past the last checkpoint are in the events file
     already; the resume writes them again, and TensorBoard keeps only the resumed ones."""

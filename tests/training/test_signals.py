@@ -131,6 +131,7 @@ def test_a_signal_to_evaluate_is_one_line_and_writes_nothing(trained):
     evaluate_case(trained, 4.0)
 
 
+@pytest.mark.slow  # 13 s; test_sweep_stop.py stops a running sweep in the default suite
 def test_ctrl_c_to_a_sweep_starting_up_stops_it(tmp_path):
     sweep_case(tmp_path, 5.0)
 

@@ -1,6 +1,6 @@
 # @package _global_
-# SAC on the torque arm's point task from the camera alone, DrQ-style (a conv encoder trained
-# by the critic, a stack of 3 frames, random shifts of 4 pixels, 3-step returns), with an
+# SAC on the torque arm's point task from the camera alone, DrQ-style (a leaky-ReLU conv encoder
+# trained by the critic, 3 frames stacked, random shifts of 4 pixels, 3-step returns), with an
 # averaged policy for greedy episodes, for 30 minutes of training:
 #   python train.py +experiment=reach_sac_pixels              (agent=td3: the same for TD3)
 # Only keys both agents have, so agent=td3 swaps the learner and keeps the rest.
@@ -33,6 +33,9 @@ agent:
   # (docs/agents.md compares them seed by seed)
   policy_average: 0.001  # Polyak weight per update
   feature_dim: 50  # encoder outputs the actor and critics read
+  # A ReLU trunk died whole (every output 0 for every frame) within 3,500 updates on the seeds
+  # that never learned; a leaky one cannot (docs/agents.md)
+  encoder_activation: leaky_relu
   hidden_sizes: [256, 256]  # units per hidden layer, actor and each critic
   # transitions per update: a 64 x 64 conv update of 32 stacks costs ~35 ms of one AVX2 core
   # (~45 ms with train.keep_heap=false, and 128 stacks ~170 ms then), so 32 is what 30 minutes
