@@ -93,8 +93,11 @@ class PixelInput:
     def encode(self, stacks: np.ndarray, encoder: torch.nn.Module | None = None) -> torch.Tensor:
         """(N, H, W, k·C) uint8 stacks -> (N, feature_dim) features, through ``encoder`` (the
         online encoder when None); the caller's grad mode decides whether a graph is kept."""
-        frames = to_input(np.ascontiguousarray(stacks), self.device, scale=True)
-        return (self.encoder if encoder is None else encoder)(frames)
+        return (self.encoder if encoder is None else encoder)(self._frames(stacks))
+
+    def _frames(self, stacks: np.ndarray) -> torch.Tensor:
+        """(N, H, W, k·C) uint8 stacks -> float (N, k·C, H, W) in [0, 1] on the device."""
+        return to_input(np.ascontiguousarray(stacks), self.device, scale=True)
 
     def features(
         self, obs: np.ndarray, next_obs: np.ndarray, rng: np.random.Generator
@@ -104,11 +107,10 @@ class PixelInput:
         s and s' independently, from the agent's rng."""
         shift = self.cfg.augment_shift
         obs, next_obs = random_shift(obs, shift, rng), random_shift(next_obs, shift, rng)
-        frames = to_input(np.ascontiguousarray(obs), self.device, scale=True)
         with torch.enable_grad():
-            hidden = self.encoder.hidden(frames)
+            hidden = self.encoder.hidden(self._frames(obs))
             features = self.encoder.project(hidden)
-        self.live = live_fraction(hidden)  # read (one sync) only when an update reports
+        self.live = live_fraction(hidden)  # learn() reads it with the update's figures
         with torch.no_grad():
             return features, self.encode(next_obs, self.encoder_target)
 

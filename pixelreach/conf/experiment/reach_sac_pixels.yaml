@@ -33,7 +33,7 @@ agent:
   # (docs/agents.md compares them seed by seed)
   policy_average: 0.001  # Polyak weight per update
   feature_dim: 50  # encoder outputs the actor and critics read
-  # A ReLU trunk died whole (every output 0 for every frame) within 3,500 updates on the seeds
+  # A ReLU trunk died (the same output for every frame) within 3,500 updates on the seeds
   # that never learned; a leaky one cannot (docs/agents.md)
   encoder_activation: leaky_relu
   hidden_sizes: [256, 256]  # units per hidden layer, actor and each critic
