@@ -14,7 +14,7 @@ from pixelreach.budget import conv_hw
 
 # The trunk's nonlinearities, by name. "leaky_relu" keeps a slope of 0.01 below zero, so a
 # unit whose input is negative for every frame still passes a gradient: a ReLU trunk can die
-# whole (every output 0 for every frame, no gradient back) and never recover.
+# (the same output for every frame, no gradient back past its dead units) and never recover.
 ACTIVATIONS: dict[str, Callable[[], nn.Module]] = {
     "relu": lambda: nn.ReLU(inplace=True),
     "leaky_relu": lambda: nn.LeakyReLU(0.01, inplace=True),

@@ -75,7 +75,7 @@ class OffPolicyConfig:
     target update); DrQ: 0.05, faster than the critic's."""
     encoder_activation: str = "relu"
     """The conv trunk's nonlinearity: "relu" (the DQN's) or "leaky_relu" (slope 0.01 below
-    zero: the trunk cannot die whole, every output 0 for every frame)."""
+    zero: the trunk cannot die, giving the same output for every frame)."""
 
     def validate(self, prefix: str = "") -> OffPolicyConfig:
         """Raise ConfigError naming the first bad field; return self for chaining."""
