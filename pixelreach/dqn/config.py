@@ -103,7 +103,7 @@ class AgentConfig:
     """Adam's fused CPU/GPU kernel instead of the foreach one (a switch, no unit); Adam only."""
     bf16: bool = False
     """Run the update's forward passes under bfloat16 autocast (a switch, no unit); losses,
-    targets and weights stay float32. Fast on CPUs with AMX and on recent GPUs."""
+    targets and weights stay float32. Fast where the hardware has bfloat16 matrix units."""
     burn_in: int = 0
     """With use_lstm: the first burn_in steps of each training sequence only warm up the LSTM
     state, under no_grad and outside the loss (agent steps); 0 = off, must be < seq_len."""

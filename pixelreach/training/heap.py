@@ -4,8 +4,8 @@ glibc's malloc serves a large block with mmap (above a threshold it adapts, at m
 and gives the free top of its heap back to the OS once more than twice that threshold lies
 there. A pixel agent's update allocates and frees tens of MiB each time (its frames as floats,
 the convolutions' activations and gradients). Under those defaults its buffers can return as
-fresh pages that fault in one by one: about 1.3 million page faults in 300 updates of
-reach_sac_pixels, a quarter of the update's time on the EPYC. Whether they do depends on the
+fresh pages that fault in one by one, at a large share of the update's time (docs/agents.md,
+"Page faults", has the measurement). Whether they do depends on the
 process's history (the blocks freed first set the thresholds), so one loop can run at either
 speed. A fixed mmap threshold at glibc's maximum and a trim threshold of 256 MiB keep those
 pages mapped every time. The process then holds its peak heap; the arithmetic, and so every

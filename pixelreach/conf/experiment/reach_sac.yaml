@@ -16,19 +16,16 @@ env:
   task: point  # bring the tip within goal_tolerance of a goal point (the lesson's task)
   control: torque  # the agents output joint torques (fractions of max_torque)
   obs: state  # joint angles rad, velocities rad/s, goal m: 7 numbers, no pixels
-  # Agent steps of 0.1 s: 10 s to reach. With 50 (5 s) the last 100 of 300 episodes reached
-  # 0.77 and 0.91 (seeds 0, 1), the misses timing out 0.1-0.2 m short; with 100, 0.92 and 0.98.
+  # agent steps of 0.1 s: 10 s to reach; at 5 s the misses timed out just short
+  # (docs/preset-choices.md has the runs behind each choice of this preset)
   max_steps: 100
 agent:
   hidden_sizes: [64, 64]  # units per hidden layer, actor and each critic
   batch_size: 128  # transitions per update
   learning_starts: 1000  # agent steps of uniform random torques first (20-40 episodes)
-  # Gradient updates per agent step: 2 learns faster than 1 (0.89 against 0.66 of the last 100,
-  # seed 0, when a ground contact still ended the episode); 3 gave 0.98 and 1.00 (seeds 0, 1)
-  # at 1.5x the update cost of 2. Worse on seed 0 then: alpha_init 0.1, gamma 0.95.
-  updates_per_step: 2
-  # Entropy the temperature tuning aims for (nats): the paper's -dim(A) = -2 keeps the policy
-  # noisy enough near the goal to miss the 5 cm tolerance (0.92, 0.98); -4: 0.99 and 0.97.
+  updates_per_step: 2  # gradient updates per agent step: 2 learned faster than 1
+  # entropy the temperature aims for (nats): at the paper's -dim(A) = -2 the policy stays
+  # noisy enough near the goal to miss the 5 cm tolerance
   target_entropy: -4.0
   replay_size: 100000  # transitions: every step of a 300-episode run
   gamma: 0.98  # per agent step: 1/(1-0.98) = 50 steps (5 s) of effective horizon

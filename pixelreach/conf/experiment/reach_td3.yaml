@@ -16,14 +16,13 @@ agent:
   hidden_sizes: [64, 64]  # units per hidden layer, actor and each critic
   batch_size: 128  # transitions per update
   learning_starts: 1000  # agent steps of uniform random torques first (20-40 episodes)
-  # Critic updates per agent step (the actor's every policy_delay-th): with 2, the last 100 of
-  # 300 episodes reached 0.89 and 0.89 (seeds 0, 1); with 3, 0.92 and 0.93.
+  # critic updates per agent step (the actor's every policy_delay-th): 3 learned faster than 2
+  # (docs/preset-choices.md has the runs behind each choice of this preset)
   updates_per_step: 3
   replay_size: 100000  # transitions: every step of a 300-episode run
   gamma: 0.98  # per agent step: 1/(1-0.98) = 50 steps (5 s) of effective horizon
-  # Acting noise std (action units = fractions of max_torque): at the paper's 0.1 the last 100
-  # reached 0.82 and 0.78 (2 updates per step), at 0.2 0.89 and 0.89; with 3 updates per step,
-  # 0.92 and 0.93 at 0.2, and at 0.3 0.98, 0.91, 0.96, 0.95, 0.93 (seeds 0-4, median 0.95).
+  # acting noise std (action units = fractions of max_torque): more than the paper's 0.1,
+  # which explored too little to reach in 300 episodes
   exploration_noise: 0.3
 train:
   episodes: 300

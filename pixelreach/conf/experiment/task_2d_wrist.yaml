@@ -9,7 +9,6 @@ defaults:
 
 agent:
   # Held-out episodes are played by weights averaged over ~500 updates (with BatchNorm
-  # statistics of their own); training never reads them. On the same training, seeds 0-4
-  # reached 0.92 (0.80-0.96) held-out at 1,500 episodes with it, 0.88 (0.68-0.96) with the
-  # online weights (docs/task2d.md).
+  # statistics of their own), which swing less than the online ones; training never reads
+  # them (docs/task2d.md, docs/preset-choices.md).
   eval_ema: 0.998  # Polyak weight per update
