@@ -39,6 +39,7 @@ nav:
   - Configuration:
       - Overrides and presets: configuration.md
       - Reference: config-reference.md
+      - How the presets were chosen: preset-choices.md
   - Sweeps and clusters: sweeps.md
   - TensorBoard and videos: tensorboard.md
   - Checkpoints, resume and bad input: checkpoints.md
