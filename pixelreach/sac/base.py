@@ -4,6 +4,7 @@ exact checkpoints. A subclass builds its networks and writes one gradient update
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -16,7 +17,6 @@ from pixelreach.budget import Footprint
 from pixelreach.rl import polyak_update
 from pixelreach.sac import checkpoint
 from pixelreach.sac.average import PolicyAverage
-from pixelreach.sac.backprop import adam_step, twin_backward
 from pixelreach.sac.config import OffPolicyConfig
 from pixelreach.sac.footprint import footprint
 from pixelreach.sac.nstep import NStepWindow
@@ -45,7 +45,7 @@ class OffPolicyAgent(Agent):
     ``observe(a, r, obs', terminated, truncated)``, ``learn()``.
 
     Subclasses set the class attributes below and implement _build, _explore_action,
-    _greedy_action, _update and exploration.
+    _greedy_action, _update, _fast_update and exploration.
     """
 
     config_cls: ClassVar[type[OffPolicyConfig]]
@@ -117,19 +117,6 @@ class OffPolicyAgent(Agent):
         encoder = self.pixels.encoder.parameters() if self.pixels else ()
         return [*self.critic.parameters(), *encoder]
 
-    def _critic_step(
-        self, layers: list[torch.Tensor], d_q: torch.Tensor, obs: torch.Tensor
-    ) -> None:
-        """The critics' Adam step from d loss / d Q (2, N), by hand (sac/backprop.py). From
-        pixels the encoder's gradients follow: d loss / d features by hand, then autograd
-        through the convolutions, from the graph ``obs`` (the features) kept."""
-        grads, d_input = twin_backward(self.critic, layers, d_q, True, self.pixels is not None)
-        if self.pixels:
-            encoder = list(self.pixels.encoder.parameters())
-            with torch.enable_grad():
-                grads += torch.autograd.grad(obs, encoder, d_input[:, : self.obs_dim])
-        adam_step(self.critic_optimizer, grads)
-
     def _update_critic_targets(self) -> None:
         """The target critics (and the target encoder) follow the online ones."""
         polyak_update(self.critic_target, self.critic, self.cfg.tau)
@@ -157,9 +144,12 @@ class OffPolicyAgent(Agent):
         raise NotImplementedError
 
     def _update(self, batch: Batch, report: bool) -> dict[str, float]:
-        """One gradient update on ``batch``; self.updates already counts it. Its figures
-        (losses, ...) only when ``report``: learn() returns only its last update's."""
+        """One gradient update on ``batch`` by autograd; self.updates already counts it. Its
+        figures (losses, ...) only when ``report``: learn() returns only its last update's."""
         raise NotImplementedError
+
+    # _update with hand-written gradients (sac/fast.py), bit for bit the same: agent.backward
+    _fast_update: ClassVar[Callable[[OffPolicyAgent, Batch, bool], dict[str, float]]]
 
     # ------------------------------------------------------------------ acting
 
@@ -264,8 +254,8 @@ class OffPolicyAgent(Agent):
                 raise UpdatesStopped(f"after {i} of agent.updates_per_step={c.updates_per_step}")
             batch = self._sample()
             self.updates += 1
-            with torch.no_grad():  # the updates write their own gradients (sac/backprop.py)
-                metrics = self._update(batch, report=i == c.updates_per_step - 1)
+            update = self._fast_update if c.backward == "manual" else self._update
+            metrics = update(batch, report=i == c.updates_per_step - 1)
             if self.average:
                 self.average.update()
         if metrics and self.pixels:  # the trunk's health, beside the losses

@@ -11,13 +11,7 @@ import torch.nn.functional as F
 
 from pixelreach.agent import register
 from pixelreach.rl import adam, descend, td_target
-from pixelreach.sac.backprop import (
-    adam_step,
-    aten,
-    minimum_backward,
-    squashed_sample_backward,
-    twin_backward,
-)
+from pixelreach.sac import fast
 from pixelreach.sac.base import Batch, OffPolicyAgent
 from pixelreach.sac.config import SACConfig
 from pixelreach.sac.networks import SquashedGaussianActor, TwinQ
@@ -71,89 +65,41 @@ class SACAgent(OffPolicyAgent):
     def _greedy_action(self, actor: torch.nn.Module, obs: torch.Tensor) -> torch.Tensor:
         return actor.deterministic(obs)
 
+    def _target(self, b: Batch, alpha: torch.Tensor) -> torch.Tensor:
+        """The soft TD target: r + gamma (min Q'(s', a') - alpha log pi(a'|s')), a' ~ pi(s')."""
+        next_action, next_log_prob = self.actor.sample(b["next_obs"], self.generator)
+        next_q = torch.min(*self.critic_target(b["next_obs"], next_action))
+        soft_next = next_q - alpha * next_log_prob
+        return td_target(b["reward"], b["terminated"], soft_next, self._discount(b))
+
     def _update(self, b: Batch, report: bool) -> dict[str, float]:
-        if self.cfg.backward == "autograd":
-            return self._update_autograd(b, report)
-        # Gradients by hand (sac/backprop.py): the losses are written as their forward values;
-        # their derivatives follow each one.
-        c, n = self.cfg, b["reward"].shape[0]
+        """One update as the paper writes it, differentiated by autograd (agent.backward=
+        autograd; fast.sac_update is the same by hand). From pixels b["obs"] carries the
+        encoder's graph: the critic's loss trains the encoder, the actor's reads it detached."""
         alpha = self.log_alpha.detach().exp()
-        # the soft value of s' under the current policy
-        next_action, next_log_prob = self.actor.sample(b["next_obs"], self.generator)
-        next_q = torch.min(*self.critic_target(b["next_obs"], next_action))
-        soft_next = next_q - alpha * next_log_prob
-        target = td_target(b["reward"], b["terminated"], soft_next, self._discount(b))
+        with torch.no_grad():
+            target = self._target(b, alpha)
+        q1, q2 = self.critic(b["obs"], b["action"])
+        critic_loss = 0.5 * (F.mse_loss(q1, target) + F.mse_loss(q2, target))
+        descend(self.critic_optimizer, critic_loss)
 
-        # critic_loss = (mse(q1, target) + mse(q2, target)) / 2
-        layers = self.critic.activations(b["obs"], b["action"], 2)
-        q = layers[-1].squeeze(-1)
-        half = torch.tensor(0.5, device=q.device)
-        d_q = torch.stack([aten.mse_loss_backward(half, qi, target, 1) for qi in q])
-        self._critic_step(layers, d_q, b["obs"])
+        obs = b["obs"].detach()
+        action, log_prob = self.actor.sample(obs, self.generator)
+        actor_loss = (alpha * log_prob - torch.min(*self.critic(obs, action))).mean()
+        descend(self.actor_optimizer, actor_loss)
+        if self.cfg.autotune:
+            descend(self.alpha_optimizer, alpha_loss(self.log_alpha, log_prob, self.target_entropy))
 
-        # actor_loss = mean(alpha log pi(a|s) - min Q(s, a)), a drawn from pi, on the critic
-        # just updated
-        draw = self.actor.draw(b["obs"], self.generator)
-        layers = self.critic.activations(b["obs"], draw.action, 2)
-        q_pi = layers[-1].squeeze(-1)
-        d_mean = torch.full((n,), 1.0 / n, device=q.device)
-        d_q = torch.stack(minimum_backward(-d_mean, q_pi[0], q_pi[1]))
-        d_action = twin_backward(self.critic, layers, d_q, False, True)[1][:, self.obs_dim :]
-        adam_step(
-            self.actor_optimizer,
-            squashed_sample_backward(self.actor, draw, d_action, d_mean * alpha),
-        )
-
-        log_prob = draw.log_prob
-        if c.autotune:  # alpha_loss's gradient in log alpha: -mean(log pi + target entropy)
-            d_log_alpha = (
-                torch.full_like(log_prob, -1.0 / n) * (log_prob + self.target_entropy)
-            ).sum()
-            adam_step(self.alpha_optimizer, [d_log_alpha])
         self._update_critic_targets()
         if not report:
             return {}
-        critic_loss = 0.5 * (F.mse_loss(q[0], target) + F.mse_loss(q[1], target))
-        actor_loss = (alpha * log_prob - torch.min(q_pi[0], q_pi[1])).mean()
-        figures = torch.stack(  # one copy out instead of five .item() calls
-            [
-                critic_loss,
-                0.5 * (q[0].mean() + q[1].mean()),
-                actor_loss,
-                alpha,
-                -log_prob.mean(),
-            ]
-        ).tolist()
-        return dict(zip(("loss", "q_mean", "actor_loss", "alpha", "entropy"), figures, strict=True))
+        return self._figures(critic_loss, q1, q2, actor_loss, alpha, log_prob)
 
-    def _update_autograd(self, b: Batch, report: bool) -> dict[str, float]:
-        """The same update as the paper writes it, differentiated by autograd: the readable
-        reference of _update (equal to it bit for bit, tests/sac/test_backprop.py), and the
-        update from pixels, where b["obs"] carries the encoder's graph: the critic's loss
-        trains the encoder, the actor's and alpha's read the features detached."""
-        c = self.cfg
-        alpha = self.log_alpha.detach().exp()
-        next_action, next_log_prob = self.actor.sample(b["next_obs"], self.generator)
-        next_q = torch.min(*self.critic_target(b["next_obs"], next_action))
-        soft_next = next_q - alpha * next_log_prob
-        target = td_target(b["reward"], b["terminated"], soft_next, self._discount(b))
-        with torch.enable_grad():
-            q1, q2 = self.critic(b["obs"], b["action"])
-            critic_loss = 0.5 * (F.mse_loss(q1, target) + F.mse_loss(q2, target))
-            descend(self.critic_optimizer, critic_loss)
-            obs = b["obs"].detach()
-            action, log_prob = self.actor.sample(obs, self.generator)
-            q_pi = torch.min(*self.critic(obs, action))
-            actor_loss = (alpha * log_prob - q_pi).mean()
-            descend(self.actor_optimizer, actor_loss)
-            if c.autotune:
-                descend(
-                    self.alpha_optimizer, alpha_loss(self.log_alpha, log_prob, self.target_entropy)
-                )
-        self._update_critic_targets()
-        if not report:
-            return {}
-        figures = torch.stack(
-            [critic_loss, 0.5 * (q1.mean() + q2.mean()), actor_loss, alpha, -log_prob.mean()]
-        ).tolist()
-        return dict(zip(("loss", "q_mean", "actor_loss", "alpha", "entropy"), figures, strict=True))
+    _fast_update = fast.sac_update
+
+    @torch.no_grad()
+    def _figures(self, critic_loss, q1, q2, actor_loss, alpha, log_prob) -> dict[str, float]:
+        """What learn() reports, in one copy out instead of five .item() calls."""
+        figures = [critic_loss, 0.5 * (q1.mean() + q2.mean()), actor_loss, alpha, -log_prob.mean()]
+        keys = ("loss", "q_mean", "actor_loss", "alpha", "entropy")
+        return dict(zip(keys, torch.stack(figures).tolist(), strict=True))

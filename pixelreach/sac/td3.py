@@ -10,10 +10,10 @@ import torch.nn.functional as F
 
 from pixelreach.agent import register
 from pixelreach.rl import adam, descend, polyak_update, td_target
-from pixelreach.sac.backprop import adam_step, aten, mlp_backward, twin_backward
+from pixelreach.sac import fast
 from pixelreach.sac.base import Batch, OffPolicyAgent
 from pixelreach.sac.config import TD3Config
-from pixelreach.sac.networks import DeterministicActor, TwinQ, mlp_activations
+from pixelreach.sac.networks import DeterministicActor, TwinQ
 
 
 def target_policy_noise(
@@ -60,70 +60,38 @@ class TD3Agent(OffPolicyAgent):
     def _greedy_action(self, actor: torch.nn.Module, obs: torch.Tensor) -> torch.Tensor:
         return actor(obs)
 
-    def _update(self, b: Batch, report: bool) -> dict[str, float]:
-        if self.cfg.backward == "autograd":
-            return self._update_autograd(b, report)
-        # Gradients by hand, as SACAgent's (sac/backprop.py).
-        c, n = self.cfg, b["reward"].shape[0]
-        # smoothing: a clipped-noise neighbourhood of the target action
-        noise = target_policy_noise(
-            b["action"].shape, c.policy_noise, c.noise_clip, self.generator, self.device
-        )
-        next_action = (self.actor_target(b["next_obs"]) + noise).clamp(-1.0, 1.0)
-        next_q = torch.min(*self.critic_target(b["next_obs"], next_action))
-        target = td_target(b["reward"], b["terminated"], next_q, self._discount(b))
-
-        # critic_loss = mse(q1, target) + mse(q2, target)
-        layers = self.critic.activations(b["obs"], b["action"], 2)
-        q = layers[-1].squeeze(-1)
-        one = torch.tensor(1.0, device=q.device)
-        d_q = torch.stack([aten.mse_loss_backward(one, qi, target, 1) for qi in q])
-        self._critic_step(layers, d_q, b["obs"])
-        metrics = {}
-        if report:
-            metrics["loss"] = (F.mse_loss(q[0], target) + F.mse_loss(q[1], target)).item()
-            metrics["q_mean"] = 0.5 * (q[0].mean() + q[1].mean()).item()
-        if self.updates % c.policy_delay == 0:  # delayed: the critic settles between steps
-            # actor_loss = -mean Q1(s, pi(s)), on the critic just updated
-            actor_layers = mlp_activations(self.actor.net, b["obs"])
-            action = torch.tanh(actor_layers[-1])
-            layers = self.critic.activations(b["obs"], action, 1)
-            d_q = torch.full((1, n), -1.0 / n, device=q.device)
-            d_action = twin_backward(self.critic, layers, d_q, False, True)[1][:, self.obs_dim :]
-            d_out = aten.tanh_backward(d_action, action)
-            adam_step(self.actor_optimizer, mlp_backward(self.actor.net, actor_layers, d_out))
-            polyak_update(self.actor_target, self.actor, c.tau)
-            self._update_critic_targets()
-            if report:
-                metrics["actor_loss"] = -layers[-1].squeeze(-1)[0].mean().item()
-        return metrics
-
-    def _update_autograd(self, b: Batch, report: bool) -> dict[str, float]:
-        """The same update as the paper writes it, differentiated by autograd: the readable
-        reference of _update (equal to it bit for bit, tests/sac/test_backprop.py), and the
-        update from pixels: the critic's loss trains the encoder through b["obs"], the actor
-        reads the features detached."""
+    def _target(self, b: Batch) -> torch.Tensor:
+        """The TD target from the smoothed target policy: r + gamma min Q'(s', pi'(s') + noise)."""
         c = self.cfg
         noise = target_policy_noise(
             b["action"].shape, c.policy_noise, c.noise_clip, self.generator, self.device
         )
         next_action = (self.actor_target(b["next_obs"]) + noise).clamp(-1.0, 1.0)
         next_q = torch.min(*self.critic_target(b["next_obs"], next_action))
-        target = td_target(b["reward"], b["terminated"], next_q, self._discount(b))
-        metrics = {}
-        with torch.enable_grad():
-            q1, q2 = self.critic(b["obs"], b["action"])
-            critic_loss = F.mse_loss(q1, target) + F.mse_loss(q2, target)
-            descend(self.critic_optimizer, critic_loss)
+        return td_target(b["reward"], b["terminated"], next_q, self._discount(b))
+
+    def _update(self, b: Batch, report: bool) -> dict[str, float]:
+        """One update as the paper writes it, differentiated by autograd (agent.backward=
+        autograd; fast.td3_update is the same by hand). From pixels the critic's loss trains
+        the encoder through b["obs"]; the actor reads the features detached."""
+        c, metrics = self.cfg, {}
+        with torch.no_grad():
+            target = self._target(b)
+        q1, q2 = self.critic(b["obs"], b["action"])
+        critic_loss = F.mse_loss(q1, target) + F.mse_loss(q2, target)
+        descend(self.critic_optimizer, critic_loss)
+        if report:
+            metrics["loss"] = critic_loss.item()
+            metrics["q_mean"] = 0.5 * (q1.mean() + q2.mean()).item()
+
+        if self.updates % c.policy_delay == 0:  # delayed: the critic settles between steps
+            obs = b["obs"].detach()
+            actor_loss = -self.critic.first(obs, self.actor(obs)).mean()
+            descend(self.actor_optimizer, actor_loss)
+            polyak_update(self.actor_target, self.actor, c.tau)
+            self._update_critic_targets()
             if report:
-                metrics["loss"] = critic_loss.item()
-                metrics["q_mean"] = 0.5 * (q1.mean() + q2.mean()).item()
-            if self.updates % c.policy_delay == 0:
-                obs = b["obs"].detach()
-                actor_loss = -self.critic.first(obs, self.actor(obs)).mean()
-                descend(self.actor_optimizer, actor_loss)
-                polyak_update(self.actor_target, self.actor, c.tau)
-                self._update_critic_targets()
-                if report:
-                    metrics["actor_loss"] = actor_loss.item()
+                metrics["actor_loss"] = actor_loss.item()
         return metrics
+
+    _fast_update = fast.td3_update

@@ -1,11 +1,11 @@
-"""The hand-written updates (sac/backprop.py) against autograd (agent.backward=autograd, the
+"""The hand-written updates (sac/fast.py) against autograd (agent.backward=autograd, the
 losses as the papers write them): from the same agent and the same batches, the same parameters,
 bit for bit, after every update."""
 
 import pytest
 import torch
 
-from pixelreach.sac.backprop import minimum_backward
+from pixelreach.sac.fast import minimum_backward
 
 from .common import ENVS, make_agent, run
 from .point_env import PointGoalEnv
