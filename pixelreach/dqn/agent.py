@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+from contextlib import nullcontext
 from typing import Any
 
 import gymnasium as gym
@@ -28,7 +29,7 @@ from pixelreach.dqn.network import Hidden
 from pixelreach.dqn.quirks import LateTransitions
 from pixelreach.dqn.sampling import component_batch, uses_components
 from pixelreach.dqn.schedule import epsilon_at
-from pixelreach.rl.frames import stack_frames, to_input
+from pixelreach.rl.frames import live_outputs, stack_frames, to_input
 
 
 @register("dqn")
@@ -207,7 +208,10 @@ class DQNAgent(Agent):
         for net in (self.online, self.target):
             if net is not None and not net.training:
                 net.train()
-        loss, q_sa, target = self.td_loss(batch)
+        # the trunk's health from its own pass over s (frames only; the state's is an MLP)
+        watch = live_outputs(self.online.trunk) if len(self.obs_shape) == 3 else nullcontext([])
+        with watch as live:
+            loss, q_sa, target = self.td_loss(batch)
         if c.prioritized:
             td_error = (target - q_sa.detach()).cpu().numpy()
             self.replay.update_priorities(batch["slots"], td_error)  # type: ignore[attr-defined]
@@ -221,7 +225,8 @@ class DQNAgent(Agent):
         if self.averaged is not None:
             frames = batch["frames"] if self.loss.on_sequences else batch["obs"]
             average.follow(self.averaged, self.online, c.eval_ema, lambda: self.loss.input(frames))
-        return {"loss": loss.item(), "q_mean": q_sa.detach().mean().item()}
+        figures = {"loss": loss.item(), "q_mean": q_sa.detach().mean().item()}
+        return figures | ({"encoder_live": live[-1].item()} if live else {})
 
     @property
     def per_beta(self) -> float:

@@ -1,10 +1,11 @@
-"""Image pieces every pixel agent shares: the conv block of its trunk, the uint8-to-float input,
-frame stacks and DrQ's random shift on uint8 (B, H, W, C) batches."""
+"""Image pieces every pixel agent shares: the conv block of its trunk and its live fraction, the
+uint8-to-float input, frame stacks and DrQ's random shift on uint8 (B, H, W, C) batches."""
 
 from __future__ import annotations
 
+import contextlib
 from collections import OrderedDict
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 
 import numpy as np
 import torch
@@ -57,6 +58,31 @@ def trunk_features(trunk: nn.Sequential, in_shape: tuple[int, int, int]) -> int:
     if min(hw) < 1:  # a conv kernel larger than its input
         raise ValueError(f"input {h}x{w} is too small for three 5x5/stride-2 convs (min 29x29)")
     return int(convs[-1].out_channels * hw[0] * hw[1])
+
+
+def live_fraction(hidden: torch.Tensor) -> torch.Tensor:
+    """The fraction of a trunk's outputs (N, features) above 0 for at least one frame of the
+    batch: 0 once a ReLU trunk has died, when its output is one constant for every frame."""
+    return (hidden > 0).any(0).float().mean()
+
+
+@contextlib.contextmanager
+def live_outputs(trunk: nn.Module) -> Iterator[list[torch.Tensor]]:
+    """Within it, the live_fraction of each output ``trunk`` gives with autograd on (an update's
+    own pass, not its no-grad passes over s'), appended to the list it yields: read from the
+    activations the update computes anyway, with no draw and no change to them."""
+    seen: list[torch.Tensor] = []
+
+    def record(module: nn.Module, inputs: object, output: torch.Tensor) -> None:
+        if torch.is_grad_enabled():
+            with torch.no_grad():
+                seen.append(live_fraction(output))
+
+    handle = trunk.register_forward_hook(record)
+    try:
+        yield seen
+    finally:
+        handle.remove()
 
 
 def to_input(frames: np.ndarray, device: torch.device, scale: bool) -> torch.Tensor:

@@ -73,9 +73,10 @@ class OffPolicyConfig:
     encoder_tau: float = 0.05
     """Polyak weight of the online encoder in each update of its target copy (fraction per
     target update); DrQ: 0.05, faster than the critic's."""
-    encoder_activation: str = "relu"
-    """The conv trunk's nonlinearity: "relu" (the DQN's) or "leaky_relu" (slope 0.01 below
-    zero: the trunk cannot die, giving the same output for every frame)."""
+    encoder_activation: str = "leaky_relu"
+    """The conv trunk's nonlinearity: "leaky_relu" (slope 0.01 below zero: the trunk cannot
+    die) or "relu" (the DQN's; one seed in five of reach_sac_pixels' died, giving the same
+    output for every frame, and never learned)."""
 
     def validate(self, prefix: str = "") -> OffPolicyConfig:
         """Raise ConfigError naming the first bad field; return self for chaining."""

@@ -39,8 +39,3 @@ class PixelEncoder(nn.Module):
         # channels_last: the layout the conv kernels are fastest in on the CPU (the DQN's too)
         return self.trunk(frames.contiguous(memory_format=torch.channels_last))
 
-
-def live_fraction(hidden: torch.Tensor) -> torch.Tensor:
-    """The fraction of the trunk's outputs above 0 for at least one frame of the batch: 0 once
-    a ReLU trunk has died, when the features are the same constant for every frame."""
-    return (hidden > 0).any(0).float().mean()

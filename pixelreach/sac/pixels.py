@@ -16,9 +16,9 @@ import torch
 
 from pixelreach import checks
 from pixelreach.rl import polyak_update
-from pixelreach.rl.frames import random_shift, to_input
+from pixelreach.rl.frames import live_fraction, random_shift, to_input
 from pixelreach.sac.config import PIXELS_ONLY, OffPolicyConfig
-from pixelreach.sac.encoder import PixelEncoder, live_fraction
+from pixelreach.sac.encoder import PixelEncoder
 
 
 def is_frames(space: gym.Space) -> bool:

@@ -189,7 +189,7 @@ def test_learning_waits_for_a_batch_and_learning_starts():
     _, results = run(agent, env, 30)
     assert results[:19] == [None] * 19  # steps 1..19 < learning_starts
     assert all(isinstance(r, dict) for r in results[19:])
-    assert set(results[-1]) == {"loss", "q_mean"}
+    assert set(results[-1]) == {"loss", "q_mean", "encoder_live"}  # frames: the trunk's too
     assert agent.updates == 11
     agent = make_agent(env=env, batch_size=8)
     _, results = run(agent, env, 10)

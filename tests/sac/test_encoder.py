@@ -4,8 +4,9 @@ report the fraction of the trunk that is alive."""
 import pytest
 import torch
 
+from pixelreach.rl.frames import live_fraction
 from pixelreach.sac.config import SACConfig
-from pixelreach.sac.encoder import PixelEncoder, live_fraction
+from pixelreach.sac.encoder import PixelEncoder
 
 from .common import AGENTS, make_agent, run
 from .point_env import PixelPointEnv
@@ -59,3 +60,19 @@ def test_an_update_from_pixels_reports_the_live_fraction_of_the_trunk(kind):
     with torch.no_grad():
         agent.pixels.encoder.trunk.conv3.bias.fill_(-100.0)
     assert agent.learn()["encoder_live"] == 0.0
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_a_default_pixel_agents_trunk_pushed_below_zero_still_learns(kind):
+    """The config's default trunk is the leaky one: pushed below 0 from the start, no output
+    is live, yet the critic's loss still reaches the first convolution (a ReLU trunk's would
+    take exact zeros, which leave a fresh Adam's weights where they are)."""
+    env = PixelPointEnv()
+    agent = make_agent(kind, env, learning_starts=16, batch_size=8)
+    trunk = agent.pixels.encoder.trunk
+    with torch.no_grad():
+        trunk.conv3.bias.fill_(-100.0)
+    first = trunk.conv1.weight.clone()
+    _, results = run(agent, env, 20)
+    assert [r["encoder_live"] for r in results if r] == [0.0] * 5
+    assert (trunk.conv1.weight - first).abs().max() > 0

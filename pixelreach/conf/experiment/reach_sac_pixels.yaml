@@ -33,9 +33,7 @@ agent:
   # (docs/agents.md compares them seed by seed)
   policy_average: 0.001  # Polyak weight per update
   feature_dim: 50  # encoder outputs the actor and critics read
-  # A ReLU trunk died (the same output for every frame) within 3,500 updates on the seeds
-  # that never learned; a leaky one cannot (docs/agents.md)
-  encoder_activation: leaky_relu
+  # the trunk: leaky_relu by default; a ReLU one died on the failing seeds (docs/agents.md)
   hidden_sizes: [256, 256]  # units per hidden layer, actor and each critic
   # transitions per update: a 64 x 64 conv update of 32 stacks costs ~35 ms of one AVX2 core
   # (~45 ms with train.keep_heap=false, and 128 stacks ~170 ms then), so 32 is what 30 minutes

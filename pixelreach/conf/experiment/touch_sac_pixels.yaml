@@ -1,6 +1,7 @@
 # @package _global_
 # SAC touching the tube with the gripper, under torque control, from the camera alone, with
-# the pixel learner of +experiment=reach_sac_pixels less its random shift:
+# the pixel learner of +experiment=reach_sac_pixels (its leaky trunk, the default, and its
+# averaged policy) less its random shift and n-step returns:
 #   python train.py +experiment=touch_sac_pixels              (agent=td3: the same for TD3)
 # The report's task, tube and reward; only the control and the learner differ.
 defaults:
@@ -17,6 +18,9 @@ agent:
   # signal. Over seeds 0-4, 4 of 5 touch the tube held-out at 1,200 episodes without it, 2 of 5
   # with a shift of 4 (docs/agents.md).
   augment_shift: 0
+  # Greedy episodes act with an actor and encoder averaged over ~1,000 updates, as
+  # reach_sac_pixels: the evaluations read 1 and 0 by turns with the online actor
+  policy_average: 0.001  # Polyak weight per update
   feature_dim: 50
   hidden_sizes: [256, 256]
   batch_size: 32  # as reach_sac_pixels: what 30 minutes of CPU affords
