@@ -103,6 +103,18 @@ class Agent(abc.ABC):
         return None
 
     @classmethod
+    def headline(cls, cfg: Any) -> str:
+        """The results.json figure a run of ``cfg`` is scored by (its log line, a sweep's
+        objective)."""
+        return "accuracy_last100"
+
+    @classmethod
+    def saved_config(cls, saved: dict[str, Any]) -> dict[str, Any]:
+        """This agent's config as a run saved it, in today's keys; checks.ConfigError for one
+        that today's keys of this agent cannot say. By default, as saved."""
+        return saved
+
+    @classmethod
     def footprint(cls, cfg: Any, env: Any) -> Footprint:
         """What a run of this agent will hold and compute (budget.Footprint), estimated from
         its config and the env's; training refuses one the machine cannot carry. The default
@@ -142,7 +154,7 @@ class Agent(abc.ABC):
         # On the CPU: load_state_dict moves the network state to the device, and the replay
         # stays in host memory rather than passing through the accelerator's.
         state = torch.load(Path(path), map_location="cpu", weights_only=True)
-        cfg = cfg or cls.config_cls(**state["cfg"])
+        cfg = cfg or cls.config_cls(**cls.saved_config(state["cfg"]))
         agent = cls(obs_space, action_space, cfg, device=device, seed=state["seed"])
         agent.load_state_dict(state)
         return agent

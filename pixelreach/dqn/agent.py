@@ -1,11 +1,11 @@
 """The DQN agent: ε-greedy acting, replay, one Huber/TD update per call, exact save/load.
 
-The original agent's bugs are fixed by default: the head and LSTM are trained, transitions are
+The original agent's bugs are fixed: the head and LSTM are trained, transitions are
 (s_t, a_t, r_t, s_{t+1}) from the first step on, terminated transitions don't bootstrap, the
 acting LSTM state advances on every step and LSTM training replays sequences, BatchNorm is in
-eval mode when acting. Each bug comes back with an AgentConfig switch (lazy_head,
-late_transitions, bootstrap_terminal, lstm_greedy_only, bn_train_acting). A target network and
-Double DQN are options; the defaults reproduce the original's choices otherwise.
+eval mode when acting. agent=dqn_original (dqn/original.py) brings each bug back by overriding
+the hooks below. A target network and Double DQN are options; the defaults reproduce the
+original's choices otherwise.
 """
 
 from __future__ import annotations
@@ -25,10 +25,9 @@ from pixelreach.dqn.config import AgentConfig, check_env, divergence_causes
 from pixelreach.dqn.footprint import footprint
 from pixelreach.dqn.loss import TDLoss
 from pixelreach.dqn.network import Hidden
-from pixelreach.dqn.quirks import LateTransitions
 from pixelreach.dqn.sampling import component_batch, uses_components
 from pixelreach.dqn.schedule import epsilon_at
-from pixelreach.rl.frames import stack_frames, to_input
+from pixelreach.rl.frames import stack_frames
 
 
 @register("dqn")
@@ -41,6 +40,7 @@ class DQNAgent(Agent):
     """
 
     config_cls = AgentConfig
+    loss_cls = TDLoss
     actions = "discrete"  # 2·dof moves: a joint up or down (env.control=position, velocity)
     observations = ("pixels", "state")
     divergence_knobs = ("lr", "agent.grad_clip")
@@ -69,7 +69,7 @@ class DQNAgent(Agent):
         self.n_actions = int(action_space.n)
         self.obs_shape = shape
         # Nothing after init draws from torch, so all later randomness is self.rng's.
-        self.online = build.online_network(self.cfg, shape, self.n_actions, self.seed)
+        self.online = self._build_online(shape)
         self.online.to(self.device)
         if self.cfg.channels_last and image:  # the frames from _input already have this layout
             self.online.to(memory_format=torch.channels_last)
@@ -77,15 +77,20 @@ class DQNAgent(Agent):
         self.target = build.frozen_copy(self.online) if c.target_update > 0 else None
         # The evaluation policy's weights: an average of the online ones (cfg.eval_ema).
         self.averaged = build.frozen_copy(self.online) if c.eval_ema > 0 else None
-        self.loss = TDLoss(self.online, self.target, self.cfg, self.device)
+        self.loss = self.loss_cls(self.online, self.target, self.cfg, self.device)
         self.optimizer = build.optimizer(self.cfg, self.online)
         self.rng = np.random.Generator(np.random.PCG64(self.seed))
         self.replay = build.replay(c, shape, obs_space.dtype, self.rng)
-        self._late = LateTransitions(self.replay) if self.cfg.late_transitions else None
+        self.feed = self.replay  # what begin_episode and observe store into (add_first, add)
+        # Whether a random step still runs the network, to move the acting LSTM state.
+        self.forward_on_random = c.use_lstm
         self.steps = 0  # non-greedy act() calls over all episodes (drives ε), never reset
         self.updates = 0  # optimizer steps taken
         self._hidden: Hidden | None = None  # the acting LSTM state, carried through an episode
         self._recent: np.ndarray | None = None  # frame_stack > 1: (k, H, W, C), newest last
+
+    def _build_online(self, shape: tuple[int, ...]) -> torch.nn.Module:
+        return build.online_network(self.cfg, shape, self.n_actions, self.seed)
 
     # ---------------------------------------------------------------- acting
 
@@ -95,15 +100,13 @@ class DQNAgent(Agent):
 
     @property
     def epsilon(self) -> float:
-        """The ε the next exploring act() uses (0 when random actions are disabled)."""
-        if not self.cfg.allow_random:
-            return 0.0
+        """The ε the next exploring act() uses."""
         c = self.cfg
         return epsilon_at(self.steps, c.eps_start, c.eps_end, c.eps_decay)
 
     def _input(self, frames: np.ndarray) -> torch.Tensor:
         """uint8 (..., H, W, C) → float (..., C, H, W) on the device, converted once."""
-        return to_input(frames, self.device, self.cfg.scale_input)
+        return self.loss.input(frames)
 
     def reset_hidden(self) -> None:
         """Zero the acting LSTM state and frame stack (greedy evaluation episodes, which store
@@ -118,10 +121,7 @@ class DQNAgent(Agent):
         """
         self._hidden = None
         self._recent = None
-        if self._late is not None:
-            self._late.begin_episode(obs)
-        else:
-            self.replay.add_first(obs)
+        self.feed.add_first(obs)
 
     def _push_frame(self, obs: np.ndarray) -> np.ndarray:
         """The acting frame stack with ``obs`` as its newest frame, as (H, W, k·C).
@@ -138,18 +138,10 @@ class DQNAgent(Agent):
         """ε-greedy action for ``obs`` (greedy=True: argmax, no exploration, steps unchanged)."""
         if self.cfg.frame_stack > 1:
             obs = self._push_frame(obs)
-        explore = False
-        if not greedy:
-            explore = self.cfg.allow_random and self.rng.random() < self.epsilon
-            self.steps += 1
-        if explore and (not self.cfg.use_lstm or self.cfg.lstm_greedy_only):
-            # lstm_greedy_only: the original skipped the forward pass, and so the state update
+        explore = False if greedy else self._explores()
+        if explore and not self.forward_on_random:
             return int(self.rng.integers(self.n_actions))
-        # Eval mode: BatchNorm running statistics; batch 1 works. The original acted in train
-        # mode, normalising each frame by its own statistics (bn_train_acting).
-        net = self.online if self.averaged is None or not greedy else self.averaged
-        if net.training != self.cfg.bn_train_acting:
-            net.train(self.cfg.bn_train_acting)
+        net = self._acting_net(greedy)
         obs = np.ascontiguousarray(obs)  # torch.from_numpy rejects negative strides
         if not obs.flags.writeable:  # ...and warns on read-only arrays
             obs = obs.copy()
@@ -160,6 +152,19 @@ class DQNAgent(Agent):
             return int(self.rng.integers(self.n_actions))
         return int(q[0].argmax())
 
+    def _explores(self) -> bool:
+        """Whether this exploring step acts at random; counts the step."""
+        explore = self.rng.random() < self.epsilon
+        self.steps += 1
+        return explore
+
+    def _acting_net(self, greedy: bool) -> torch.nn.Module:
+        """The network that acts, in eval mode: BatchNorm's running statistics (batch 1 works)."""
+        net = self.online if self.averaged is None or not greedy else self.averaged
+        if net.training:
+            net.eval()
+        return net
+
     def observe(
         self,
         action: int,
@@ -169,10 +174,7 @@ class DQNAgent(Agent):
         truncated: bool,
     ) -> None:
         """Store the step's transition (terminated stops bootstrapping; truncated does not)."""
-        if self._late is not None:
-            self._late.observe(action, reward, next_obs, terminated, truncated)
-        else:
-            self.replay.add(action, reward, next_obs, terminated, truncated)
+        self.feed.add(action, reward, next_obs, terminated, truncated)
 
     # -------------------------------------------------------------- learning
 
@@ -234,6 +236,12 @@ class DQNAgent(Agent):
         check_env(cfg, env)
 
     @classmethod
+    def saved_config(cls, saved: dict[str, Any]) -> dict[str, Any]:
+        from pixelreach.dqn.original import without_original_keys  # that module imports this
+
+        return without_original_keys(saved)
+
+    @classmethod
     def footprint(cls, cfg: AgentConfig, env: Any) -> Footprint:
         return footprint(cfg, env)
 
@@ -268,8 +276,6 @@ class DQNAgent(Agent):
         }
         state = copy.deepcopy(state)  # tensors are live references otherwise
         state["replay"] = self.replay.state_dict()  # already a copy
-        if self._late is not None:
-            state["late"] = self._late.state_dict()
         return state
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
@@ -287,5 +293,3 @@ class DQNAgent(Agent):
         self.updates = int(state["updates"])
         self.rng.bit_generator.state = state["rng"]  # the replay shares this generator
         self.replay.load_state_dict(state["replay"])
-        if self._late is not None:
-            self._late.load_state_dict(state["late"])

@@ -1,8 +1,9 @@
-"""The agent's networks, optimizer and replay, built from its config (quirks included)."""
+"""The agent's networks, optimizer and replay, built from its config."""
 
 from __future__ import annotations
 
 import copy
+from collections.abc import Callable
 
 import numpy as np
 import torch
@@ -10,16 +11,20 @@ import torch
 from pixelreach.dqn.config import AgentConfig
 from pixelreach.dqn.network import QNetwork
 from pixelreach.dqn.per import PrioritizedReplay
-from pixelreach.dqn.quirks import init_like_torch_0_3
 from pixelreach.dqn.replay import ReplayMemory
 from pixelreach.dqn.state_network import StateQNetwork
 
 
 def online_network(
-    cfg: AgentConfig, obs_shape: tuple[int, ...], n_actions: int, seed: int
+    cfg: AgentConfig,
+    obs_shape: tuple[int, ...],
+    n_actions: int,
+    seed: int,
+    finish: Callable[[QNetwork], None] | None = None,
 ) -> QNetwork | StateQNetwork:
     """The online Q-network for (H, W, C) frames, or for (D,) states an MLP, its weights drawn
-    from ``seed`` without touching the caller's global torch RNG."""
+    from ``seed`` without touching the caller's global torch RNG. ``finish`` runs on the conv
+    network inside the seeded block, so what it draws comes from the same seeded stream."""
     if len(obs_shape) == 1:
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(seed)
@@ -35,25 +40,15 @@ def online_network(
             dueling=cfg.dueling,
             batch_norm=cfg.batch_norm,
         )
-        if cfg.lazy_head:  # frozen: outside the optimizer, no gradient to keep
-            for lazy in (net.head, net.lstm):
-                if lazy is not None:
-                    init_like_torch_0_3(lazy)
-                    lazy.requires_grad_(False)
-    # Train-mode BatchNorm needs more than one value per channel; at batch 1 that is the last
-    # conv map's area.
-    if cfg.bn_train_acting and net.feature_size <= net.trunk.conv3.out_channels:
-        raise ValueError(
-            f"AgentConfig.bn_train_acting needs a last conv map larger than 1x1 (frames of at "
-            f"least 37x37), got {h}x{w} frames"
-        )
+        if finish is not None:
+            finish(net)
     return net
 
 
 def optimizer(cfg: AgentConfig, net: torch.nn.Module) -> torch.optim.Optimizer:
-    """The optimizer over the trainable weights, built after the whole network exists: the
-    original built its head lazily, in the first forward(), after the optimizer, so the head
-    never trained (lazy_head brings that back)."""
+    """The optimizer over the trainable weights (those with requires_grad), built after the
+    whole network exists: the original built its head after the optimizer, so it never
+    trained (agent=dqn_original's lazy_head brings that back)."""
     opt_cls = {"RMSprop": torch.optim.RMSprop, "Adam": torch.optim.Adam}[cfg.optimizer]
     trainable = [p for p in net.parameters() if p.requires_grad]
     # foreach: one fused call over all tensors instead of a Python loop (CPU default is off);

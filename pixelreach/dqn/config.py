@@ -1,5 +1,5 @@
 """The agent's hyperparameters. Defaults are the report's hyperparameters and the original
-agent's choices, with its bugs fixed; the quirk switches bring those bugs back."""
+agent's choices, with its bugs fixed; agent=dqn_original (dqn/original.py) brings those back."""
 
 from __future__ import annotations
 
@@ -32,8 +32,6 @@ class AgentConfig:
     """Asymptotic exploration probability (probability)."""
     eps_decay: float = 200
     """Time constant of the exponential epsilon decay (agent steps)."""
-    allow_random: bool = True
-    """Take random actions at all; False = always greedy (the original's ALLOW_RANDOM)."""
     use_lstm: bool = False
     """Recurrent head: LSTMCell after the conv trunk (the original's USE_LSTM)."""
     lstm_size: int = 32
@@ -49,24 +47,6 @@ class AgentConfig:
     """Hard-sync period of a target network (updates); 0 = no target net (the original)."""
     double_dqn: bool = False
     """Double DQN: the online net picks the next action, the target net evaluates it."""
-    scale_input: bool = True
-    """Divide pixels by 255; False feeds 0-255 as the original did."""
-    # The original agent's bugs, one switch each, all off by default. All on, with
-    # scale_input=False and the other defaults (value clipping, no target net), is the original.
-    lazy_head: bool = False
-    """Never train the head (and LSTM): kept out of the optimizer and given PyTorch 0.3's init,
-    as the original built them in the first forward(), after the optimizer."""
-    late_transitions: bool = False
-    """Store the original's tuples: (s_{t-1}, a_t, s_t, r_t) from an episode's 3rd step on, and
-    a terminated step's tuple twice (the second copy is the one marked terminated)."""
-    bootstrap_terminal: bool = False
-    """Bootstrap every target, terminated ones too: r + gamma max_a Q(s', a) (the original)."""
-    bn_train_acting: bool = False
-    """Act with BatchNorm in train mode: statistics of the single frame, running stats updated
-    (the original; needs a last conv map larger than 1x1, i.e. frames of at least 37x37)."""
-    lstm_greedy_only: bool = False
-    """With use_lstm, the original's LSTM: the acting state advances on greedy steps only, and
-    each update replays single transitions from a zero state (no sequences)."""
     learning_starts: int = 0
     """Agent steps before the first update (agent steps); learning also waits for one batch."""
     frame_stack: int = 1
@@ -165,7 +145,7 @@ class AgentConfig:
                 checks.require(
                     f"{p}{name}", getattr(self, name), not on, "is not supported with use_lstm"
                 )
-        for name in (*QUIRKS, *SPEED_SWITCHES, "dueling", "prioritized", "batch_norm"):
+        for name in (*SPEED_SWITCHES, "dueling", "prioritized", "batch_norm"):
             value = getattr(self, name)
             # a string "false" would switch it on
             checks.require(f"{p}{name}", value, isinstance(value, bool), "must be a bool")
@@ -180,32 +160,10 @@ class AgentConfig:
             f"{p}burn_in", self.burn_in, not self.burn_in or self.use_lstm, "needs use_lstm"
         )
         checks.require(
-            f"{p}bn_train_acting",
-            self.bn_train_acting,
-            not self.bn_train_acting or self.batch_norm,
-            "needs agent.batch_norm=true",
-        )
-        checks.require(
             f"{p}fused_optimizer",
             self.fused_optimizer,
             not self.fused_optimizer or self.optimizer == "Adam",
             "needs optimizer Adam",
-        )
-        # The quirks reproduce the original agent, which had none of the later components.
-        components = {
-            "frame_stack": self.frame_stack != 1,
-            "n_step": self.n_step != 1,
-            "dueling": self.dueling,
-            "augment_shift": self.augment_shift != 0,
-            "prioritized": self.prioritized,
-        }
-        quirk = next((name for name in QUIRKS if getattr(self, name)), None)
-        component = next((name for name, on in components.items() if on), None)
-        checks.require(
-            f"{p}{quirk}",
-            True,
-            not (quirk and component),
-            f"(an original quirk) is not combined with {p}{component}",
         )
         for name in ("batch_size", "learning_starts"):  # a batch, the warm-up: within the replay
             checks.require(
@@ -217,15 +175,6 @@ class AgentConfig:
         return self
 
 
-# The switches that bring back the original agent's bugs (see AgentConfig).
-QUIRKS = (
-    "lazy_head",
-    "late_transitions",
-    "bootstrap_terminal",
-    "bn_train_acting",
-    "lstm_greedy_only",
-)
-
 # Switches that make the update cheaper without changing what it computes (up to rounding).
 SPEED_SWITCHES = ("channels_last", "fused_optimizer", "bf16")
 
@@ -233,13 +182,12 @@ SPEED_SWITCHES = ("channels_last", "fused_optimizer", "bf16")
 MIN_FRAME = 29  # pixels: three 5x5 stride-2 convolutions need at least this much
 
 
-# What needs frames: a stack of frames, a shift within a frame, the conv trunk's LSTM and
-# BatchNorm. A state has its velocities already; these are refused on it, not ignored.
+# What needs frames: a stack of frames, a shift within a frame, the conv trunk's LSTM. A state
+# has its velocities already; these are refused on it, not ignored.
 PIXELS_ONLY = {
     "frame_stack": lambda c: c.frame_stack != 1,
     "augment_shift": lambda c: c.augment_shift != 0,
     "use_lstm": lambda c: c.use_lstm,
-    "bn_train_acting": lambda c: c.bn_train_acting,
 }
 
 
@@ -273,6 +221,4 @@ def divergence_causes(cfg: AgentConfig, env: Any) -> list[str]:
     causes = []
     if cfg.grad_clip == "none":
         causes.append("gradients are not clipped (agent.grad_clip=none)")
-    if not cfg.scale_input and env.obs == "pixels":  # a state is never scaled
-        causes.append("the network sees 0-255 pixels (agent.scale_input=false)")
     return causes

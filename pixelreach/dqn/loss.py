@@ -23,15 +23,13 @@ class TDLoss:
         self, online: QNetwork, target: QNetwork | None, cfg: AgentConfig, device: torch.device
     ) -> None:
         self.online, self.target, self.cfg, self.device = online, target, cfg, device
-        # Train on sequences; the original's LSTM (lstm_greedy_only) saw single transitions.
-        self.on_sequences = cfg.use_lstm and not cfg.lstm_greedy_only
+        self.on_sequences = cfg.use_lstm  # the LSTM trains on stored sequences
 
     def __call__(
         self, batch: dict[str, np.ndarray]
     ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """For a batch from ReplayMemory.sample, or from sample_sequences with use_lstm (then Q
-        and target are flattened over the valid steps; with lstm_greedy_only a sample batch,
-        each transition from a zero LSTM state).
+        """For a batch from ReplayMemory.sample, or from sample_sequences when on_sequences (then
+        Q and target are flattened over the valid steps).
 
         Runs the networks in their current mode; learn() sets train mode, where the no-grad
         s' pass also moves the BatchNorm running statistics (s' frames are the same
@@ -42,7 +40,7 @@ class TDLoss:
 
     def input(self, frames: np.ndarray) -> torch.Tensor:
         """uint8 frames from the replay as the networks' float input on the device."""
-        return to_input(frames, self.device, self.cfg.scale_input)
+        return to_input(frames, self.device, scale=True)
 
     def autocast(self) -> contextlib.AbstractContextManager:
         """bfloat16 autocast for forward passes with cfg.bf16; otherwise nothing at all."""
@@ -60,9 +58,8 @@ class TDLoss:
         return target_next_q.max(dim=-1).values
 
     def _terminated(self, batch: dict[str, np.ndarray]) -> torch.Tensor:
-        """The target mask; all False with bootstrap_terminal (the original never masked)."""
-        terminated = torch.from_numpy(batch["terminated"]).to(self.device)
-        return torch.zeros_like(terminated) if self.cfg.bootstrap_terminal else terminated
+        """The target mask: True where the target does not bootstrap."""
+        return torch.from_numpy(batch["terminated"]).to(self.device)
 
     def _transition_loss(
         self, batch: dict[str, np.ndarray]

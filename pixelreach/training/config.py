@@ -64,9 +64,6 @@ class TrainConfig:
     """Widening per passed evaluation (fraction of the range)."""
     curriculum_threshold: float = 0.8
     """Reach rate on the current range that widens it (fraction)."""
-    original_accuracy: bool = False
-    """Score runs as the original's printout did: cumulative accuracy, a win being a final
-    reward >= REWARD_WIN (env.reward_k); results.json always has both (accuracy_original)."""
     repeats: int = 1
     """Seeds trained in this job, seed..seed+repeats-1, each in seed_<n>/; the job returns
     their mean accuracy (for sweepers that should score a setting over several seeds)."""
@@ -169,8 +166,15 @@ class Config:
         """Rebuild (and re-check) a config saved with dataclasses.asdict; ``agent.kind`` picks
         the agent's dataclass (configs saved before the group are the DQN's)."""
         base = OmegaConf.structured(Config)
-        base.agent = OmegaConf.structured(agents.schema_for(saved.get("agent", {})))
-        return OmegaConf.to_object(OmegaConf.merge(base, saved))
+        agent = saved.get("agent", {})
+        base.agent = OmegaConf.structured(agents.schema_for(agent))
+        cls = agents.AGENTS[agent.get("kind", agents.DEFAULT)]  # schema_for checked the kind
+        saved = {**saved, "agent": cls.saved_config(agent)}
+        # train.original_accuracy, before it became agent=dqn_original's original_accuracy
+        train = {k: v for k, v in saved.get("train", {}).items() if k != "original_accuracy"}
+        printout = saved.get("train", {}).get("original_accuracy", False)
+        checks.require("train.original_accuracy", printout, not printout, MOVED)
+        return OmegaConf.to_object(OmegaConf.merge(base, {**saved, "train": train}))
 
 
 def run_dir_of(resume: str | None, fresh: str) -> str:
@@ -223,6 +227,7 @@ def validate(cfg: DictConfig) -> Config:
     return OmegaConf.to_object(cfg)
 
 
+MOVED = "is agent=dqn_original's agent.original_accuracy now; start the run again with it"
 UNKNOWN = "is not a key of the config (python train.py --cfg job lists them)"
 
 

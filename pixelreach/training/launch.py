@@ -18,7 +18,7 @@ from hydra.utils import to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 
 from pixelreach.checks import ConfigError
-from pixelreach.training import checkpoint, lock, resume, startup, sweep
+from pixelreach.training import agents, checkpoint, lock, resume, startup, sweep
 from pixelreach.training.checkpoint import CheckpointError
 from pixelreach.training.config import Config, validate
 from pixelreach.training.files import write_json
@@ -100,7 +100,7 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
             run_dir, f"{type(err).__name__}: {err}", in_sweep, code=1, detail=traceback.format_exc()
         )
     (run_dir / "failed.json").unlink(missing_ok=True)  # an earlier failure, resumed since
-    key = "accuracy_original" if typed.train.original_accuracy else "accuracy_last100"
+    key = agents.agent_class(typed.agent).headline(typed.agent)
     log.info("%s %.3f after %d episodes (%s)", key, results[key], results["episodes"], run_dir)
     return float(results[key])
 

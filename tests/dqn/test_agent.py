@@ -80,16 +80,6 @@ def test_exploration_rate_matches_epsilon():
     assert same / 2000 == pytest.approx(0.75, abs=0.04)  # 1 - ε + ε/2
 
 
-def test_allow_random_false_is_always_greedy():
-    env = DotLineEnv()
-    agent = make_agent(env=env, eps_start=1.0, eps_end=1.0, allow_random=False)
-    obs, _ = env.reset(seed=0)
-    agent.begin_episode(obs)
-    greedy = agent.act(obs, greedy=True)
-    assert agent.epsilon == 0.0
-    assert all(agent.act(obs) == greedy for _ in range(50))
-
-
 def test_td_target_masks_terminated_only():
     reward = torch.tensor([1.0, 1.0])
     next_value = torch.tensor([2.0, 2.0])
@@ -281,16 +271,17 @@ def test_gradients_are_clipped(mode, bound):
     assert max(seen) > bound / 10  # the clip was active, not a vanishing gradient
 
 
-@pytest.mark.parametrize("lazy_head", [False, True])  # the lazy head has an init of its own
-def test_same_seed_same_agent_and_global_torch_rng_untouched(lazy_head):
+def test_same_seed_same_agent_and_global_torch_rng_untouched(make=None):
+    """``make``: another agent maker (test_quirks.py's lazy head has an init of its own)."""
+    make = make or make_agent
     env = DotLineEnv()
     torch.manual_seed(42)
     expected = torch.rand(1)
     torch.manual_seed(42)
-    a = make_agent(seed=7, env=env, lazy_head=lazy_head)
+    a = make(seed=7, env=env)
     assert torch.equal(torch.rand(1), expected)
-    b = make_agent(seed=7, env=env, lazy_head=lazy_head)
-    c = make_agent(seed=8, env=env, lazy_head=lazy_head)
+    b = make(seed=7, env=env)
+    c = make(seed=8, env=env)
     assert torch.equal(a.online.head.weight, b.online.head.weight)
     assert not torch.equal(a.online.head.weight, c.online.head.weight)
     _, ra = run(a, env, 20)

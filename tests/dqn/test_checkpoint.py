@@ -95,7 +95,7 @@ def data_only(value, where: str = "state") -> None:
         )
 
 
-@pytest.mark.parametrize("extra", [{}, {"use_lstm": True, "late_transitions": True}])
+@pytest.mark.parametrize("extra", [{}, {"use_lstm": True}])  # the original's: test_quirks.py
 def test_state_dict_is_data_only_and_loads_with_weights_only(tmp_path, extra):
     env = DotLineEnv()
     agent = make_agent(env=env, batch_size=4, seq_len=3, target_update=5, **extra)

@@ -92,18 +92,11 @@ def test_nan_is_refused_even_where_clipping_is_off():
         AgentConfig(grad_clip="none", grad_clip_value=float("nan")).validate()
 
 
-def test_acting_in_batch_norm_train_mode_needs_batch_norm():
-    with pytest.raises(ValueError, match=r"^agent.bn_train_acting=True needs agent.batch_norm"):
-        AgentConfig(bn_train_acting=True, batch_norm=False).validate("agent.")
-    AgentConfig(bn_train_acting=True).validate("agent.")
-
-
-@pytest.mark.parametrize("obs, named", [("pixels", True), ("state", False)])
-def test_raw_pixels_are_a_divergence_cause_only_when_the_network_sees_pixels(obs, named):
+@pytest.mark.parametrize("obs", ["pixels", "state"])
+def test_unclipped_gradients_are_a_divergence_cause(obs):
     from pixelreach.dqn.agent import DQNAgent
     from pixelreach.env.config import EnvConfig
 
-    causes = DQNAgent.divergence_causes(AgentConfig(scale_input=False), EnvConfig(obs=obs))
-    assert any("0-255 pixels" in cause for cause in causes) is named
+    assert DQNAgent.divergence_causes(AgentConfig(), EnvConfig(obs=obs)) == []
     unclipped = DQNAgent.divergence_causes(AgentConfig(grad_clip="none"), EnvConfig(obs=obs))
     assert unclipped == ["gradients are not clipped (agent.grad_clip=none)"]

@@ -1,25 +1,45 @@
-"""The original agent's quirks as AgentConfig switches, each off by default."""
+"""agent=dqn_original: the original agent's quirks as OriginalConfig switches on a subclass of
+the fixed DQN, all on by default; off, they are the DQN itself."""
 
 import copy
+import dataclasses
+import inspect
 import math
 
 import numpy as np
 import pytest
 import torch
 
-from pixelreach.dqn import AgentConfig, DQNAgent
-from pixelreach.dqn.config import QUIRKS
+from pixelreach.dqn import AgentConfig, DQNAgent, OriginalConfig, OriginalDQNAgent, build
+from pixelreach.dqn.loss import TDLoss
+from pixelreach.dqn.original import QUIRKS, SWITCHES
+from pixelreach.env.config import EnvConfig
 from tests.golden.trajectories import AGENT_CONFIGS
 
 from .fake_env import DotLineEnv
 from .test_agent import hand_batch, make_agent, run
+from .test_agent import test_same_seed_same_agent_and_global_torch_rng_untouched as same_seed
 from .test_checkpoint import lockstep
 
+# Every switch of the original at the fixed agent's value.
+FIXED = {**dict.fromkeys(QUIRKS, False), "scale_input": True, "original_accuracy": False}
 
-def seeded_run(steps: int = 14, **cfg) -> tuple[list[int], list, DQNAgent]:
-    """The actions, learn() results and the agent after ``steps`` seeded training steps."""
+
+def make_original(seed: int = 0, env=None, **cfg) -> OriginalDQNAgent:
+    """agent=dqn_original with every switch off but those in ``cfg``."""
+    env = env or DotLineEnv()
+    cfg = {"replay_memory": 500, **FIXED, **cfg}
+    return OriginalDQNAgent(
+        env.observation_space, env.action_space, OriginalConfig(**cfg), seed=seed
+    )
+
+
+def seeded_run(steps: int = 14, original: bool = False, **cfg) -> tuple[list[int], list, DQNAgent]:
+    """The actions, learn() results and the agent after ``steps`` seeded training steps
+    (``original``: of agent=dqn_original, switches off but those in ``cfg``)."""
     env = DotLineEnv()
-    agent = make_agent(seed=3, env=env, batch_size=4, seq_len=3, **cfg)
+    make = make_original if original else make_agent
+    agent = make(seed=3, env=env, batch_size=4, seq_len=3, **cfg)
     actions = []
     act = agent.act
     agent.act = lambda obs, greedy=False: actions.append(act(obs, greedy)) or actions[-1]
@@ -28,28 +48,77 @@ def seeded_run(steps: int = 14, **cfg) -> tuple[list[int], list, DQNAgent]:
 
 
 @pytest.mark.parametrize("name", list(AGENT_CONFIGS))
-def test_quirks_spelled_out_as_off_change_nothing(name):
-    """Bit for bit, on one machine: the switches' defaults are the code without them."""
+def test_the_original_with_every_switch_off_is_the_dqn(name):
+    """Bit for bit, on one machine: the subclass's hooks at the fixed values are the DQN's."""
     cfg = AGENT_CONFIGS[name]
     actions, results, agent = seeded_run(**cfg)
-    off_actions, off_results, off_agent = seeded_run(**cfg, **dict.fromkeys(QUIRKS, False))
+    off_actions, off_results, off_agent = seeded_run(original=True, **cfg)
+    assert type(off_agent) is OriginalDQNAgent and off_agent.updates > 0
     assert (actions, results) == (off_actions, off_results)
     for p, q in zip(agent.online.parameters(), off_agent.online.parameters(), strict=True):
         assert torch.equal(p, q)
 
 
-def test_quirks_are_off_by_default_and_must_be_bools():
-    cfg = AgentConfig()
-    assert not any(getattr(cfg, name) for name in QUIRKS)
-    for name in QUIRKS:
+def test_the_switches_are_the_originals_by_default_and_must_be_bools():
+    cfg = OriginalConfig()
+    assert all(getattr(cfg, name) for name in QUIRKS) and not cfg.scale_input
+    assert cfg.allow_random and cfg.original_accuracy
+    for name in SWITCHES:
         with pytest.raises(ValueError, match=f"{name}='false' must be a bool"):
-            AgentConfig(**{name: "false"}).validate()
+            OriginalConfig(**{name: "false"}).validate()
+
+
+def test_the_dqn_has_none_of_the_switches():
+    assert not {f.name for f in dataclasses.fields(AgentConfig)} & set(SWITCHES)
+    with pytest.raises(TypeError):
+        AgentConfig(lazy_head=True)
+    # act, its hooks, the feed, the loss and the network builder name no switch
+    hooked = (DQNAgent.act, DQNAgent._explores, DQNAgent._acting_net, DQNAgent.observe, TDLoss)
+    source = "".join(inspect.getsource(f) for f in (*hooked, build.online_network))
+    assert not [name for name in SWITCHES if name in source]
+
+
+def test_a_quirk_is_not_combined_with_a_later_component():
+    with pytest.raises(ValueError, match=r"^agent.lazy_head=True \(an original quirk\) is not"):
+        OriginalConfig(dueling=True).validate("agent.")
+    make_original(dueling=True, n_step=2)  # all off: the DQN's components are all there
+
+
+def test_acting_in_batch_norm_train_mode_needs_batch_norm():
+    with pytest.raises(ValueError, match=r"^agent.bn_train_acting=True needs agent.batch_norm"):
+        OriginalConfig(bn_train_acting=True, batch_norm=False).validate("agent.")
+    OriginalConfig(bn_train_acting=True).validate("agent.")
+
+
+@pytest.mark.parametrize("obs, named", [("pixels", True), ("state", False)])
+def test_raw_pixels_are_a_divergence_cause_only_when_the_network_sees_pixels(obs, named):
+    causes = OriginalDQNAgent.divergence_causes(OriginalConfig(), EnvConfig(obs=obs))
+    assert any("0-255 pixels" in cause for cause in causes) is named
+    fixed = OriginalConfig(**FIXED, grad_clip="none")
+    assert OriginalDQNAgent.divergence_causes(fixed, EnvConfig(obs=obs)) == [
+        "gradients are not clipped (agent.grad_clip=none)"
+    ]
+
+
+def test_allow_random_false_is_always_greedy():
+    env = DotLineEnv()
+    agent = make_original(env=env, eps_start=1.0, eps_end=1.0, allow_random=False)
+    obs, _ = env.reset(seed=0)
+    agent.begin_episode(obs)
+    greedy = agent.act(obs, greedy=True)
+    assert agent.epsilon == 0.0
+    assert all(agent.act(obs) == greedy for _ in range(50))
+    assert agent.steps == 50
+
+
+def test_the_lazy_head_is_seeded_and_leaves_the_global_rng_alone():
+    same_seed(lambda **kw: make_original(lazy_head=True, **kw))
 
 
 def test_lazy_head_never_trains_the_head_or_lstm_and_inits_like_torch_0_3():
     for use_lstm in (False, True):
         env = DotLineEnv()
-        agent = make_agent(
+        agent = make_original(
             env=env, lazy_head=True, use_lstm=use_lstm, lstm_size=8, batch_size=4, seq_len=3
         )
         net = agent.online
@@ -112,7 +181,7 @@ def named(k: int) -> np.ndarray:
 
 
 def test_late_transitions_store_the_originals_tuples_by_hand():
-    agent = make_agent(late_transitions=True)
+    agent = make_original(late_transitions=True)
     # Episode 1 (frames 1..6), terminated at step 5: steps 1-2 are never stored, steps 3-5
     # store (s_{t-1}, a_t, s_t, r_t), and step 5's tuple comes twice, the copy terminated.
     agent.begin_episode(named(1))
@@ -141,7 +210,7 @@ def test_late_transitions_store_the_originals_tuples_by_hand():
 
 def test_late_transitions_match_the_originals_bookkeeping_over_random_episodes():
     env = DotLineEnv(max_steps=6)
-    agent = make_agent(env=env, late_transitions=True, eps_start=1.0, eps_end=1.0)
+    agent = make_original(env=env, late_transitions=True, eps_start=1.0, eps_end=1.0)
     original = OriginalBookkeeping()
     obs, _ = env.reset(seed=4)
     agent.begin_episode(obs)
@@ -169,7 +238,7 @@ def test_bootstrap_terminal_bootstraps_terminated_transitions_too():
     batch = hand_batch(np.random.default_rng(3))
     assert batch["terminated"].any()
     for quirk in (False, True):
-        agent = make_agent(gamma=0.9, bootstrap_terminal=quirk)
+        agent = make_original(gamma=0.9, bootstrap_terminal=quirk)
         agent.online.eval()
         _, _, target = agent.td_loss(batch)
         with torch.no_grad():
@@ -182,10 +251,10 @@ def test_bootstrap_terminal_bootstraps_terminated_transitions_too():
 
 
 def test_bn_train_acting_normalises_the_acting_frame_by_its_own_statistics():
-    with pytest.raises(ValueError, match="AgentConfig.bn_train_acting"):
-        make_agent(bn_train_acting=True)  # 32x32: the last conv map is 1x1
+    with pytest.raises(ValueError, match="OriginalConfig.bn_train_acting"):
+        make_original(bn_train_acting=True)  # 32x32: the last conv map is 1x1
     env = DotLineEnv(size=40)  # last conv map 2x2
-    agent = make_agent(env=env, bn_train_acting=True, eps_start=0.0, eps_end=0.0)
+    agent = make_original(env=env, bn_train_acting=True, eps_start=0.0, eps_end=0.0)
     obs, _ = env.reset(seed=0)
     agent.begin_episode(obs)
     bn1 = agent.online.trunk.bn1
@@ -202,7 +271,7 @@ def test_bn_train_acting_normalises_the_acting_frame_by_its_own_statistics():
 
 def test_lstm_greedy_only_advances_the_state_on_greedy_steps_and_trains_from_zero():
     env = DotLineEnv()
-    agent = make_agent(
+    agent = make_original(
         env=env, use_lstm=True, lstm_greedy_only=True, lstm_size=8, eps_start=1.0, eps_end=1.0
     )
     obs, _ = env.reset(seed=0)
@@ -240,17 +309,14 @@ def test_lstm_greedy_only_advances_the_state_on_greedy_steps_and_trains_from_zer
 def test_the_original_agent_trains_and_resumes_exactly(tmp_path, use_lstm):
     """Every quirk on at once, mid-episode save and load, then lockstep with the original."""
     env = DotLineEnv(size=40)
-    quirks = dict.fromkeys(QUIRKS, True)
-    cfg = AgentConfig(
-        replay_memory=200, batch_size=4, scale_input=False, use_lstm=use_lstm, **quirks
-    )
-    agent = DQNAgent(env.observation_space, env.action_space, cfg, seed=5)
+    cfg = OriginalConfig(replay_memory=200, batch_size=4, use_lstm=use_lstm)  # all on
+    agent = OriginalDQNAgent(env.observation_space, env.action_space, cfg, seed=5)
     obs, results = run(agent, env, 40, seed=3)
     assert agent.updates > 0 and all(np.isfinite(r["loss"]) for r in results if r)
     path = tmp_path / "agent.pt"
     agent.save(path)
     env_clone = copy.deepcopy(env)
-    clone = DQNAgent.load(path, env.observation_space, env.action_space)
+    clone = OriginalDQNAgent.load(path, env.observation_space, env.action_space)
     assert clone.cfg == agent.cfg
     lockstep(agent, clone, env, env_clone, obs, obs.copy(), 20)
     for p, q in zip(agent.online.parameters(), clone.online.parameters(), strict=True):

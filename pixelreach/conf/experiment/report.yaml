@@ -22,4 +22,3 @@ agent:
   grad_clip_value: 1.0
   target_update: 0
   double_dqn: false
-  scale_input: true

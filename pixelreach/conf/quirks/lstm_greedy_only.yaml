@@ -1,4 +1,12 @@
 # @package _global_
 # One quirk of the original agent on the fixed agent: agent.lstm_greedy_only.
+defaults:
+  - override /agent: dqn_original
 agent:
+  lazy_head: false
+  late_transitions: false
+  bootstrap_terminal: false
+  bn_train_acting: false
   lstm_greedy_only: true
+  scale_input: true
+  original_accuracy: false

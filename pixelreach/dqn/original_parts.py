@@ -1,4 +1,4 @@
-"""The original agent's bookkeeping, for the AgentConfig switches that bring its bugs back."""
+"""The original agent's init and transition bookkeeping, for agent=dqn_original's switches."""
 
 from __future__ import annotations
 
@@ -32,7 +32,8 @@ def init_like_torch_0_3(module: nn.Module) -> None:
 
 
 class LateTransitions:
-    """Feeds ReplayMemory the tuples the original stored (late_transitions).
+    """Feeds ReplayMemory the tuples the original stored (late_transitions), through the same
+    add_first/add calls as the replay's own.
 
     Notation: a_t is chosen from frame s_t, r_t is its reward, s_1 the reset frame. The original
     kept the previous and current frame and the action just chosen, and each reward stored
@@ -53,10 +54,10 @@ class LateTransitions:
         self.curr: np.ndarray | None = None  # s_t, the frame the step's action was chosen from
         self.t = 0  # steps observed in this episode
 
-    def begin_episode(self, obs: np.ndarray) -> None:
+    def add_first(self, obs: np.ndarray) -> None:
         self.prev, self.curr, self.t = None, np.array(obs), 0
 
-    def observe(
+    def add(
         self,
         action: int,
         reward: float,
@@ -65,7 +66,7 @@ class LateTransitions:
         truncated: bool,
     ) -> None:
         if self.curr is None:
-            raise RuntimeError("observe() before begin_episode() of this episode")
+            raise RuntimeError("add() before add_first() of this episode")
         self.t += 1
         if self.t >= 3:
             if self.t == 3:
