@@ -38,4 +38,3 @@ class PixelEncoder(nn.Module):
         """The trunk's flat output (N, 800 at 64 x 64), before the projection."""
         # channels_last: the layout the conv kernels are fastest in on the CPU (the DQN's too)
         return self.trunk(frames.contiguous(memory_format=torch.channels_last))
-
