@@ -14,12 +14,11 @@ env:
   obs: pixels  # the report's 64 x 64 side camera
 agent:
   frame_stack: 3
-  # No random shift: the tube and the camera never move, so exact pixel positions are the
-  # signal. Over seeds 0-4, 4 of 5 touch the tube held-out at 1,200 episodes without it, 2 of 5
-  # with a shift of 4 (docs/agents.md).
+  # no random shift: the tube and the camera never move, so exact pixel positions are the
+  # signal (docs/preset-choices.md)
   augment_shift: 0
-  # Greedy episodes act with an actor and encoder averaged over ~1,000 updates, as
-  # reach_sac_pixels: the evaluations read 1 and 0 by turns with the online actor
+  # greedy episodes act with an averaged actor and encoder, as reach_sac_pixels: the online
+  # actor's evaluations read 1 and 0 by turns (docs/preset-choices.md)
   policy_average: 0.001  # Polyak weight per update
   feature_dim: 50
   hidden_sizes: [256, 256]
@@ -28,8 +27,7 @@ agent:
   replay_size: 40000
   gamma: 0.98
 train:
-  # Episodes end early on a wrong link's contact, so 1,200 of them are ~18,000-19,000 agent
-  # steps (11-14 minutes on one AVX2 core); at 400 neither of two shifted seeds had learned.
+  # episodes end early on a wrong link's contact: 1,200 are ~18,000-19,000 agent steps
   episodes: 1200
   checkpoint_every: 1200
   eval_every: 100  # the report's tube is fixed: each evaluation reads 0 or 1
