@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 # machines; elsewhere pick your own, e.g. `make install TORCH=torch`.
 TORCH  ?= torch==2.13.0
 
-.PHONY: help install test test-slow test-wheel package golden lint format docs docs-serve bench bench-learn study reproduce clean
+.PHONY: help install test test-slow test-wheel package golden lint format docs tables docs-serve bench bench-learn study reproduce clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-12s %s\n", $$1, $$2}'
@@ -30,9 +30,15 @@ package:  ## build the sdist and wheel into dist/ and check their metadata (twin
 	$(BIN)/python -m build --outdir dist . > /dev/null
 	$(BIN)/twine check --strict dist/*
 
-docs:  ## regenerate the config reference, then build the site strictly -> site/
-	$(BIN)/python -m pixelreach.tools.config_reference docs/config-reference.md
+# docsgen/ (the generators of this repository's pages) is not installed: python -m runs it from
+# the repository root.
+docs:  ## regenerate the config reference, check the tables, build the site strictly -> site/
+	$(BIN)/python -m docsgen.config_reference docs/config-reference.md
+	$(BIN)/python -m docsgen.tables --check
 	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict
+
+tables:  ## re-render every results table of README.md and docs/ from docs/data
+	$(BIN)/python -m docsgen.tables
 
 docs-serve:  ## serve the site with live reload on http://127.0.0.1:8000
 	$(BIN)/mkdocs serve
@@ -58,7 +64,8 @@ study:  ## summarise the newest sweep under outputs/multirun (or SWEEP=dir)
 	$(BIN)/pixelreach-study $(or $(SWEEP),latest)
 
 reproduce:  ## the report's sessions, lr study and original agent -> docs/reproduction.md (~10 min)
-	$(BIN)/pixelreach-reproduce --docs
+	$(BIN)/pixelreach-reproduce --out outputs/reproduce
+	$(BIN)/python -m docsgen.reproduction outputs/reproduce
 
 clean:  ## remove caches (keeps outputs/)
 	rm -rf .pytest_cache .ruff_cache build *.egg-info

@@ -9,7 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from pixelreach.tools import tables
+from docsgen import tables
+from pixelreach.tools import table_data
 
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
@@ -94,7 +95,7 @@ def test_a_number_typed_into_a_rows_table_is_caught(tmp_path, monkeypatch):
 
 
 def test_a_rows_table_formats_numbers_and_prints_text_as_it_is():
-    data = tables.rows_table(
+    data = table_data.rows_table(
         [
             "what",
             {"title": "mean ± std", "format": "{:.2f} ± {:.2f}"},
@@ -103,13 +104,13 @@ def test_a_rows_table_formats_numbers_and_prints_text_as_it_is():
         [["a", [0.5, 0.25], 12345], ["b", "never (0/5)", 7]],
         source="a test",
     )
-    assert tables.render_rows(data).splitlines() == [
+    assert table_data.render_rows(data).splitlines() == [
         "| what | mean ± std | n |",
         "|---|---|---|",
         "| a | 0.50 ± 0.25 | 12,345 |",
         "| b | never (0/5) | 7 |",
     ]
-    assert json.loads(tables.dumps(data)) == data
+    assert json.loads(table_data.dumps(data)) == data
 
 
 def test_a_marked_table_without_data_is_an_error(tmp_path, monkeypatch):

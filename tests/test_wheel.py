@@ -53,3 +53,20 @@ def test_the_wheel_trains_evaluates_and_summarises_from_anywhere(tmp_path):
     assert (sweep / "study.md").is_file() and "mean_accuracy" in out.stdout
     site = next((venv / "lib").glob("python*/site-packages"))
     assert (site / "pixelreach" / "conf" / "config.yaml").is_file()
+
+
+def test_the_wheel_and_sdist_hold_the_user_tools_and_no_page_generator(tmp_path):
+    """docsgen/ writes this repository's docs/, which neither distribution carries."""
+    import tarfile
+    import zipfile
+
+    sh(sys.executable, "-m", "build", "--outdir", tmp_path, ROOT, cwd=tmp_path)
+    (wheel,) = tmp_path.glob("pixelreach-*.whl")
+    (sdist,) = tmp_path.glob("pixelreach-*.tar.gz")
+    in_wheel = zipfile.ZipFile(wheel).namelist()
+    with tarfile.open(sdist) as tar:  # pixelreach-<version>/<path>
+        in_sdist = [name.partition("/")[2] for name in tar.getnames()]
+    for names in (in_wheel, in_sdist):
+        assert "pixelreach/tools/table_data.py" in names and "pixelreach/tools/study.py" in names
+        assert [n for n in names if n.startswith("docsgen/")] == []
+        assert "pixelreach/tools/tables.py" not in names

@@ -1,15 +1,17 @@
 """Speed benchmarks: figures printed and written to a JSON file, never asserted in a test.
 
     pixelreach-bench env [--steps N] [--repeats R] [--out PATH]
-    pixelreach-bench learn [--seeds ...] [--jobs 2] [--docs] [-- train.py overrides]
-    pixelreach-bench sac [--seeds ...] [--episodes 300] [--docs] [-- train.py overrides]
-    pixelreach-bench sac-pixels [--seeds ...] [--steps 3000] [--docs]  (see bench_sac_pixels.py)
+    pixelreach-bench learn [--seeds ...] [--jobs 2] [--table PATH] [-- train.py overrides]
+    pixelreach-bench sac [--seeds ...] [--episodes 300] [--table PATH] [-- train.py overrides]
+    pixelreach-bench sac-pixels [--seeds ...] [--steps 3000] [--table PATH]  (bench_sac_pixels)
     pixelreach-bench learner [--repeats 5] [--no-sb3] [--no-lstm]   (see bench_learner.py)
-    pixelreach-bench backward [--repeats 7] [--updates 200]          (see bench_backward.py)
+    pixelreach-bench backward [--repeats 7] [--updates 200] [--table PATH]  (bench_backward)
     pixelreach-bench shortest [--random 20] [--runs RUN ...] [-- train.py overrides]
 
 ``env`` is bench_env.py's; each subcommand is a ``cmd_*`` function registered in
-:func:`build_parser`.
+:func:`build_parser`. ``--table PATH`` also writes the figures as a results table's data
+(pixelreach/tools/table_data.py), for a page that shows them: in this repository
+``--table docs/data/<name>.json``, then ``python -m docsgen.tables``.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from pixelreach.tools import table_data
 from pixelreach.tools.bench_env import bench_env, machine_info, now
 from pixelreach.training.files import write_json
 
@@ -84,12 +87,10 @@ def cmd_learn(args: argparse.Namespace) -> int:
     print_learn(report)
     print(f"  wrote {write_json(report, args.out)}")
     failed = [r for r in report["runs"] if "error" in r]
-    if args.docs and failed:
-        print(f"  not written to docs/: {len(failed)} runs failed", file=sys.stderr)
-    elif args.docs:  # the committed data, and every table rendered from it
-        from pixelreach.tools import tables
-
-        print(f"  wrote {tables.save('learn', report)} and re-rendered its tables")
+    if args.table and failed:
+        print(f"  {args.table} not written: {len(failed)} runs failed", file=sys.stderr)
+    elif args.table:  # the whole report: a table renderer of its own reads it
+        print(f"  wrote {table_data.write(report, args.table)}")
     return 1 if failed else 0
 
 
@@ -107,11 +108,10 @@ def cmd_sac(args: argparse.Namespace) -> int:
     report = {**report, "when": now(), "machine": machine_info()}
     print_sac(report)
     print(f"  wrote {write_json(report, out)}")
-    if args.docs:  # the committed data of docs/lesson.md's table, and the table rendered
-        from pixelreach.tools import tables
+    if args.table:  # the rows of docs/lesson.md's table
         from pixelreach.tools.bench_sac import docs_table
 
-        print(f"  wrote {tables.save('sac-sb3', docs_table(report))} and re-rendered its tables")
+        print(f"  wrote {table_data.write(docs_table(report, args.table), args.table)}")
     return 0
 
 
@@ -138,9 +138,7 @@ def build_parser() -> argparse.ArgumentParser:
     learn.add_argument("--episodes-gripper", type=int, default=300)
     learn.add_argument("--objectives", nargs="+", default=["arm", "gripper"])
     learn.add_argument("--out", default="outputs/bench/learn.json", help="JSON file to write")
-    learn.add_argument(
-        "--docs", action="store_true", help="also write docs/data/learn.json and its tables"
-    )
+    table_data.add_flag(learn, "the report")
     learn.add_argument("overrides", nargs="*", help="extra train.py overrides, after --")
     learn.set_defaults(func=cmd_learn)
 
@@ -150,9 +148,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--episodes", type=int, default=300, help="our episodes; SB3 gets as many steps"
     )
     sac.add_argument("--out", default="outputs/bench/sac.json", help="JSON file to write")
-    sac.add_argument(
-        "--docs", action="store_true", help="also write docs/data/sac-sb3.json and its tables"
-    )
+    table_data.add_flag(sac, "a row per seed and the medians")
     sac.add_argument("overrides", nargs="*", help="train.py overrides after +experiment=reach_sac")
     sac.set_defaults(func=cmd_sac)
 

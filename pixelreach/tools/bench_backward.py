@@ -1,7 +1,7 @@
 """What the hand-written gradients buy: one SAC or TD3 update with agent.backward=manual against
 agent.backward=autograd, side by side in one process.
 
-    pixelreach-bench backward [--repeats 7] [--updates 200] [--docs]
+    pixelreach-bench backward [--repeats 7] [--updates 200] [--table PATH]
 
 Each agent is built on the torque arm's state spaces (7 numbers in, 2 torques out) at
 +experiment=reach_sac's sizes (64-64 networks, batch 128) and at the papers' (256-256, batch
@@ -98,9 +98,9 @@ def add_parser(sub) -> None:
     p.add_argument("--repeats", type=int, default=7, help="interleaved repeats (default 7)")
     p.add_argument("--updates", type=int, default=200, help="updates per timed block")
     p.add_argument("--out", default="outputs/bench/backward.json", help="JSON file to write")
-    p.add_argument(
-        "--docs", action="store_true", help="also write docs/data/backward.json and its tables"
-    )
+    from pixelreach.tools.table_data import add_flag
+
+    add_flag(p, "the report")
     p.set_defaults(func=cmd_backward)
 
 
@@ -110,8 +110,8 @@ def cmd_backward(args) -> int:
     report = bench_backward(args.repeats, args.updates)
     print_backward(report)
     print(f"  wrote {write_json(report, args.out)}")
-    if args.docs:
-        from pixelreach.tools import tables
+    if args.table:
+        from pixelreach.tools import table_data
 
-        print(f"  wrote {tables.save('backward', report)} and re-rendered its tables")
+        print(f"  wrote {table_data.write(report, args.table)}")
     return 0

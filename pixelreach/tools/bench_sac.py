@@ -202,7 +202,7 @@ def bench_sac(
     }
 
 
-# The columns of docs/data/sac-sb3.json (``pixelreach-bench sac --docs``), a rows table.
+# The columns of docs/data/sac-sb3.json (``pixelreach-bench sac --table``), a rows table.
 DOCS_COLUMNS = [
     "seed",
     {"title": "steps (both)", "format": "{:,}"},
@@ -216,9 +216,9 @@ DOCS_COLUMNS = [
 ]
 
 
-def docs_table(report: dict) -> dict:
+def docs_table(report: dict, table: str = "PATH") -> dict:
     """One row per seed and a row of medians, as docs/lesson.md shows them."""
-    from pixelreach.tools.tables import rows_table
+    from pixelreach.tools.table_data import rows_table
 
     rows = []
     for r in report["runs"]:
@@ -252,7 +252,8 @@ def docs_table(report: dict) -> dict:
         DOCS_COLUMNS,
         rows,
         source=f"pixelreach-bench sac --seeds {' '.join(map(str, settings['seeds']))} "
-        f"--episodes {settings['episodes_ours']} --docs ({' '.join(settings['overrides'])})",
+        f"--episodes {settings['episodes_ours']} --table {table} "
+        f"({' '.join(settings['overrides'])})",
         machine=machine.get("cpu") or machine.get("processor", "not recorded"),
         when=report.get("when", "not recorded"),
     )

@@ -1,7 +1,7 @@
 """SAC from pixels side by side: four arms on one task, with the same seeds and agent steps.
 
     pixelreach-bench sac-pixels [--seeds 0 1 2] [--steps 3000] [--preset reach_sac_pixels]
-                                [--docs] [-- train.py overrides]
+                                [--table PATH] [-- train.py overrides]
 
 The arms:
 
@@ -199,9 +199,9 @@ def summary_line(r: dict) -> str:
     )
 
 
-def docs_table(report: dict) -> dict:
+def docs_table(report: dict, table: str = "PATH") -> dict:
     """One row per arm: medians over the seeds with their ranges, and where the time went."""
-    from pixelreach.tools.tables import rows_table
+    from pixelreach.tools.table_data import rows_table
 
     runs, arms = report["runs"], report["summary"]["arms"]
     rows = []
@@ -226,7 +226,7 @@ def docs_table(report: dict) -> dict:
         ],
         rows,
         source=f"pixelreach-bench sac-pixels --seeds {' '.join(map(str, st['seeds']))} "
-        f"--steps {st['steps']} --preset {st['preset']} --docs",
+        f"--steps {st['steps']} --preset {st['preset']} --table {table}",
         note=f"{st['steps']:,} agent steps per arm and seed, {len(st['seeds'])} seeds, one torch "
         f"thread, {heap_words(st.get('keep_heap'))}; speedup of pixels over SB3 CnnPolicy, median "
         f"{report['summary']['speedup_median']:.2f}×",
@@ -248,9 +248,9 @@ def add_parser(sub) -> None:
     p.add_argument("--steps", type=int, default=3000, help="agent steps per arm and seed")
     p.add_argument("--preset", default="reach_sac_pixels", help="the +experiment to run")
     p.add_argument("--out", default="outputs/bench/sac-pixels.json", help="JSON file to write")
-    p.add_argument(
-        "--docs", action="store_true", help="also write docs/data/sac-pixels.json and its tables"
-    )
+    from pixelreach.tools.table_data import add_flag
+
+    add_flag(p, "a row per arm")
     p.add_argument("overrides", nargs="*", help="train.py overrides after the preset")
     p.set_defaults(func=cmd_sac_pixels)
 
@@ -272,8 +272,8 @@ def cmd_sac_pixels(args) -> int:
         print(f"  {arm:<18} {figures_}")
     print(f"  speedup over SB3 {s['speedup_median']:.2f}x (target >= {TARGET_SPEEDUP}x)")
     print(f"  wrote {write_json(report, args.out)}")
-    if args.docs:
-        from pixelreach.tools import tables
+    if args.table:
+        from pixelreach.tools import table_data
 
-        print(f"  wrote {tables.save('sac-pixels', docs_table(report))} and re-rendered its tables")
+        print(f"  wrote {table_data.write(docs_table(report, args.table), args.table)}")
     return 0

@@ -1,7 +1,6 @@
 """The report reproduced from one command: its sessions, its lr study, the original agent's.
 
-    pixelreach-reproduce [--out outputs/reproduce] [--docs] [--students] [--stage NAME]
-                                                         (or: make reproduce)
+    pixelreach-reproduce [--out outputs/reproduce] [--students] [--stage NAME]
 
 Runs, through the installed training app (Hydra multiruns, two jobs at a time):
   objective1   objective=arm,      seeds 0-4, 200 episodes (the report: > 95 % after ~100 runs)
@@ -9,9 +8,10 @@ Runs, through the installed training app (Hydra multiruns, two jobs at a time):
   lr_study     the report's Table 3 with the fixed agent: lr 0.1 / 0.01 / 0.001 x 5 seeds x 100
   lr_original  the same with every quirk of the original agent on (+quirks=all)
   students     with --students: the other ports' published settings (+student=...), seed 0
-then writes <out>/reproduction.md with its figures; --docs also copies them to docs/ and writes
-the page's tables to docs/data/reproduction-*.json (pixelreach.tools.tables). Every run is
-seeded, so a second run prints the same numbers.
+then writes <out>/reproduction.md with its figures, and its tables' data to
+<out>/data/reproduction-*.json (pixelreach.tools.table_data). Every run is seeded, so a second
+run prints the same numbers. (In the repository, ``make reproduce`` also publishes the run into
+docs/ with ``python -m docsgen.reproduction <out>``.)
 """
 
 from __future__ import annotations
@@ -30,8 +30,8 @@ import yaml
 from tqdm import tqdm
 
 from pixelreach.tools.bench_env import cpu_name, now
-from pixelreach.tools.reproduce_page import Run, data, figures, page
-from pixelreach.training.files import write_bytes, write_json, write_text
+from pixelreach.tools.reproduce_report import Run, figures, write_report
+from pixelreach.training.files import write_json
 from pixelreach.training.metrics import episodes_to, rolling_accuracy
 
 SEEDS = "0,1,2,3,4"
@@ -197,7 +197,6 @@ def main(argv: list[str] | None = None) -> int:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--out", default="outputs/reproduce", help="where runs and page go")
-    parser.add_argument("--docs", action="store_true", help="also copy the page into docs/")
     parser.add_argument("--reuse", action="store_true", help="only rebuild the page from --out")
     parser.add_argument(
         "--students", action="store_true", help="also run the student ports' presets (seed 0)"
@@ -226,8 +225,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = table3(read_runs(out / "lr_study"), read_runs(out / "lr_original"))
     pictures = figures(obj1, obj2, rows, out)
     ports = students(read_runs(out / "students") if (out / "students").is_dir() else [])
-    text = page(head, rows, pictures, ports)
-    md = write_text(text + "\n", out / "reproduction.md")
+    md = write_report(head, rows, ports, pictures, out, now(), cpu_name())
     write_json(
         {
             "headline": head,
@@ -246,15 +244,6 @@ def main(argv: list[str] | None = None) -> int:
             f"   fixed {r['fixed']:.3f} ± {r['fixed_std']:.3f}   original {r['original']:.3f} ± "
             f"{r['original_std']:.3f}"
         )
-    if args.docs:
-        from pixelreach.tools import tables
-
-        for path in (md, *pictures):
-            write_bytes(path.read_bytes(), Path("docs") / path.name)
-        when, machine = now(), cpu_name()
-        named = data(head, rows, ports).items()
-        tables.save_all({name: {**t, "when": when, "machine": machine} for name, t in named})
-        print("  copied reproduction.md and its figures to docs/, its tables to docs/data/")
     print(f"  wrote {md} in {time.perf_counter() - started:.0f} s")
     return 0
 

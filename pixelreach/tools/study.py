@@ -14,9 +14,10 @@ preset some runs named and others spelled out, is dropped), and writes study.md,
 study.csv, accuracy_last100.png and success_ma50.png into the sweep directory, and
 eval_reach_rate.png with the eval columns when the runs evaluated on held-out targets
 (train.eval_every), and the median of evaluate.py's reach rates where it was run on the jobs
-(their eval_clean.json). Failed, unfinished and missing jobs are named, never fatal. ``--docs NAME``
-also writes the table to docs/data/NAME.json, from which the pages that mark ``table:NAME``
-render it (pixelreach.tools.tables).
+(their eval_clean.json). Failed, unfinished and missing jobs are named, never fatal.
+``--table PATH`` also writes the table as a results table's data (pixelreach.tools.table_data):
+in this repository ``--table docs/data/NAME.json``, from which ``python -m docsgen.tables``
+renders the pages that mark ``table:NAME``.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from pixelreach.tools import table_data
 from pixelreach.tools.jobs import Job, read_job
 from pixelreach.tools.study_figures import write_figures
 from pixelreach.tools.study_heldout import heldout_columns, mean
@@ -166,12 +168,16 @@ def write_tables(summary: dict, sweep_dir: Path) -> tuple[Path, Path]:
 
 
 def docs_table(
-    summary: dict, sweep_dir: Path, columns: list[str] | None = None, note: str | None = None
+    summary: dict,
+    sweep_dir: Path,
+    columns: list[str] | None = None,
+    note: str | None = None,
+    table: str = "PATH",
 ) -> dict:
-    """study.md's table as a rows table (pixelreach.tools.tables), for ``--docs NAME``: the
+    """study.md's table as a rows table (pixelreach.tools.table_data), for ``--table``: the
     grouping keys and ``columns`` (every column when None), ``note`` kept beside it."""
-    from pixelreach.tools import tables
     from pixelreach.tools.bench_env import cpu_name, now
+    from pixelreach.tools.table_data import rows_table
 
     rows = summary["rows"]
     cols = list(dict.fromkeys(c for r in rows for c in r))
@@ -185,10 +191,10 @@ def docs_table(
     def cell(v, c):
         return v if isinstance(v, float) or (isinstance(v, int) and c not in floats) else _fmt(v)
 
-    return tables.rows_table(
+    return rows_table(
         [{"title": c, "format": "{:.3f}"} if c in floats else c for c in cols],
         [[cell(r.get(c), c) for c in cols] for r in rows],
-        source=f"pixelreach-study {sweep_dir} --docs",
+        source=f"pixelreach-study {sweep_dir} --table {table}",
         when=now(),
         machine=cpu_name(),
         **({"note": note} if note else {}),
@@ -212,15 +218,11 @@ def main(argv=None) -> int:
     parser.add_argument(
         "--ignore", nargs="+", default=[], metavar="KEY", help="swept keys not to group by"
     )
+    table_data.add_flag(parser, "the table")
     parser.add_argument(
-        "--docs",
-        metavar="NAME",
-        help="also write the table to docs/data/NAME.json and re-render the pages that show it",
+        "--columns", nargs="+", metavar="COLUMN", help="with --table: only these columns"
     )
-    parser.add_argument(
-        "--columns", nargs="+", metavar="COLUMN", help="with --docs: only these columns"
-    )
-    parser.add_argument("--note", help="with --docs: a note kept with the data (the command...)")
+    parser.add_argument("--note", help="with --table: a note kept with the data (the command...)")
     parser.add_argument(
         "--budget-minutes",
         type=float,
@@ -255,15 +257,13 @@ def main(argv=None) -> int:
     print(md.read_text(), end="")
     figures = ", ".join(p.name for p in write_figures(summary, sweep))
     print(f"wrote {sweep}/study.md, study.csv, {figures}")
-    if args.docs:
-        from pixelreach.tools import tables
-
+    if args.table:
         try:
-            data = docs_table(summary, sweep, args.columns, args.note)
+            data = docs_table(summary, sweep, args.columns, args.note, args.table)
         except ValueError as err:
             print(f"error: {err}", file=sys.stderr)
             return 2
-        print(f"wrote {tables.save(args.docs, data)} and its tables")
+        print(f"wrote {table_data.write(data, args.table)}")
     return 0
 
 

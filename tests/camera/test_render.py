@@ -5,9 +5,9 @@ import dataclasses
 import numpy as np
 import pytest
 
+from docsgen.tube_pixels import FIELD
+from docsgen.tube_pixels import WRIST as WRIST_CAMERA
 from pixelreach.camera import carried, project
-from pixelreach.tools.tube_pixels import FIELD
-from pixelreach.tools.tube_pixels import WRIST as WRIST_CAMERA
 
 TUBE_RGB = np.array([0.01, 0.5, 0.5]) * 255  # (2.55, 127.5, 127.5) before shading
 

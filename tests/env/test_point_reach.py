@@ -235,7 +235,7 @@ def test_step_seconds_sets_speeds_physics_and_fps(make_env):
 def goal_pixels(env) -> list[np.ndarray]:
     """For each evaluation placement, where the frame changes when only the goal moves away,
     after checking that those pixels are the goal's green (not an arm part or the ground)."""
-    from pixelreach.tools.tube_pixels import goal_mask
+    from docsgen.tube_pixels import goal_mask
 
     masks = []
     for i, placement in enumerate(env.evaluation_placements(25, seed=2026)):

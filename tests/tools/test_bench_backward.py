@@ -6,9 +6,11 @@ from pixelreach.tools.bench import main
 
 
 def test_the_backward_benchmark_writes_both_paths_of_both_agents(tmp_path, capsys):
-    out = tmp_path / "backward.json"
-    assert main(["backward", "--repeats", "1", "--updates", "2", "--out", str(out)]) == 0
+    out, table = tmp_path / "backward.json", tmp_path / "data" / "backward.json"
+    argv = ["backward", "--repeats", "1", "--updates", "2", "--out", str(out)]
+    assert main([*argv, "--table", str(table)]) == 0
     report = json.loads(out.read_text())
+    assert json.loads(table.read_text()) == report  # the table's renderer reads the whole report
     assert set(report["manual_speedup"]) == {
         f"{kind} {size}" for kind in ("sac", "td3") for size in ("reach_sac", "papers")
     }

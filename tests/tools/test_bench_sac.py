@@ -61,10 +61,11 @@ def test_a_bad_override_is_one_line_and_writes_nothing(tmp_path, capsys):
     assert not out.parent.exists()
 
 
-def test_docs_writes_a_row_per_seed_and_the_medians_in_the_committed_tables_columns():
+def test_table_writes_a_row_per_seed_and_the_medians_in_the_committed_tables_columns():
     import json
 
-    from pixelreach.tools import tables
+    from docsgen import tables
+    from pixelreach.tools.table_data import render_rows
 
     def side(sps, cpu, reach, held, episodes):
         return {
@@ -94,6 +95,6 @@ def test_docs_writes_a_row_per_seed_and_the_medians_in_the_committed_tables_colu
     data = bench_sac.docs_table(report)
     committed = json.loads((tables.DATA / "sac-sb3.json").read_text())
     assert data["columns"] == committed["columns"]  # the docs table keeps its shape
-    lines = tables.render_rows(data).splitlines()
+    lines = render_rows(data).splitlines()
     assert lines[2] == "| 0 | 12,175 | 84 | 35 | 2.41× | 2.43× | 0.87 / 0.88 | 0.87 / 0.99 | 358 |"
     assert lines[3].startswith("| **median** |  | **84** | **35** | **2.41×** | **2.43×** |")

@@ -8,8 +8,8 @@ import pytest
 from hydra import compose, initialize_config_module
 from omegaconf import OmegaConf
 
+from docsgen import config_reference
 from pixelreach.env.registry import CONTROLS
-from pixelreach.tools import config_reference
 from pixelreach.training import agents
 from pixelreach.training.config import leaf_keys, register
 

@@ -7,8 +7,10 @@ import sys
 import numpy as np
 import pytest
 
+from docsgen import reproduction, tables
 from pixelreach.tools.reproduce import STUDENTS, TABLE3, cumulative, headline, students, table3
-from pixelreach.tools.reproduce_page import Run, student_lines
+from pixelreach.tools.reproduce_report import Run, students_table, write_report
+from pixelreach.tools.table_data import render_rows
 
 
 def run(wins, lr=None, accuracy=None) -> Run:
@@ -47,39 +49,64 @@ def test_students_are_measured_at_their_reported_episode_and_unrun_ones_say_so()
     assert rows["s2h_arm"]["pixelreach"] == pytest.approx(0.8)  # 80 wins in its first 100
     assert rows["s2h_arm"]["pixelreach_episodes"] == 100
     assert "pixelreach" not in rows["s2h_gripper"]
-    table = "\n".join(student_lines(list(rows.values())))
+    table = render_rows(students_table(list(rows.values())))
     assert "80.0% at episode 100" in table and table.count("| not run |") == 3
 
 
-def test_the_pages_tables_are_marked_and_rendered_from_the_data_it_writes(tmp_path, monkeypatch):
-    from pathlib import Path
+HEAD = [("objective 1 eventually over 95 % (last 100)", "> 95 %", "99.8% ± 0.4%")]
+ROWS = [
+    {
+        "lr": lr,
+        "report": v,
+        "report_as_failure": 1 - v,
+        "report_std": s,
+        "fixed": 0.5,
+        "fixed_std": 0.1,
+        "original": 0.4,
+        "original_std": 0.2,
+    }  # fmt: skip
+    for lr, (v, s) in TABLE3.items()
+]
+TABLE3_LINE = "| 0.01 | 0.198 | 0.802 | 0.185 | 0.500 ± 0.100 | 0.400 ± 0.200 |"
 
-    from pixelreach.tools import tables
-    from pixelreach.tools.reproduce_page import data, page
 
-    head = [("objective 1 eventually over 95 % (last 100)", "> 95 %", "99.8% ± 0.4%")]
-    rows = [
-        {
-            "lr": lr,
-            "report": v,
-            "report_as_failure": 1 - v,
-            "report_std": s,
-            "fixed": 0.5,
-            "fixed_std": 0.1,
-            "original": 0.4,
-            "original_std": 0.2,
-        }  # fmt: skip
-        for lr, (v, s) in TABLE3.items()
-    ]
-    ports = students([])
-    text = page(head, rows, [Path("a.png"), Path("b.png"), Path("c.png")], ports)
-    named = data(head, rows, ports)
-    assert set(tables.MARKER.findall(text)) == set(named)
-    monkeypatch.setattr(tables, "DATA", tmp_path)
-    for name, table in named.items():
-        (tmp_path / f"{name}.json").write_text(tables.dumps(table))
-    assert tables.rendered(text) == text
-    assert "| 0.01 | 0.198 | 0.802 | 0.185 | 0.500 ± 0.100 | 0.400 ± 0.200 |" in text
+def finished_run(out):
+    """What pixelreach-reproduce leaves in ``out``: its report, tables' data and figures."""
+    pictures = [out / name for name in reproduction.PICTURES]
+    for path in pictures:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(b"a png")
+    return write_report(HEAD, ROWS, students([]), pictures, out, "2026-12-24", "a CPU")
+
+
+def test_the_run_writes_each_tables_data_and_a_report_that_shows_them(tmp_path):
+    md = finished_run(tmp_path)
+    written = {p.stem: json.loads(p.read_text()) for p in (tmp_path / "data").glob("*.json")}
+    assert set(written) == set(reproduction.TABLES)
+    assert written["reproduction-table3"]["machine"] == "a CPU"
+    text = md.read_text()
+    assert TABLE3_LINE in text and text.count("| not run |") == len(STUDENTS)
+    assert all(f"({name})" in text for name in reproduction.PICTURES)
+
+
+def test_the_committed_page_is_what_the_generator_writes_from_the_committed_data():
+    assert reproduction.main(["--check"]) == 0
+    assert reproduction.PAGE.read_text() == reproduction.page()
+
+
+def test_a_run_is_published_into_docs_and_its_tables_rendered(tmp_path, monkeypatch):
+    docs = tmp_path / "docs"
+    monkeypatch.setattr(tables, "DATA", docs / "data")
+    monkeypatch.setattr(tables, "pages", lambda: [docs / "reproduction.md"])
+    monkeypatch.setattr(reproduction, "PAGE", docs / "reproduction.md")
+    (docs / "data").mkdir(parents=True)
+    assert reproduction.main([str(tmp_path / "no-run")]) == 2  # nothing half-published
+    assert list((docs / "data").iterdir()) == []
+    finished_run(tmp_path / "out")
+    assert reproduction.main([str(tmp_path / "out")]) == 0
+    assert TABLE3_LINE in (docs / "reproduction.md").read_text()
+    assert (docs / reproduction.PICTURES[0]).read_bytes() == b"a png"
+    assert reproduction.main(["--check"]) == 0
 
 
 @pytest.mark.slow
@@ -93,3 +120,5 @@ def test_the_pipeline_writes_the_page(tmp_path):
     assert "Table 3" in page and (out / "reproduction_phases.png").stat().st_size > 1000
     data = json.loads((out / "reproduction.json").read_text())
     assert len(data["table3"]) == 3 and all(r["fixed_runs"] == 5 for r in data["table3"])
+    assert reproduction.publish  # the run is what docsgen.reproduction takes
+    assert sorted(p.stem for p in (out / "data").glob("*.json")) == sorted(reproduction.TABLES)

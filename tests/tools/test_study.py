@@ -46,7 +46,10 @@ def test_sweep_with_a_failing_point_is_summarised(tmp_path, capsys):
         and "agent.lr" in json.loads((failed[0] / "failed.json").read_text())["error"]
     )
 
-    assert study_main([str(sweep)]) == 0
+    table = tmp_path / "tables" / "lrs.json"
+    assert study_main([str(sweep), "--table", str(table)]) == 0
+    data = json.loads(table.read_text())  # the table's data, where --table said
+    assert data["source"] == f"pixelreach-study {sweep} --table {table}" and len(data["rows"]) == 3
     with open(sweep / "study.csv") as f:
         rows = list(csv.DictReader(f))
     assert [r["lr"] for r in rows] == ["0.01", "0.001", "-1"]  # one row per swept value
@@ -61,8 +64,9 @@ def test_sweep_with_a_failing_point_is_summarised(tmp_path, capsys):
     assert "| lr |" in capsys.readouterr().out
 
 
-def test_docs_writes_the_study_table_as_data_that_renders_it(tmp_path, monkeypatch):
-    from pixelreach.tools import study, tables
+def test_table_writes_the_study_table_as_data_that_renders_it(tmp_path, monkeypatch):
+    from docsgen import tables
+    from pixelreach.tools import study, table_data
 
     rows = [
         {"lr": "0.1", "mean_accuracy": 0.0456, "runs": 5, "mean_episodes_to_80": None},
@@ -71,15 +75,16 @@ def test_docs_writes_the_study_table_as_data_that_renders_it(tmp_path, monkeypat
     summary = {"rows": rows, "jobs": [], "missing": 0}
     md, _ = study.write_tables(summary, tmp_path)
     data = study.docs_table(summary, tmp_path)
-    assert tables.render_rows(data) == md.read_text().strip()
-    # --docs NAME: the data file, and the page that marks it re-rendered from it
+    assert table_data.render_rows(data) == md.read_text().strip()
+    # --table PATH: the data file where it was asked for, and a page that marks it renders it
+    path = table_data.write(data, tmp_path / "data" / "lrs.json")
+    assert json.loads(path.read_text())["rows"][0][1] == 0.0456
     page = tmp_path / "page.md"
     page.write_text("<!-- table:lrs -->\nstale\n<!-- /table:lrs -->\n")
     monkeypatch.setattr(tables, "DATA", tmp_path / "data")
     monkeypatch.setattr(tables, "pages", lambda: [page])
-    tables.save("lrs", data)
+    tables.refresh()
     assert md.read_text().strip() in page.read_text()
-    assert json.loads((tmp_path / "data" / "lrs.json").read_text())["rows"][0][1] == 0.0456
 
 
 @pytest.mark.slow  # 16 s of a second sweep; the default suite keeps the failing-point one

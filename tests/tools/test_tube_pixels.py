@@ -1,4 +1,4 @@
-"""The tube's pixels, as tools/tube_pixels.py finds them: what changes without the tube."""
+"""The tube's pixels, as docsgen/tube_pixels.py finds them: what changes without the tube."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
-from pixelreach.tools.tube_pixels import CAMERAS, FIELD, tube_mask
+from docsgen.tube_pixels import CAMERAS, FIELD, tube_mask
 
 
 @pytest.mark.parametrize("name", list(CAMERAS)[:3])

@@ -16,8 +16,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from docsgen.config_reference import rows
 from pixelreach.agent import AGENTS
-from pixelreach.tools.config_reference import rows
 from pixelreach.training import agents, preflight
 from pixelreach.training.config import Config
 from pixelreach.training.loop import train

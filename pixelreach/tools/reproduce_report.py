@@ -1,4 +1,6 @@
-"""The reproduction page's figures and markdown (pixelreach-reproduce writes them)."""
+"""What pixelreach-reproduce writes beside its runs: the figures, the tables' data
+(<out>/data/reproduction-*.json) and <out>/reproduction.md with both. This repository's page,
+docs/reproduction.md, is published from them by ``python -m docsgen.reproduction <out>``."""
 
 from __future__ import annotations
 
@@ -7,11 +9,15 @@ from pathlib import Path
 
 import numpy as np
 
-from pixelreach.tools.tables import render_rows, rows_table
-from pixelreach.training.files import atomic_path
+from pixelreach.tools.table_data import render_rows, rows_table, write
+from pixelreach.training.files import atomic_path, write_text
 from pixelreach.training.metrics import rolling_accuracy
 
-SOURCE = "pixelreach-reproduce --docs (make reproduce)"
+# How the committed tables were made: the runs, then their publication into docs/.
+SOURCE = (
+    "pixelreach-reproduce{flags} --out outputs/reproduce, then "
+    "python -m docsgen.reproduction outputs/reproduce (make reproduce)"
+)
 
 # The report's three phases of objective 2's moving-average curve (episodes).
 PHASES = ((1, 45, "exploration"), (45, 100, "transition"), (100, None, "plateau"))
@@ -128,7 +134,7 @@ def headline_table(head: list[tuple[str, str, str]]) -> dict:
     return rows_table(
         ["the report says", "its number", "pixelreach (fixed agent, 5 seeds)"],
         [list(row) for row in head],
-        source=SOURCE + ": objective1 and objective2",
+        source=SOURCE.format(flags="") + ": objective1 and objective2",
     )
 
 
@@ -154,7 +160,7 @@ def table3_table(rows: list[dict]) -> dict:
             ]
             for r in rows
         ],
-        source=SOURCE + ": lr_study and lr_original",
+        source=SOURCE.format(flags="") + ": lr_study and lr_original",
     )
 
 
@@ -170,8 +176,11 @@ def students_table(ports: list[dict]) -> dict:
     return rows_table(
         ["preset", "they report", "pixelreach, seed 0 (same measure)", "last-100 at the end"],
         rows,
-        source=SOURCE + " --students: students",
+        source=SOURCE.format(flags=" --students") + ": students",
     )
+
+
+TITLES = ("The report's results", "Table 3, under both readings", "Other ports' settings")
 
 
 def data(head: list[tuple[str, str, str]], rows: list[dict], ports: list[dict]) -> dict:
@@ -183,63 +192,20 @@ def data(head: list[tuple[str, str, str]], rows: list[dict], ports: list[dict]) 
     }
 
 
-def _marked(name: str, table: dict) -> list[str]:
-    return [f"<!-- table:{name} -->", render_rows(table), f"<!-- /table:{name} -->"]
-
-
-def page(
-    head: list[tuple[str, str, str]], rows: list[dict], pictures: list[Path], ports: list[dict]
-) -> str:
-    tables = data(head, rows, ports)
-    lines = [
-        "# The report reproduced",
-        "",
-        "Made by `pixelreach-reproduce --docs` (`make reproduce`): every figure is the mean ± "
-        "standard deviation over seeds 0–4 of this machine's runs; the report's numbers are "
-        "quoted from its text. A second run gives the same numbers (seeded, CPU). Its tables are "
-        "rendered from docs/data/reproduction-*.json, which the same command writes.",
-        "",
-        "## The report's results",
-        "",
-        *_marked("reproduction-headline", tables["reproduction-headline"]),
-        "",
-        f"![accuracy]({pictures[0].name})",
-        "",
-        f"![phases]({pictures[1].name})",
-        "",
-        "## Table 3, under both readings",
-        "",
-        *_marked("reproduction-table3", tables["reproduction-table3"]),
-    ]
-    lines += ["", f"![table 3]({pictures[2].name})", ""]
-    return "\n".join(lines + student_lines(ports))
-
-
-def student_lines(ports: list[dict]) -> list[str]:
-    lines = [
-        "## Other ports' settings",
-        "",
-        "Presets of the published settings of other ports that met the project's rubric "
-        "(`python train.py +student=<name>`), each on the project template's agent (its quirks "
-        "on) and reward (`reward=linear`). Measured with `pixelreach-reproduce --students`, "
-        "seed 0 only: one run each.",
-        "",
-        *_marked("reproduction-students", students_table(ports)),
-    ]
-    return lines + ["", *NOT_EXPRESSED, ""]
-
-
-# The ports whose published settings pixelreach's parameters cannot express, and why.
-NOT_EXPRESSED = [
-    "`s2h_gripper` ships as a preset but is not run here: a batch of 256 through an LSTM of 256 "
-    "costs ~30x the report's update, hours on a 2-core machine.",
-    "",
-    "Not expressible, so no preset: croomjm's (a reward per touched link, +50 for the gripper "
-    "base and +5 for link2, and a timeout of -1 unlike the ground's -10), mitsunami's (an "
-    "interim reward of WIN(1 - tanh d) minus an x-offset term, and a ground penalty from the "
-    "gripper's and the tube's x), kjames88's (an interim reward quadratic in the distance, "
-    "minus a step cost and a penalty when the distance grew, and wrong-contact penalties per "
-    "link) and luisfelipewb's (+1/-2 on the sign of the low-passed approach, and a timeout "
-    "penalty apart from the loss). Each would need a reward mode of its own; `reward=linear` "
-    "covers the template's reward, which S2H-Mobile and lwohlhart tuned.",
-]
+def write_report(
+    head: list[tuple[str, str, str]],
+    rows: list[dict],
+    ports: list[dict],
+    pictures: list[Path],
+    out: Path,
+    when: str,
+    machine: str,
+) -> Path:
+    """<out>/data/<name>.json for each table (stamped with ``when`` and ``machine``), and
+    <out>/reproduction.md: the tables and the figures, for reading the run where it is."""
+    lines = ["# The report reproduced", ""]
+    for (name, table), title in zip(data(head, rows, ports).items(), TITLES, strict=True):
+        write({**table, "when": when, "machine": machine}, out / "data" / f"{name}.json")
+        lines += [f"## {title}", "", render_rows(table), ""]
+    lines += [f"![{p.stem}]({p.name})" for p in pictures]
+    return write_text("\n".join(lines) + "\n", out / "reproduction.md")

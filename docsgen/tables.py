@@ -1,22 +1,19 @@
-"""Results tables rendered from committed data, never typed: each table of a page sits between
-``<!-- table:<name> -->`` and ``<!-- /table:<name> -->`` and is rendered from docs/data/<name>.json
-by the command that wrote that file: ``pixelreach-bench learn --docs`` (``learn``),
-``pixelreach-bench backward --docs`` (``backward``), ``pixelreach-bench sac --docs``
-(``sac-sb3``), ``pixelreach-reproduce --docs`` (``reproduction-*``) and
-``pixelreach-study <sweep> --docs NAME``. The other data files hold figures that were typed into
-the pages before this module existed, moved here as they were; their ``source`` names the
-command that made them.
+"""This repository's results tables, rendered from committed data, never typed: each table of a
+page sits between ``<!-- table:<name> -->`` and ``<!-- /table:<name> -->`` and is rendered from
+docs/data/<name>.json. The user tools write such a file where ``--table`` says
+(``pixelreach-bench learn --table docs/data/learn.json``, ``pixelreach-bench backward``,
+``sac`` and ``sac-pixels``, ``pixelreach-study <sweep> --table docs/data/NAME.json``);
+``python -m docsgen.reproduction`` publishes pixelreach-reproduce's. The other data files hold
+figures that were typed into the pages before the tables were rendered, moved here as they were;
+their ``source`` names the command that made them.
 
-A data file with ``columns`` and ``rows`` is a *rows table* (:func:`render_rows`), the form every
-table without a renderer of its own takes: each column a title and an optional ``format`` (a
-``str.format`` template, given a number or, for a cell of several numbers, a list), each row one
-cell per column, a string cell printed as it is. Its other keys say where the figures came from
-and are not rendered: ``source`` (the command), ``machine``, ``when`` (where it was recorded),
-``note``, and ``first_committed`` (the commit, and its date, whose page first held the table's
+A data file with ``columns`` and ``rows`` is a rows table (pixelreach/tools/table_data.py), the
+form every table without a renderer of its own takes. Besides what that module describes, a data
+file may say ``first_committed`` (the commit, and its date, whose page first held the table's
 first row as it reads now).
 
-    python -m pixelreach.tools.tables            # re-render every table of README.md and docs/
-    python -m pixelreach.tools.tables --check    # exit 1, naming the page, if one is stale
+    python -m docsgen.tables            # re-render every table of README.md and docs/ (make tables)
+    python -m docsgen.tables --check    # exit 1, naming the page, if one is stale
 """
 
 from __future__ import annotations
@@ -28,7 +25,10 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
+from pixelreach.tools.table_data import dumps, render_rows
+
+# docsgen lives in the repository, beside docs/, and is never installed: its own place finds it.
+ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "docs" / "data"
 
 
@@ -100,31 +100,6 @@ def render_backward(report: dict) -> str:
     return "\n".join(lines)
 
 
-def _cell(value, column: dict) -> str:
-    if isinstance(value, str):
-        return value
-    fmt = column.get("format", "{}")
-    return fmt.format(*value) if isinstance(value, list) else fmt.format(value)
-
-
-def render_rows(data: dict) -> str:
-    """A rows table: a header of the columns' titles, then one line per row."""
-    columns = [{"title": c} if isinstance(c, str) else c for c in data["columns"]]
-    lines = ["| " + " | ".join(c["title"] for c in columns) + " |", "|" + "---|" * len(columns)]
-    for row in data["rows"]:
-        if len(row) != len(columns):
-            raise ValueError(f"a row of {len(row)} cells under {len(columns)} columns: {row}")
-        lines.append(
-            "| " + " | ".join(_cell(v, c) for v, c in zip(row, columns, strict=True)) + " |"
-        )
-    return "\n".join(lines)
-
-
-def rows_table(columns: list, rows: list[list], **meta) -> dict:
-    """The data of a rows table, for :func:`save`: ``meta`` says where its figures came from."""
-    return {**meta, "columns": columns, "rows": rows}
-
-
 # Tables with a renderer of their own; every other name is a rows table.
 RENDERERS: dict[str, Callable[[dict], str]] = {"learn": render_learn, "backward": render_backward}
 MARKER = re.compile(r"<!-- table:([\w-]+) -->")
@@ -173,22 +148,9 @@ def refresh(check: bool = False) -> list[Path]:
     return stale
 
 
-def dumps(data: dict) -> str:
-    """JSON for a data file: a rows table keeps its keys' order, one column or row a line."""
-    if "rows" not in data:
-        return json.dumps(data, indent=1, sort_keys=True) + "\n"
-
-    def item(key: str, value) -> str:
-        if key not in ("columns", "rows"):
-            return f" {json.dumps(key)}: {json.dumps(value, ensure_ascii=False)}"
-        inner = ",\n".join("  " + json.dumps(v, ensure_ascii=False) for v in value)
-        return f' "{key}": [\n{inner}\n ]'
-
-    return "{\n" + ",\n".join(item(k, v) for k, v in data.items()) + "\n}\n"
-
-
 def save(name: str, report: dict) -> Path:
-    """Commit-ready data for table ``name`` (docs/data/<name>.json), and every page re-rendered."""
+    """Commit-ready data for table ``name`` (docs/data/<name>.json), and every page re-rendered
+    (for this repository's own generators: tube_pixels, reproduction)."""
     return save_all({name: report})[0]
 
 
@@ -203,7 +165,7 @@ def save_all(reports: dict[str, dict]) -> list[Path]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m pixelreach.tools.tables")
+    parser = argparse.ArgumentParser(prog="python -m docsgen.tables")
     parser.add_argument("--check", action="store_true", help="fail if a page's table is stale")
     args = parser.parse_args(argv)
     stale = refresh(check=args.check)

@@ -1,7 +1,7 @@
 """The README's pictures, made by the code they describe.
 
-python -m pixelreach.tools.figures frame docs/frame.png      # what the agent sees, and a big view
-python -m pixelreach.tools.figures curves outputs/bench/learn.json docs/learning.png
+python -m docsgen.figures frame docs/frame.png      # what the agent sees, and a big view
+python -m docsgen.figures curves outputs/bench/learn.json docs/learning.png
 """
 
 from __future__ import annotations
@@ -70,7 +70,7 @@ def curves_figure(bench_json: Path, path: Path) -> Path:
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(prog="python -m pixelreach.tools.figures")
+    parser = argparse.ArgumentParser(prog="python -m docsgen.figures")
     sub = parser.add_subparsers(dest="what", required=True)
     f = sub.add_parser("frame", help="a camera frame as the agent sees it")
     f.add_argument("out", type=Path)

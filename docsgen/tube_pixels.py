@@ -1,8 +1,8 @@
 """How many pixels the 2-D field's tube covers in each camera tried, and a frame of each; with
 ``--goal``, the same for the point task's goal sphere (what SAC from pixels must see).
 
-    python -m pixelreach.tools.tube_pixels docs/task2d_tube_frames.png --docs
-    python -m pixelreach.tools.tube_pixels docs/point_goal_frames.png --goal --docs
+    python -m docsgen.tube_pixels docs/task2d_tube_frames.png --docs
+    python -m docsgen.tube_pixels docs/point_goal_frames.png --goal --docs
 
 For each camera and each of the task's evaluation placements (the arm at rest), the tube's
 pixels are those that change when the tube is taken out of the scene. Its width is the widest
@@ -19,6 +19,7 @@ import numpy as np
 
 from pixelreach.camera import upscale, write_png
 from pixelreach.env import PixelReachEnv
+from pixelreach.tools.table_data import rows_table
 from pixelreach.training.files import atomic_path
 
 FIELD = {  # the 2-D field as +experiment=task_2d sets it
@@ -129,7 +130,6 @@ def measure(placements: int = 25, seed: int = 2026) -> tuple[list[dict], list[np
 
 
 def table(rows: list[dict], goal: bool = False) -> dict:
-    from pixelreach.tools import tables
     from pixelreach.tools.bench_env import now
 
     what, task = ("goal", "the point task") if goal else ("tube", "+experiment=task_2d")
@@ -139,7 +139,7 @@ def table(rows: list[dict], goal: bool = False) -> dict:
     def spread(values: list[int]) -> list[float]:
         return [float(np.median(values)), min(values), max(values)]
 
-    return tables.rows_table(
+    return rows_table(
         [
             "camera",
             {"title": f"{what} width, pixels: median (min-max)", "format": "{:.0f} ({}–{})"},
@@ -147,7 +147,7 @@ def table(rows: list[dict], goal: bool = False) -> dict:
             {"title": "placements where it is hidden", "format": "{}"},
         ],
         [[r["camera"], spread(r["widths"]), spread(r["areas"]), r["areas"].count(0)] for r in rows],
-        source=f"python -m pixelreach.tools.tube_pixels {figure_path}{flag} --docs",
+        source=f"python -m docsgen.tube_pixels {figure_path}{flag} --docs",
         note=f"the 25 held-out placements of {task}, the arm at rest",
         when=now(),
     )
@@ -176,7 +176,7 @@ def main(argv=None) -> int:
     for row in data["rows"]:
         print(" | ".join(str(c) for c in row))
     if args.docs:
-        from pixelreach.tools import tables
+        from docsgen import tables
 
         tables.save("point-goal-pixels" if args.goal else "task2d-tube-pixels", data)
     return 0
