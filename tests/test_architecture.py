@@ -31,6 +31,9 @@ def test_every_module_of_each_subpackage_is_on_the_page():
             stem = path.stem
             if stem != "__init__" and not (named(stem) or named(path.name)):
                 missing.append(f"{sub}/{path.name}")
+    for path in (ROOT / "docsgen").glob("*.py"):  # the page generators, beside the package
+        if path.stem != "__init__" and not (named(path.stem) or named(path.name)):
+            missing.append(f"docsgen/{path.name}")
     assert missing == []
 
 
@@ -44,4 +47,5 @@ def test_the_page_names_nothing_that_is_gone():
     package = ROOT / "pixelreach"
     for path in re.findall(r"\b(\w+\.py)\b", PAGE):
         hits = [*package.rglob(path), *ROOT.glob(path), *(ROOT / "tests").rglob(path)]
+        hits += [*(ROOT / "docsgen").glob(path)]
         assert hits, f"{path} is on the page but not in the repository"
