@@ -24,7 +24,9 @@ def _comments(path: Path) -> list[tuple[int, str]]:
 
 @pytest.mark.parametrize("path", PRESETS, ids=lambda p: str(p.relative_to(PACKAGE)))
 def test_a_preset_comment_keeps_no_result(path: Path) -> None:
-    found = [f"{path.name}:{i}:{text.strip()}" for i, text in _comments(path) if RESULT.search(text)]
+    found = [
+        f"{path.name}:{i}:{text.strip()}" for i, text in _comments(path) if RESULT.search(text)
+    ]
     assert not found, "results belong in docs/preset-choices.md:\n" + "\n".join(found)
 
 

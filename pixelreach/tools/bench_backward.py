@@ -1,7 +1,7 @@
 """What the hand-written gradients buy: one SAC or TD3 update with agent.backward=manual against
 agent.backward=autograd, side by side in one process.
 
-    pixelreach-bench backward [--repeats 7] [--updates 200] [--obs state|pixels] [--docs]
+    pixelreach-bench backward [--repeats 7] [--updates 200] [--obs state|pixels] [--table PATH]
 
 Each agent is built on the torque arm's state spaces (7 numbers in, 2 torques out) at
 +experiment=reach_sac's sizes (64-64 networks, batch 128) and at the papers' (256-256, batch
@@ -117,25 +117,20 @@ def add_parser(sub) -> None:
         "--obs", choices=("state", "pixels"), default="state", help="the agents' observation"
     )
     p.add_argument("--out", default="outputs/bench/backward.json", help="JSON file to write")
-    p.add_argument(
-        "--docs",
-        action="store_true",
-        help="also write docs/data/backward.json and its tables (state only)",
-    )
+    from pixelreach.tools.table_data import add_flag
+
+    add_flag(p, "the report")
     p.set_defaults(func=cmd_backward)
 
 
 def cmd_backward(args) -> int:
     from pixelreach.training.files import write_json
 
-    if args.docs and args.obs != "state":  # the docs' table is the state's
-        print("pixelreach-bench backward: --docs needs --obs state")
-        return 2
     report = bench_backward(args.repeats, args.updates, args.obs)
     print_backward(report)
     print(f"  wrote {write_json(report, args.out)}")
-    if args.docs:
-        from pixelreach.tools import tables
+    if args.table:
+        from pixelreach.tools import table_data
 
-        print(f"  wrote {tables.save('backward', report)} and re-rendered its tables")
+        print(f"  wrote {table_data.write(report, args.table)}")
     return 0
