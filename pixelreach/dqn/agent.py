@@ -22,7 +22,7 @@ import torch
 from pixelreach.agent import Agent, UpdatesStopped, register
 from pixelreach.budget import Footprint
 from pixelreach.dqn import average, build
-from pixelreach.dqn.config import AgentConfig, check_env, divergence_causes
+from pixelreach.dqn.config import AgentConfig, check_env, divergence_causes, without_original_keys
 from pixelreach.dqn.footprint import footprint
 from pixelreach.dqn.loss import TDLoss
 from pixelreach.dqn.network import Hidden
@@ -242,8 +242,6 @@ class DQNAgent(Agent):
 
     @classmethod
     def saved_config(cls, saved: dict[str, Any]) -> dict[str, Any]:
-        from pixelreach.dqn.original import without_original_keys  # that module imports this
-
         return without_original_keys(saved)
 
     @classmethod

@@ -10,6 +10,14 @@ from pixelreach import checks
 
 OPTIMIZERS = ("RMSprop", "Adam")
 GRAD_CLIPS = ("value", "norm", "none")
+# The original's bugs, one switch each of agent=dqn_original (dqn/original.py).
+QUIRKS = (
+    "lazy_head",
+    "late_transitions",
+    "bootstrap_terminal",
+    "bn_train_acting",
+    "lstm_greedy_only",
+)
 
 
 @dataclass
@@ -222,3 +230,17 @@ def divergence_causes(cfg: AgentConfig, env: Any) -> list[str]:
     if cfg.grad_clip == "none":
         causes.append("gradients are not clipped (agent.grad_clip=none)")
     return causes
+
+
+def without_original_keys(saved: dict[str, Any]) -> dict[str, Any]:
+    """A DQN config saved before the original agent had its own class, without the switches
+    it then carried at their fixed values; ConfigError for one set to the original's."""
+    fixed = {**dict.fromkeys(QUIRKS, False), "allow_random": True, "scale_input": True}
+    kept = dict(saved)
+    for name, value in fixed.items():
+        if name in kept and kept.pop(name) != value:
+            raise checks.ConfigError(
+                f"agent.{name}={saved[name]!r} is agent=dqn_original's now: this run was saved "
+                f"before it, as agent=dqn; start it again with agent=dqn_original"
+            )
+    return kept

@@ -28,20 +28,12 @@ from pixelreach import checks
 from pixelreach.agent import register
 from pixelreach.dqn import build
 from pixelreach.dqn.agent import DQNAgent
-from pixelreach.dqn.config import AgentConfig
+from pixelreach.dqn.config import QUIRKS, AgentConfig
 from pixelreach.dqn.loss import TDLoss
 from pixelreach.dqn.network import QNetwork
 from pixelreach.dqn.original_parts import LateTransitions, init_like_torch_0_3
 from pixelreach.rl.frames import to_input
 
-# The bugs, one switch each (allow_random and scale_input are choices, not bugs).
-QUIRKS = (
-    "lazy_head",
-    "late_transitions",
-    "bootstrap_terminal",
-    "bn_train_acting",
-    "lstm_greedy_only",
-)
 SWITCHES = ("allow_random", "scale_input", "original_accuracy", *QUIRKS)
 # Components the original never had, so no quirk is combined with them.
 COMPONENTS = {
@@ -208,17 +200,3 @@ class OriginalDQNAgent(DQNAgent):
         super().load_state_dict(state)
         if self._late is not None:
             self._late.load_state_dict(state["late"])
-
-
-def without_original_keys(saved: dict[str, Any]) -> dict[str, Any]:
-    """A DQN config saved before the original agent had its own class, without the switches
-    it then carried at their fixed values; ConfigError for one set to the original's."""
-    fixed = {**dict.fromkeys(QUIRKS, False), "allow_random": True, "scale_input": True}
-    kept = dict(saved)
-    for name, value in fixed.items():
-        if name in kept and kept.pop(name) != value:
-            raise checks.ConfigError(
-                f"agent.{name}={saved[name]!r} is agent=dqn_original's now: this run was saved "
-                f"before it, as agent=dqn; start it again with agent=dqn_original"
-            )
-    return kept

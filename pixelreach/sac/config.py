@@ -59,9 +59,10 @@ class OffPolicyConfig:
     greedy episodes act with (fraction per update; sac/average.py); 0 = greedy episodes act
     with the online actor. Training never reads the copies."""
     backward: str = "manual"
-    """How an update's gradients are computed: "manual" (sac/backprop.py, the fast default) or
-    "autograd" (the losses as the papers write them; the same numbers, bit for bit). From
-    pixels the update is always autograd's: the encoder's backward is a convolution's."""
+    """How an update's gradients are computed: "manual" (sac/fast.py, the default: faster from
+    the state) or "autograd" (sac.py's and td3.py's readable update; the same numbers, bit for
+    bit). From pixels, manual writes the MLPs' gradients by hand and autograd carries them on
+    through the encoder's convolutions."""
     # From pixels only (env.obs=pixels; a state refuses values other than these defaults)
     frame_stack: int = 1
     """Frames stacked as channels, newest last (frames): 3 shows velocities; 1 = one frame."""

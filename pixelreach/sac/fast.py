@@ -4,7 +4,7 @@ At these sizes (two hidden layers of 64 units, batches of 128) an update spends 
 the autograd engine and in the optimizers' bookkeeping than in arithmetic. So these updates
 run without autograd: each backward below calls the aten kernels that autograd's backward
 would call, in the order it would call them, and gives the same numbers bit for bit as the
-readable updates in sac.py and td3.py (tests/sac/test_backprop.py checks whole updates). From
+readable updates in sac.py and td3.py (tests/sac/test_fast.py checks whole updates). From
 pixels only the MLPs' gradients are by hand: d loss / d features goes on through the
 convolutions by autograd (critic_step).
 
@@ -23,10 +23,8 @@ from torch import nn
 from pixelreach.rl import polyak_update
 from pixelreach.sac.networks import Draw, SquashedGaussianActor, TwinQ, mlp_activations
 
-if TYPE_CHECKING:  # the agents import this module
+if TYPE_CHECKING:  # sac.py and td3.py import this module, so it names only their base
     from pixelreach.sac.base import Batch, OffPolicyAgent
-    from pixelreach.sac.sac import SACAgent
-    from pixelreach.sac.td3 import TD3Agent
 
 aten = torch.ops.aten
 
@@ -151,7 +149,7 @@ def critic_step(
 
 
 @torch.no_grad()  # every gradient below is written out; autograd only for critic_step's convs
-def sac_update(agent: SACAgent, b: Batch, report: bool) -> dict[str, float]:
+def sac_update(agent: OffPolicyAgent, b: Batch, report: bool) -> dict[str, float]:
     """SACAgent._update by hand: each loss as its forward value, its derivatives after it."""
     c, n = agent.cfg, b["reward"].shape[0]
     alpha = agent.log_alpha.detach().exp()
@@ -192,7 +190,7 @@ def sac_update(agent: SACAgent, b: Batch, report: bool) -> dict[str, float]:
 
 
 @torch.no_grad()
-def td3_update(agent: TD3Agent, b: Batch, report: bool) -> dict[str, float]:
+def td3_update(agent: OffPolicyAgent, b: Batch, report: bool) -> dict[str, float]:
     """TD3Agent._update by hand, as sac_update."""
     c, n = agent.cfg, b["reward"].shape[0]
     target = agent._target(b)

@@ -20,7 +20,7 @@ _LOG_SQRT_2PI = 0.5 * math.log(2.0 * math.pi)
 
 def mlp_activations(net: nn.Sequential, x: torch.Tensor) -> list[torch.Tensor]:
     """``net(x)`` by the same ops, keeping the input and every layer's output: [x, relu(z1),
-    ..., z_out]; sac/backprop.py differentiates through them."""
+    ..., z_out]; sac/fast.py differentiates through them."""
     layers = [x]
     for module in net:
         if isinstance(module, nn.Linear):
@@ -90,7 +90,7 @@ class SquashedGaussianActor(nn.Module):
         return draw.action, draw.log_prob
 
     def draw(self, obs: torch.Tensor, generator: torch.Generator | None = None) -> Draw:
-        """sample(), keeping what its backward pass needs (sac/backprop.py)."""
+        """sample(), keeping what its backward pass needs (sac/fast.py)."""
         layers = mlp_activations(self.net, obs)
         mean, raw_log_std = layers[-1].chunk(2, dim=-1)
         log_std = raw_log_std.clamp(self.log_std_min, self.log_std_max)

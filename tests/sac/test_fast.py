@@ -67,3 +67,18 @@ def test_minimum_backward_sends_the_gradient_to_the_smaller_and_halves_ties():
     da, db = minimum_backward(grad, a.detach(), b.detach())
     assert torch.equal(da, a.grad) and torch.equal(db, b.grad)
     assert da.tolist() == [1.0, 2.0, 0.0] and db.tolist() == [0.0, 2.0, 8.0]
+
+
+@pytest.mark.parametrize("kind", ["sac", "td3"])
+def test_the_readable_update_comes_first(kind: str) -> None:
+    """sac.py and td3.py hold the autograd update in about 25 lines; the aten calls of the
+    hand-written one live in fast.py alone."""
+    import inspect
+
+    from pixelreach.sac import fast, sac, td3
+
+    module = {"sac": sac, "td3": td3}[kind]
+    agent = {"sac": sac.SACAgent, "td3": td3.TD3Agent}[kind]
+    assert len(inspect.getsource(agent._update).splitlines()) <= 30
+    assert "aten" not in inspect.getsource(module)
+    assert "aten" in inspect.getsource(fast)
