@@ -75,6 +75,8 @@ def agent_digest(overrides: list[str], steps: int = 60) -> str:
         obs, reward, terminated, truncated, _ = env.step(action)
         agent.observe(action, reward, obs, terminated, truncated)
         figures = agent.learn()
+        if figures:  # the figures an update reported when this was recorded, not later ones
+            figures = {k: figures[k] for k in ("loss", "q_mean")}
         h.update(repr((action, figures)).encode())
         if terminated or truncated:
             obs, _ = env.reset()
