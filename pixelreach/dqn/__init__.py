@@ -4,7 +4,7 @@ and RL math (pixelreach.agent, pixelreach.rl)."""
 from pixelreach.dqn.agent import DQNAgent
 from pixelreach.dqn.config import AgentConfig
 from pixelreach.dqn.network import QNetwork
-from pixelreach.dqn.replay import ReplayMemory
 from pixelreach.dqn.schedule import epsilon_at
+from pixelreach.rl.replay import ReplayMemory
 
 __all__ = ["AgentConfig", "DQNAgent", "QNetwork", "ReplayMemory", "epsilon_at"]

@@ -28,7 +28,7 @@ from pixelreach.dqn.network import Hidden
 from pixelreach.dqn.quirks import LateTransitions
 from pixelreach.dqn.sampling import component_batch, uses_components
 from pixelreach.dqn.schedule import epsilon_at
-from pixelreach.rl.frames import stack_frames, to_input
+from pixelreach.rl.frames import FrameStack, to_input
 
 
 @register("dqn")
@@ -85,7 +85,7 @@ class DQNAgent(Agent):
         self.steps = 0  # non-greedy act() calls over all episodes (drives ε), never reset
         self.updates = 0  # optimizer steps taken
         self._hidden: Hidden | None = None  # the acting LSTM state, carried through an episode
-        self._recent: np.ndarray | None = None  # frame_stack > 1: (k, H, W, C), newest last
+        self._stack = FrameStack(self.cfg.frame_stack)  # the acting stack (frame_stack > 1)
 
     # ---------------------------------------------------------------- acting
 
@@ -109,7 +109,7 @@ class DQNAgent(Agent):
         """Zero the acting LSTM state and frame stack (greedy evaluation episodes, which store
         no replay)."""
         self._hidden = None
-        self._recent = None
+        self._stack.reset()
 
     def begin_episode(self, obs: np.ndarray) -> None:
         """Call at every training env reset: zero the acting LSTM state, start a replay episode.
@@ -117,27 +117,16 @@ class DQNAgent(Agent):
         Greedy evaluation episodes, which store nothing, call reset_hidden() instead.
         """
         self._hidden = None
-        self._recent = None
+        self._stack.reset()
         if self._late is not None:
             self._late.begin_episode(obs)
         else:
             self.replay.add_first(obs)
 
-    def _push_frame(self, obs: np.ndarray) -> np.ndarray:
-        """The acting frame stack with ``obs`` as its newest frame, as (H, W, k·C).
-
-        Like the LSTM state, it advances on every act() call: one call per env step, or the
-        stacks seen when acting differ from the replay's."""
-        if self._recent is None:  # episode start: the first frame fills the stack
-            self._recent = np.repeat(np.asarray(obs)[None], self.cfg.frame_stack, axis=0)
-        else:
-            self._recent = np.concatenate([self._recent[1:], np.asarray(obs)[None]])
-        return stack_frames(self._recent)
-
     def act(self, obs: np.ndarray, greedy: bool = False) -> int:
         """ε-greedy action for ``obs`` (greedy=True: argmax, no exploration, steps unchanged)."""
         if self.cfg.frame_stack > 1:
-            obs = self._push_frame(obs)
+            obs = self._stack.push(obs)  # like the LSTM state: advances on every call
         explore = False
         if not greedy:
             explore = self.cfg.allow_random and self.rng.random() < self.epsilon
@@ -253,6 +242,7 @@ class DQNAgent(Agent):
 
         Data only (tensors, Python scalars and strings, and containers of them), so that
         torch.load(weights_only=True) reads it back."""
+        stack = self._stack.frames  # (k, H, W, C) or None
         state = {
             "cfg": dataclasses.asdict(self.cfg),
             "seed": self.seed,
@@ -261,7 +251,7 @@ class DQNAgent(Agent):
             "averaged": None if self.averaged is None else self.averaged.state_dict(),
             "optimizer": self.optimizer.state_dict(),
             "hidden": self._hidden,
-            "recent_frames": None if self._recent is None else torch.from_numpy(self._recent),
+            "recent_frames": None if stack is None else torch.from_numpy(stack),
             "steps": self.steps,
             "updates": self.updates,
             "rng": self.rng.bit_generator.state,
@@ -282,7 +272,7 @@ class DQNAgent(Agent):
         hidden = state["hidden"]
         self._hidden = None if hidden is None else tuple(t.to(self.device).clone() for t in hidden)
         recent = state.get("recent_frames")  # absent in bundles from before frame stacking
-        self._recent = None if recent is None else recent.numpy().copy()
+        self._stack.load(None if recent is None else recent.numpy().copy())
         self.steps = int(state["steps"])
         self.updates = int(state["updates"])
         self.rng.bit_generator.state = state["rng"]  # the replay shares this generator

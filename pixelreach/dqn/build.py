@@ -11,8 +11,8 @@ from pixelreach.dqn.config import AgentConfig
 from pixelreach.dqn.network import QNetwork
 from pixelreach.dqn.per import PrioritizedReplay
 from pixelreach.dqn.quirks import init_like_torch_0_3
-from pixelreach.dqn.replay import ReplayMemory
 from pixelreach.dqn.state_network import StateQNetwork
+from pixelreach.rl.replay import ReplayMemory
 
 
 def online_network(

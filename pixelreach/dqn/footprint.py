@@ -5,11 +5,13 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from pixelreach.budget import Footprint, Part, forward_flops, on_meta
 from pixelreach.dqn.config import AgentConfig
 from pixelreach.dqn.network import QNetwork
-from pixelreach.dqn.replay import slots_for
 from pixelreach.dqn.state_network import StateQNetwork
+from pixelreach.rl.replay import replay_nbytes
 
 FLOAT = 4  # bytes of a float32
 
@@ -19,7 +21,6 @@ def footprint(cfg: AgentConfig, env: Any) -> Footprint:
         return _state_footprint(cfg, env)
     cam = env.camera
     channels = 3 * (1 if env.camera2 is None else 2)  # a second camera stacks 3 more
-    frame = cam.width * cam.height * channels  # bytes: uint8 pixels
     n_actions = 2 * env.dof  # an estimate: each joint up or down
     stack = cfg.frame_stack
     in_shape = (channels * stack, cam.height, cam.width)
@@ -45,10 +46,11 @@ def footprint(cfg: AgentConfig, env: Any) -> Footprint:
         net_key = ("agent.lstm_size", cfg.lstm_size)
     elif stack == 1:
         net_key = ("env.camera.width", cam.width)
-    slots = slots_for(cfg.replay_memory)
+    # the replay as build.py makes it: uint8 frames, int64 actions, float32 rewards
+    replay = replay_nbytes(cfg.replay_memory, (cam.height, cam.width, channels), np.uint8)
     return Footprint(
         memory=[
-            Part("agent.replay_memory", cfg.replay_memory, "replay", slots * frame),
+            Part("agent.replay_memory", cfg.replay_memory, "replay", replay),
             Part(*batch_key, "update batches", batch_bytes),
             Part(*net_key, "networks", params * FLOAT * copies),
         ],
@@ -70,7 +72,7 @@ def _state_footprint(cfg: AgentConfig, env: Any) -> Footprint:
                 "agent.replay_memory",
                 cfg.replay_memory,
                 "replay",
-                slots_for(cfg.replay_memory) * dim * FLOAT,
+                replay_nbytes(cfg.replay_memory, (dim,), np.float32),
             ),
             Part("agent.batch_size", cfg.batch_size, "update batches", activations),
             Part(*widths, "networks", params * FLOAT * copies),

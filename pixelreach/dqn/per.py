@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 import torch
 
-from pixelreach.dqn.replay import ReplayMemory
+from pixelreach.rl.replay import ReplayMemory
 
 
 class SumTree:
@@ -84,6 +84,13 @@ class PrioritizedReplay(ReplayMemory):
         self.eps = float(eps)
         self.tree = SumTree(self.n_slots)
         self.max_priority = 1.0  # largest |TD error| + eps seen (before the exponent α)
+
+    def _moved(self, src: np.ndarray, dst: np.ndarray) -> None:
+        """The ring grew (ReplayMemory._grow): each leaf follows its slot."""
+        leaves = np.zeros(self.n_slots)
+        leaves[dst] = self.tree.leaves[src]
+        self.tree = SumTree(self.n_slots)
+        self.tree.set(np.arange(self.n_slots), leaves)
 
     def _drop_invalid(self, slots: np.ndarray) -> None:
         slots = np.unique(np.asarray(slots, dtype=np.int64) % self.n_slots)

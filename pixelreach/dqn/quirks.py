@@ -9,7 +9,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from pixelreach.dqn.replay import ReplayMemory
+from pixelreach.rl.replay import ReplayMemory
 
 
 def init_like_torch_0_3(module: nn.Module) -> None:

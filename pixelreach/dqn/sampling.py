@@ -1,9 +1,5 @@
-"""Frame stacks and n-step returns, built at sampling time from the replay's once-stored slots.
-
-Slot k holds frame s_k and the transition leaving it; its successor is slot k + 1 (see
-replay.py). Nothing here is stored: a stack is k slot indices walked backwards inside one
-episode, an n-step return is the rewards of up to n slots walked forwards.
-"""
+"""The DQN's batches with the optional components: frame stacks and n-step returns read from
+the replay's once-stored slots (rl/stacks.py), priorities, random shifts."""
 
 from __future__ import annotations
 
@@ -11,69 +7,9 @@ import numpy as np
 
 from pixelreach.dqn.config import AgentConfig
 from pixelreach.dqn.per import PrioritizedReplay
-from pixelreach.dqn.replay import ReplayMemory
-from pixelreach.rl.frames import random_shift, stack_frames
-
-
-def frame_numbers(replay: ReplayMemory, slots: np.ndarray) -> np.ndarray:
-    """The frame number (counted since construction) that each slot holds now."""
-    newest = replay._written - 1
-    return newest - (newest - np.asarray(slots)) % replay.n_slots
-
-
-def stack_slots(replay: ReplayMemory, slots: np.ndarray, k: int) -> np.ndarray:
-    """(B, k) slot indices of the k frames ending at ``slots``, oldest first.
-
-    A stack never leaves its episode: before the episode's first frame that frame is repeated.
-    Where the frames before it are already overwritten (only the oldest k - 1 transitions of a
-    wrapped memory), the oldest frame still held is repeated the same way.
-    """
-    slots = np.asarray(slots)
-    oldest = max(0, replay._written - replay.n_slots)
-    episode = replay.episode[slots]
-    cur, g = slots.copy(), frame_numbers(replay, slots)
-    columns = [cur]
-    for _ in range(k - 1):
-        prev = (cur - 1) % replay.n_slots
-        ok = (g - 1 >= oldest) & (replay.episode[prev] == episode)
-        cur, g = np.where(ok, prev, cur), np.where(ok, g - 1, g)
-        columns.append(cur)
-    return np.stack(columns[::-1], axis=1)
-
-
-def n_step_returns(
-    replay: ReplayMemory, slots: np.ndarray, n: int, gamma: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """For valid transition slots: (return, discount, bootstrap slot, terminated).
-
-    return = Σ_{i<m} γ^i r_{t+i} over the m ≤ n transitions stored before the episode ends;
-    the target is return + discount · max_a Q(bootstrap frame, a), with discount γ^m, or 0
-    when the episode terminated inside the m steps. Truncated episodes (and the still-open
-    one) bootstrap from their last stored frame with γ^m.
-    """
-    ns = replay.n_slots
-    cur = np.asarray(slots).copy()
-    active = np.ones(len(cur), dtype=bool)
-    ret = np.zeros(len(cur))
-    power = np.ones(len(cur))  # γ^m for the transition at cur
-    discount = np.zeros(len(cur))
-    terminated = np.zeros(len(cur), dtype=bool)
-    boot = (cur + 1) % ns
-    for m in range(n):
-        ret += np.where(active, power * replay.reward[cur], 0.0)
-        term = replay.terminated[cur]
-        boot = np.where(active, (cur + 1) % ns, boot)
-        discount = np.where(active, np.where(term, 0.0, power * gamma), discount)
-        terminated = np.where(active, term, terminated)
-        if m == n - 1:
-            break
-        nxt = (cur + 1) % ns
-        # A valid successor slot is the same episode's next transition; the episode's last
-        # frame (and the pending frame) is never valid, which is where the walk stops.
-        active &= ~term & replay.valid[nxt] & (replay.episode[nxt] == replay.episode[cur])
-        cur = np.where(active, nxt, cur)
-        power = power * gamma
-    return ret.astype(np.float32), discount.astype(np.float32), boot, terminated
+from pixelreach.rl.frames import random_shift
+from pixelreach.rl.replay import ReplayMemory
+from pixelreach.rl.stacks import discount_powers, n_step_returns, stacks_at
 
 
 def build_batch(
@@ -81,19 +17,15 @@ def build_batch(
 ) -> dict[str, np.ndarray]:
     """ReplayMemory.sample's keys for the given transition slots, with stacked frames and
     n-step rewards, plus ``discount`` (B,) float32, the bootstrap factor (0 when terminated)."""
-    reward, discount, boot, terminated = n_step_returns(replay, slots, n_step, gamma)
-    if frame_stack == 1:
-        obs, next_obs = replay.frames[slots], replay.frames[boot]
-    else:
-        obs = stack_frames(replay.frames[stack_slots(replay, slots, frame_stack)])
-        next_obs = stack_frames(replay.frames[stack_slots(replay, boot, frame_stack)])
+    powers = discount_powers(gamma, n_step, by_pow=False)
+    reward, discount, boot, terminated = n_step_returns(replay, slots, n_step, powers)
     return {
-        "obs": obs,
+        "obs": stacks_at(replay, slots, frame_stack),
         "action": replay.action[slots],
         "reward": reward,
-        "next_obs": next_obs,
+        "next_obs": stacks_at(replay, boot, frame_stack),
         "terminated": terminated,
-        "discount": discount,
+        "discount": np.where(terminated, np.float32(0), discount),
     }
 
 

@@ -86,3 +86,39 @@ def random_shift(frames: np.ndarray, shift: int, rng: np.random.Generator) -> np
     dx = rng.integers(0, 2 * shift + 1, size=b)
     # One slice per sample: a (B, H, W) fancy index gathered pixel by pixel, 7x slower.
     return np.stack([p[y : y + h, x : x + w] for p, y, x in zip(padded, dy, dx, strict=True)])
+
+
+class FrameStack:
+    """The stack an agent acts on: its last k frames, oldest first, as (H, W, k·C) (the
+    layout rl/stacks.stacks_at rebuilds from the replay). An episode's first frame fills it.
+
+    It advances on every push: one push per env step, or the stacks acted on differ from the
+    replay's.
+    """
+
+    def __init__(self, k: int) -> None:
+        self.k = int(k)
+        self.frames: np.ndarray | None = None  # (k, H, W, C), newest last; None: no episode
+        self.current: np.ndarray | None = None  # the last push's stack
+
+    def reset(self) -> None:
+        self.frames = self.current = None
+
+    def push(self, frame: np.ndarray) -> np.ndarray:
+        """The stack with ``frame`` as its newest frame."""
+        frame = np.asarray(frame)[None]
+        if self.frames is None:
+            self.frames = np.repeat(frame, self.k, axis=0)
+        else:
+            self.frames = np.concatenate([self.frames[1:], frame])
+        self.current = stack_frames(self.frames)
+        return self.current
+
+    def load(self, frames: np.ndarray | None) -> None:
+        """Continue from ``frames`` (k, H, W, C), as saved from ``frames`` (None: no episode)."""
+        self.frames = frames
+        self.current = None if frames is None else stack_frames(frames)
+
+    @property
+    def newest(self) -> np.ndarray | None:
+        return None if self.frames is None else self.frames[-1]

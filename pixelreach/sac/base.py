@@ -14,14 +14,14 @@ from pixelreach import checks
 from pixelreach.agent import Agent, UpdatesStopped
 from pixelreach.budget import Footprint
 from pixelreach.rl import polyak_update
+from pixelreach.rl.replay import ReplayMemory
+from pixelreach.rl.stacks import row_batch
 from pixelreach.sac import checkpoint
 from pixelreach.sac.average import PolicyAverage
 from pixelreach.sac.backprop import adam_step, twin_backward
 from pixelreach.sac.config import OffPolicyConfig
 from pixelreach.sac.footprint import footprint
-from pixelreach.sac.nstep import NStepWindow
 from pixelreach.sac.pixels import PixelInput, check_env, is_frames
-from pixelreach.sac.replay import ReplayBuffer
 
 Batch = dict[str, torch.Tensor]
 
@@ -73,7 +73,8 @@ class OffPolicyAgent(Agent):
         self.cfg = cfg.validate()
         self.device = torch.device(device)
         self.seed = int(seed)
-        self.obs_shape = tuple(int(d) for d in obs_space.shape)  # as stored: a stack of frames
+        self.frame_shape = tuple(int(d) for d in obs_space.shape)  # as the replay stores it
+        self.obs_shape = self.frame_shape  # as the networks read it: from pixels, a stack
         self.action_shape = tuple(int(d) for d in action_space.shape)
         self.act_dim = math.prod(self.action_shape)
         # Weight init from the seed without touching the caller's global torch RNG; every later
@@ -83,7 +84,7 @@ class OffPolicyAgent(Agent):
             self.pixels: PixelInput | None = None
             if is_frames(obs_space):  # the encoder first: the critic's optimizer trains it too
                 self.pixels = PixelInput(self.obs_shape, self.cfg, self.device)
-                self.obs_shape = self.pixels.stored_shape
+                self.obs_shape = self.pixels.stack_shape  # the stacks the networks read
             # what the actor and critics read: the encoder's features, or the flat state
             self.obs_dim = self.cfg.feature_dim if self.pixels else math.prod(self.obs_shape)
             self._build(self.obs_dim, self.act_dim)
@@ -93,15 +94,21 @@ class OffPolicyAgent(Agent):
         self.generator = torch.Generator(device=self.device)
         self.generator.manual_seed(self.seed)
         self.rng = np.random.Generator(np.random.PCG64(self.seed))
-        dtype = np.uint8 if self.pixels else np.float32
-        n_step = self.cfg.n_step > 1  # rows of several steps carry their own discount
-        self.replay = ReplayBuffer(
-            self.cfg.replay_size, self.obs_shape, self.action_shape, self.rng, dtype, n_step
+        # Frames (or states) stored once; rows drawn in write order, an n-step row once its
+        # window is complete, its rewards summed from the float64 rewards as given.
+        self.replay = ReplayMemory(
+            self.cfg.replay_size,
+            self.frame_shape,
+            self.rng,
+            dtype=np.uint8 if self.pixels else np.float32,
+            action_shape=self.action_shape,
+            action_dtype=np.float32,
+            reward_dtype=np.float64,
+            rows=True,
+            window=self.cfg.n_step,
         )
-        self.window = NStepWindow(self.cfg.n_step, self.cfg.gamma) if n_step else None
         self.steps = 0  # non-greedy act() calls, never reset
         self.updates = 0  # gradient updates (critic steps) taken
-        self._obs: np.ndarray | None = None  # the state the next observe() leaves from
 
     @classmethod
     def footprint(cls, cfg: OffPolicyConfig, env: Any) -> Footprint:
@@ -179,18 +186,20 @@ class OffPolicyAgent(Agent):
         if self.pixels:
             self.pixels.reset()
 
-    def _stored(self, obs: np.ndarray, previous: np.ndarray | None = None) -> np.ndarray:
-        """``obs`` as the replay stores it: a float state, or the stack after ``previous``."""
+    def _stored(self, obs: np.ndarray) -> np.ndarray:
+        """``obs`` as the replay stores it: a uint8 frame, or a float state."""
         if self.pixels:
-            return self.pixels.stored(obs, previous)
-        return np.array(obs, dtype=np.float32).reshape(self.obs_shape)
+            return np.asarray(obs, np.uint8)
+        return np.array(obs, dtype=np.float32).reshape(self.frame_shape)
 
     def begin_episode(self, obs: np.ndarray) -> None:
         """Call at every training env reset; greedy evaluation episodes need not. An episode
         left unfinished (no terminated or truncated step) ends as truncated where it stopped."""
-        for row in self.window.flush(self._obs) if self.window else ():
-            self.replay.add(*row)
-        self._obs = self._stored(obs)
+        frame = self._stored(obs)
+        self.replay.add_first(frame)
+        if self.pixels:
+            self.pixels.stack.reset()
+            self.pixels.stack.push(frame)
 
     def act(self, obs: np.ndarray, greedy: bool = False) -> np.ndarray:
         """An action in [-1, 1] for ``obs``: uniform random for the first learning_starts
@@ -203,7 +212,8 @@ class OffPolicyAgent(Agent):
             with torch.inference_mode():
                 features = self._obs_tensor(stack, encoder)
                 return self._to_action(self._greedy_action(actor, features))
-        obs = self.pixels.training_stack(obs, self._obs) if self.pixels else obs
+        if self.pixels:
+            obs = self.pixels.training_stack(obs, self.replay.open)
         random_phase = self.steps < self.cfg.learning_starts
         self.steps += 1
         if random_phase:
@@ -220,16 +230,12 @@ class OffPolicyAgent(Agent):
         truncated: bool,
     ) -> None:
         """Store the step's transition (terminated stops bootstrapping; truncated does not)."""
-        if self._obs is None:
+        if not self.replay.open:
             raise RuntimeError("observe() before begin_episode() of this episode")
-        next_obs = self._stored(next_obs, self._obs)
-        ended = terminated or truncated
-        if self.window:
-            for row in self.window.push(self._obs, action, reward, next_obs, terminated, ended):
-                self.replay.add(*row)
-        else:
-            self.replay.add(self._obs, np.asarray(action), reward, next_obs, terminated)
-        self._obs = None if ended else next_obs
+        frame = self._stored(next_obs)
+        self.replay.add(action, reward, frame, terminated, truncated)
+        if self.pixels and not (terminated or truncated):
+            self.pixels.stack.push(frame)
 
     # ---------------------------------------------------------------- learning
 
@@ -237,7 +243,9 @@ class OffPolicyAgent(Agent):
         """A replayed batch as the networks read it: from pixels, obs holds the online
         encoder's features (with their graph: the critic's loss trains the encoder) and
         next_obs the target encoder's."""
-        batch = self.replay.sample(self.cfg.batch_size)
+        c = self.cfg
+        stack = c.frame_stack if self.pixels else 1
+        batch = row_batch(self.replay, c.batch_size, stack, c.n_step, c.gamma)
         frames = {"obs", "next_obs"} if self.pixels else set()
         out = {k: torch.from_numpy(v).to(self.device) for k, v in batch.items() if k not in frames}
         if self.pixels:
@@ -249,7 +257,9 @@ class OffPolicyAgent(Agent):
         return out
 
     def _discount(self, batch: Batch) -> float | torch.Tensor:
-        """What V(s') is discounted by: gamma, or each n-step row's own gamma ** k."""
+        """What V(s') is discounted by: gamma, or each n-step row's own gamma ** k. SAC's soft
+        target adds the entropy bonus at the bootstrap state only: the steps inside a window
+        count their rewards alone, as DrQ-v2 (a deterministic actor) and most n-step SAC do."""
         return batch.get("discount", self.cfg.gamma)
 
     def learn(self) -> dict[str, float] | None:

@@ -1,6 +1,6 @@
 """Exact, data-only checkpoints of an off-policy agent (OffPolicyAgent.state_dict and
-load_state_dict): the networks, optimizers, counters, generators, the n-step window and the
-replay, refused whole where they do not fit the agent."""
+load_state_dict): the networks, optimizers, counters, generators, the acting frame stack and
+the replay (with the steps whose n-step rows still wait), refused where they do not fit."""
 
 from __future__ import annotations
 
@@ -22,8 +22,7 @@ def agent_state(agent) -> dict[str, Any]:
         "tensors": {n: getattr(agent, n).detach() for n in agent._TENSORS},
         "steps": agent.steps,
         "updates": agent.updates,
-        "obs": None if agent._obs is None else torch.from_numpy(agent._obs),
-        "window": agent.window.state_dict() if agent.window else None,
+        "stack": _stack(agent),
         "rng": agent.rng.bit_generator.state,
         "torch_rng": agent.generator.get_state(),
     }
@@ -34,6 +33,8 @@ def agent_state(agent) -> dict[str, Any]:
 
 def load_agent_state(agent, state: dict[str, Any]) -> None:
     """Load ``state`` (from agent_state) into ``agent``, after checking that it fits."""
+    if "frames" not in state["replay"]:  # first: nothing else of such a bundle matters
+        agent.replay.load_state_dict(state["replay"])  # refuses it in one line
     if state["algorithm"] != agent.name:
         raise ValueError(
             f"a {state['algorithm']!r} checkpoint cannot load into {type(agent).__name__}"
@@ -45,11 +46,13 @@ def load_agent_state(agent, state: dict[str, Any]) -> None:
             f"{type(agent).__name__} with {sorted(nets)} (pixels and state differ, or "
             "agent.policy_average on and off)"
         )
-    if (state.get("window") is None) != (agent.window is None):
+    n_step = state["cfg"].get("n_step", 1)  # absent before n-step returns
+    if n_step != agent.cfg.n_step:  # its rows and waiting steps differ
         raise ValueError(
-            "an n-step checkpoint (agent.n_step > 1) cannot load into a one-step agent, "
-            "nor the other way round"
+            f"an n-step checkpoint of agent.n_step={n_step} cannot load into "
+            f"an agent of agent.n_step={agent.cfg.n_step}"
         )
+    agent.replay.load_state_dict(state["replay"])  # before the rest: it refuses older replays
     for n, net in nets.items():
         net.load_state_dict(state["nets"][n])
     for n in agent._OPTIMIZERS:
@@ -60,10 +63,17 @@ def load_agent_state(agent, state: dict[str, Any]) -> None:
     agent.seed = int(state["seed"])
     agent.steps = int(state["steps"])
     agent.updates = int(state["updates"])
-    obs = state["obs"]
-    agent._obs = None if obs is None else obs.cpu().numpy().copy()
-    if agent.window:
-        agent.window.load_state_dict(state["window"], agent.obs_shape, agent.action_shape)
+    if agent.pixels:
+        stack = state["stack"]
+        frames = None if stack is None else stack.cpu().numpy().copy()
+        if frames is not None and frames.shape != (agent.cfg.frame_stack, *agent.frame_shape):
+            raise ValueError(f"a frame stack of {frames.shape} does not fit this agent")
+        agent.pixels.stack.load(frames)
     agent.rng.bit_generator.state = state["rng"]  # the replay shares this generator
     agent.generator.set_state(state["torch_rng"].cpu())
-    agent.replay.load_state_dict(state["replay"])
+
+
+def _stack(agent) -> torch.Tensor | None:
+    """The frames of the training stack acted on (None from the state or between episodes)."""
+    frames = agent.pixels.stack.frames if agent.pixels else None
+    return None if frames is None else torch.from_numpy(frames)

@@ -25,8 +25,8 @@ MAX_FRAME_STACK = 16  # frames: 1.6 s of motion at 0.1 s a step
 MAX_SHIFT = 16  # pixels: a quarter of a 64 x 64 frame
 MAX_FEATURES = 4096  # encoder outputs: a 64 x 64 frame's trunk gives 800
 TARGET_ENTROPY_BOUND = 1e3  # nats: a squashed Gaussian's is within ±22 per joint
-# agent steps: a window holds its stacks until it is written (36 KiB each from 64 x 64 pixels),
-# and past ~1/(1 - gamma) steps the return is mostly the exploring policy's, not the learner's
+# agent steps: past ~1/(1 - gamma) steps the return is mostly the exploring policy's, not the
+# learner's
 MAX_N_STEP = 100
 
 

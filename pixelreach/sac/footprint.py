@@ -1,12 +1,15 @@
-"""The footprint (budget.Footprint) SAC and TD3 share: the replay of state transitions (or of
-uint8 frame stacks), twin critics with a target copy and an actor (and from pixels the encoder
+"""The footprint (budget.Footprint) SAC and TD3 share: the replay of states (or of uint8 frames,
+each stored once), twin critics with a target copy and an actor (and from pixels the encoder
 and its target), and the updates of one agent step."""
 
 from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from pixelreach.budget import Footprint, Part, forward_flops, on_meta
+from pixelreach.rl.replay import replay_nbytes
 from pixelreach.sac.config import OffPolicyConfig
 from pixelreach.sac.encoder import PixelEncoder
 from pixelreach.sac.networks import TwinQ
@@ -21,13 +24,13 @@ def footprint(cfg: OffPolicyConfig, env: Any) -> Footprint:
     obs_dim = cfg.feature_dim if pixels else env.state_size
     act_dim = env.dof
     batch = cfg.batch_size
-    scalars = 2 + (cfg.n_step > 1)  # reward, terminated (and an n-step row's discount)
-    row = (2 * obs_dim + act_dim + scalars) * FLOAT  # bytes of one replayed transition
+    # the replay as OffPolicyAgent builds it: each observation once, rows by slot
+    observation: tuple[int, ...] = (env.state_size,)
     encoder, encoder_flops, frames = 0, 0.0, 0
     if pixels:
         cam = env.camera
+        observation = (cam.height, cam.width, 3 * (1 if env.camera2 is None else 2))  # uint8
         channels = 3 * (1 if env.camera2 is None else 2) * cfg.frame_stack
-        row = 2 * channels * cam.width * cam.height + (act_dim + scalars) * FLOAT  # uint8 s, s'
         net, encoder = on_meta(
             lambda: PixelEncoder((channels, cam.height, cam.width), cfg.feature_dim)
         )
@@ -52,7 +55,16 @@ def footprint(cfg: OffPolicyConfig, env: Any) -> Footprint:
                 "agent.replay_size",
                 cfg.replay_size,
                 "replay",
-                cfg.replay_size * row,
+                replay_nbytes(
+                    cfg.replay_size,
+                    observation,
+                    np.uint8 if pixels else np.float32,
+                    action_shape=(act_dim,),
+                    action_dtype=np.float32,
+                    reward_dtype=np.float64,
+                    rows=True,
+                    window=cfg.n_step,
+                ),
             ),
             # activations of the critics and actor, kept for their backward passes
             Part(

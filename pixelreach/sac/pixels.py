@@ -1,8 +1,9 @@
-"""What an off-policy agent adds to learn from frames: the stack it acts on and stores, the
-encoder and its target copy, and DrQ's random shift of the replayed frames.
+"""What an off-policy agent adds to learn from frames: the stacks it acts on, the encoder and
+its target copy, and DrQ's random shift of the replayed frames.
 
-The replay stores each transition's stacks as uint8 (H, W, k·C), oldest frame first, as the
-DQN's stacks are laid out; an episode's first stack repeats its first frame.
+The replay stores each frame once (rl/replay.py) and rebuilds the stacks when sampling: uint8
+(H, W, k·C), oldest frame first, the same stacks the agent acts on (rl/frames.FrameStack); an
+episode's first stack repeats its first frame.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import torch
 
 from pixelreach import checks
 from pixelreach.rl import polyak_update
-from pixelreach.rl.frames import random_shift, to_input
+from pixelreach.rl.frames import FrameStack, random_shift, to_input
 from pixelreach.sac.config import PIXELS_ONLY, OffPolicyConfig
 from pixelreach.sac.encoder import PixelEncoder, live_fraction
 
@@ -43,13 +44,12 @@ class PixelInput:
     ) -> None:
         h, w, c = frame_shape
         self.channels, self.cfg, self.device = int(c), cfg, device
-        self.stored_shape = (int(h), int(w), int(c) * cfg.frame_stack)
-        encoder = PixelEncoder(
-            (self.stored_shape[2], h, w), cfg.feature_dim, cfg.encoder_activation
-        )
+        self.stack_shape = (int(h), int(w), int(c) * cfg.frame_stack)
+        encoder = PixelEncoder((self.stack_shape[2], h, w), cfg.feature_dim, cfg.encoder_activation)
         self.encoder = encoder.to(device, memory_format=torch.channels_last)
         self.encoder_target = copy.deepcopy(self.encoder).requires_grad_(False)
-        self._recent: np.ndarray | None = None  # the greedy episode's stack
+        self.stack = FrameStack(cfg.frame_stack)  # the training episode's, as the replay's
+        self.greedy = FrameStack(cfg.frame_stack)  # a greedy episode's own, stored nowhere
         self.live: torch.Tensor | None = None  # live_fraction of the last replayed batch
 
     def modules(self) -> dict[str, torch.nn.Module]:
@@ -57,36 +57,24 @@ class PixelInput:
 
     # ----------------------------------------------------------------- stacks
 
-    def first(self, frame: np.ndarray) -> np.ndarray:
-        """An episode's first stack: its first frame k times."""
-        return np.concatenate([np.asarray(frame, np.uint8)] * self.cfg.frame_stack, axis=-1)
-
-    def then(self, stack: np.ndarray, frame: np.ndarray) -> np.ndarray:
-        """The stack after ``stack`` once ``frame`` arrives: the oldest frame leaves."""
-        return np.concatenate([stack[..., self.channels :], np.asarray(frame, np.uint8)], axis=-1)
-
-    def stored(self, frame: np.ndarray, previous: np.ndarray | None) -> np.ndarray:
-        """The stack the replay stores for ``frame``: after ``previous``, or an episode's first
-        when None."""
-        return self.first(frame) if previous is None else self.then(previous, frame)
-
-    def training_stack(self, frame: np.ndarray, stored: np.ndarray | None) -> np.ndarray:
-        """What an exploring act() reads: the stack observe() stored last, whose newest frame
-        must be ``frame`` (so acting and the replay see one stack)."""
-        if stored is None or not np.array_equal(stored[..., -self.channels :], frame):
+    def training_stack(self, frame: np.ndarray, open_episode: bool) -> np.ndarray:
+        """What an exploring act() reads: the training stack, whose newest frame must be
+        ``frame``, the one begin_episode() or observe() stored last (so acting and the replay
+        see one stack)."""
+        newest = self.stack.newest
+        if not open_episode or newest is None or not np.array_equal(newest, frame):
             raise RuntimeError(
                 "a training act(obs) from pixels needs obs to be the frame that begin_episode() "
                 "or observe() stored last"
             )
-        return stored
+        return self.stack.current
 
     def greedy_stack(self, frame: np.ndarray) -> np.ndarray:
-        """The stack of a greedy episode (its own, stored nowhere) with ``frame`` newest."""
-        self._recent = self.first(frame) if self._recent is None else self.then(self._recent, frame)
-        return self._recent
+        """The stack of a greedy episode with ``frame`` newest."""
+        return self.greedy.push(np.asarray(frame, np.uint8))
 
     def reset(self) -> None:
-        self._recent = None
+        self.greedy.reset()
 
     # --------------------------------------------------------------- encoding
 

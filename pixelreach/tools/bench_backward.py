@@ -40,12 +40,14 @@ def filled(kind: str, backward: str, hidden: tuple[int, ...], batch: int, seed: 
     rng = np.random.default_rng(seed)
     shape, act = obs_space.shape, action_space.shape
     for _ in range(cfg.replay_size):
+        if not agent.replay.open:  # each state stored once: an episode ends where one stops
+            agent.replay.add_first(rng.standard_normal(shape).astype(np.float32))
         agent.replay.add(
-            rng.standard_normal(shape).astype(np.float32),
             rng.uniform(-1, 1, act).astype(np.float32),
             float(rng.standard_normal()),
             rng.standard_normal(shape).astype(np.float32),
             bool(rng.random() < 0.05),
+            False,
         )
     return agent
 

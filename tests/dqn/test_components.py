@@ -10,8 +10,10 @@ import torch
 from pixelreach.dqn import AgentConfig, DQNAgent, QNetwork, ReplayMemory
 from pixelreach.dqn.network import dueling_q
 from pixelreach.dqn.per import PrioritizedReplay, SumTree
-from pixelreach.dqn.sampling import build_batch, n_step_returns, stack_slots
+from pixelreach.dqn.sampling import build_batch
 from pixelreach.rl.frames import random_shift, stack_frames
+from pixelreach.rl.stacks import discount_powers, stack_slots
+from pixelreach.rl.stacks import n_step_returns as walk
 
 from . import test_checkpoint
 from .fake_env import DotLineEnv
@@ -46,6 +48,13 @@ def slot_of(replay: ReplayMemory, g: int) -> int:
 
 
 # ----------------------------------------------------------------------- n-step
+
+
+def n_step_returns(replay, slots, n, gamma):
+    """The DQN's n-step walk (rl/stacks.py) with its powers of γ, discount 0 when terminated
+    (as build_batch gives it)."""
+    ret, discount, boot, term = walk(replay, slots, n, discount_powers(gamma, n, by_pow=False))
+    return ret, np.where(term, np.float32(0), discount), boot, term
 
 
 def test_n_step_target_by_hand_with_termination_truncation_and_an_open_episode():
@@ -201,7 +210,7 @@ def test_acting_stacks_are_the_replays_stacks():
     agent.begin_episode(obs)
     for _ in range(40):  # several episodes
         action = agent.act(obs)
-        seen.append(stack_frames(agent._recent))
+        seen.append(stack_frames(agent._stack.frames))
         obs, r, term, trunc, _ = env.step(action)
         agent.observe(action, r, obs, term, trunc)
         if term or trunc:
@@ -212,7 +221,7 @@ def test_acting_stacks_are_the_replays_stacks():
     batch = build_batch(agent.replay, slots, 3, 1, 0.9)
     assert np.array_equal(batch["obs"], np.stack(seen))
     agent.reset_hidden()
-    assert agent._recent is None
+    assert agent._stack.frames is None
 
 
 def test_six_channel_frames_stack_and_learn():
@@ -357,7 +366,7 @@ def test_save_load_continues_exactly_with_every_component_on(tmp_path):
     env_clone = copy.deepcopy(env)
     clone = DQNAgent.load(tmp_path / "agent.pt", env.observation_space, env.action_space)
     assert clone.cfg == agent.cfg
-    assert np.array_equal(clone._recent, agent._recent)
+    assert np.array_equal(clone._stack.frames, agent._stack.frames)
     assert np.array_equal(clone.replay.tree.nodes, agent.replay.tree.nodes)
     test_checkpoint.lockstep(agent, clone, env, env_clone, obs, obs.copy(), 25)
     for p, q in zip(agent.online.parameters(), clone.online.parameters(), strict=True):

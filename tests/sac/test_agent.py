@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import torch
 
+from pixelreach.rl.stacks import row_batch
 from pixelreach.sac import SACAgent, TD3Agent, TD3Config
 from pixelreach.sac import td3 as td3_module
 
@@ -138,9 +139,10 @@ def test_observe_stores_terminated_but_not_truncated_as_the_bootstrap_mask():
     agent.begin_episode(nxt)
     agent.observe(action, -2.0, nxt + 0.1, terminated=True, truncated=False)
     buf = agent.replay
-    assert len(buf) == 2 and buf.terminated[:2].tolist() == [False, True]
-    assert np.array_equal(buf.obs[0], obs) and np.array_equal(buf.next_obs[0], nxt)
-    assert np.array_equal(buf.obs[1], nxt) and np.array_equal(buf.action[0], action)
+    rows = row_batch(buf, 0, 1, 1, agent.cfg.gamma, slots=buf.row_slots())
+    assert len(buf) == 2 and rows["terminated"].tolist() == [False, True]
+    assert np.array_equal(rows["obs"][0], obs) and np.array_equal(rows["next_obs"][0], nxt)
+    assert np.array_equal(rows["obs"][1], nxt) and np.array_equal(rows["action"][0], action)
 
 
 def test_sac_exploration_is_alpha_and_is_tuned():

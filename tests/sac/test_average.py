@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import torch
 
+from pixelreach.rl.frames import FrameStack
 from pixelreach.sac.config import SACConfig
 
 from .common import AGENTS, ENVS, make_agent, run
@@ -28,7 +29,7 @@ def test_an_average_leaves_training_exactly_as_it_was(kind, obs_kind):
             continue
         for p, q in zip(net.parameters(), nets[name].parameters(), strict=True):
             assert torch.equal(p, q), name
-    assert np.array_equal(plain.replay.obs, averaged.replay.obs)
+    assert np.array_equal(plain.replay.frames, averaged.replay.frames)
 
 
 @pytest.mark.parametrize("obs_kind", OBS)
@@ -44,7 +45,7 @@ def test_greedy_episodes_act_with_the_average(kind, obs_kind):
     agent.reset_hidden()
     greedy = agent.act(obs, greedy=True)
     # The same action by hand: the averaged encoder's features, the averaged actor's output
-    stack = agent.pixels.first(obs)[None] if agent.pixels else obs[None]
+    stack = FrameStack(agent.cfg.frame_stack).push(obs)[None] if agent.pixels else obs[None]
     with torch.no_grad():
         features = agent._obs_tensor(stack[0], average.encoder)
         by_hand = agent._greedy_action(average.actor, features).numpy().reshape(-1)

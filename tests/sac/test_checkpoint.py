@@ -61,7 +61,8 @@ def test_state_dict_is_plain_data(kind, obs_kind):
     agent.act(obs)
     state = agent.state_dict()
     assert_plain_data(state)
-    assert state["obs"] is not None and len(state["replay"]["obs"]) == 40
+    assert state["replay"]["rows"] == 40 and len(state["replay"]["order"]) == 40
+    assert (state["stack"] is not None) == (obs_kind == "pixels")  # the frames acted on
     assert state["algorithm"] == kind and state["cfg"]["hidden_sizes"] == (32, 32)
     assert ("encoder" in state["nets"]) == (obs_kind == "pixels")
 
@@ -108,7 +109,7 @@ def test_resume_equals_an_unbroken_run(kind, obs_kind, n_step, tmp_path):
     obs, first_out = run(first, env, n, seed=5)
     path = tmp_path / "agent.pt"
     first.save(path)
-    assert n_step == 1 or first.window.steps  # mid-episode: steps whose rows wait
+    assert n_step == 1 or first.replay._waiting  # mid-episode: steps whose rows wait
     del first
     resumed = AGENTS[kind][0].load(path, env.observation_space, env.action_space)
     _, resumed_out = run(resumed, env, m, obs=obs)
@@ -141,3 +142,18 @@ def test_a_checkpoint_loads_only_into_its_own_algorithm():
     state = make_agent("sac", env).state_dict()
     with pytest.raises(ValueError, match="'sac' checkpoint cannot load into TD3Agent"):
         make_agent("td3", env).load_state_dict(state)
+
+
+def test_a_checkpoint_of_the_old_stack_replay_is_refused_in_one_line():
+    """Before issue 38 SAC and TD3 stored each row's obs and next_obs stacks; such a replay
+    cannot become the slot replay (its episodes' frames are not recoverable in order)."""
+    env = PointGoalEnv()
+    agent = make_agent("sac", env)
+    run(agent, env, 5, learn=False)
+    state = agent.state_dict()
+    rows = torch.zeros(5, 6)
+    state["replay"] = {"obs": rows, "next_obs": rows, "capacity": 500, "cursor": 5, "size": 5}
+    state.pop("stack")
+    with pytest.raises(ValueError, match="start the run afresh") as err:
+        make_agent("sac", env).load_state_dict(state)
+    assert "\n" not in str(err.value)

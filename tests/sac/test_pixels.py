@@ -5,6 +5,8 @@ import numpy as np
 import pytest
 import torch
 
+from pixelreach.rl.replay import slots_for
+from pixelreach.rl.stacks import row_batch
 from pixelreach.sac.config import SACConfig
 
 from .common import AGENTS, make_agent, run
@@ -18,15 +20,19 @@ def test_a_stack_repeats_the_first_frame_then_drops_the_oldest():
     agent = make_agent("sac", env, frame_stack=3)
     obs, _ = env.reset(seed=0)
     agent.begin_episode(obs)
-    assert agent._obs.shape == (32, 32, 9)
-    assert all(np.array_equal(agent._obs[..., 3 * i : 3 * i + 3], obs) for i in range(3))
+    first = agent.pixels.stack.current
+    assert first.shape == (32, 32, 9)
+    assert all(np.array_equal(first[..., 3 * i : 3 * i + 3], obs) for i in range(3))
     action = agent.act(obs)
     nxt, reward, terminated, truncated, _ = env.step(action)
     agent.observe(action, reward, nxt, terminated, truncated)
-    stored = agent.replay.next_obs[0]
+    row = row_batch(agent.replay, 0, 3, 1, agent.cfg.gamma, slots=agent.replay.row_slots())
+    stored = row["next_obs"][0]
+    assert np.array_equal(row["obs"][0], first)
     assert np.array_equal(stored[..., :6], np.concatenate([obs, obs], -1))
-    assert np.array_equal(stored[..., 6:], nxt) and np.array_equal(agent._obs, stored)
-    assert agent.replay.obs.dtype == np.uint8
+    assert np.array_equal(stored[..., 6:], nxt)
+    assert np.array_equal(agent.pixels.stack.current, stored)  # what the next act() reads
+    assert agent.replay.frames.dtype == np.uint8 and agent.replay.frames.shape[1:] == obs.shape
 
 
 def test_a_training_act_must_see_the_frame_last_stored():
@@ -61,7 +67,7 @@ def test_the_shift_moves_each_replayed_stack_reproducibly_under_the_agents_rng()
     env = PixelPointEnv()
     agent = make_agent("sac", env, augment_shift=3)
     run(agent, env, 30, learn=False)
-    batch = agent.replay.sample(8)
+    batch = row_batch(agent.replay, 8, agent.cfg.frame_stack, 1, agent.cfg.gamma)
 
     def features(seed: int, shift: int) -> torch.Tensor:
         agent.pixels.cfg.augment_shift = shift
@@ -148,8 +154,10 @@ def test_the_footprint_counts_uint8_stacks_and_the_encoders_work():
     cfg = config_of(["+experiment=reach_sac_pixels"])
     fp = footprint(cfg.agent, cfg.env)
     replay = next(p for p in fp.memory if p.what == "replay")
-    # s, s' uint8; a, r, done and the 3-step rows' discount
-    assert replay.amount == 40_000 * (2 * 64 * 64 * 9 + (2 + 3) * 4)
+    # each 64 x 64 x 3 uint8 frame once (in slots_for(40,000) slots); no stacks, no s' copies
+    slots = slots_for(40_000) + 3 - 1  # and the steps that wait for their 3-step rows
+    assert replay.amount == slots * (64 * 64 * 3 + 2 * 4 + 8 + 8 + 2) + 40_000 * 8
+    assert replay.amount < 0.6e9 < 40_000 * 2 * 64 * 64 * 9  # the old stack replay's
     state = config_of(
         [
             "+experiment=reach_sac_pixels",

@@ -42,14 +42,14 @@ agent:
   # of CPU affords
   batch_size: 32
   learning_starts: 1000  # agent steps of uniform random torques first
-  replay_size: 40000  # transitions: every step of a run (2 x 36 KiB of uint8 stacks each)
+  replay_size: 40000  # transitions: every step of a run (one 12 KiB uint8 frame each)
   gamma: 0.98  # per agent step, as reach_sac
 train:
   # The target is a time: 30 minutes of training (about 1,300 episodes on one AVX2 core once
   # it reaches), or 2,000 episodes if they come first on a faster machine
   max_minutes: 30
   episodes: 2000
-  checkpoint_every: 500  # a checkpoint holds the replay's stacks: ~3 GB at 40,000 transitions
+  checkpoint_every: 500  # a checkpoint holds the replay's frames: ~0.54 GB at 40,000 transitions
   eval_every: 50  # held-out greedy evaluations (episodes)
   eval_episodes: 25
   video_episodes: 0

@@ -1,29 +1,12 @@
-"""Uniform replay memory that stores each observation once (Dopamine-style slots): uint8
-frames, or float32 state vectors for a state observation.
-
-Slot k holds frame s_k and the action / reward / terminated flag of the transition that leaves
-it; its successor frame s_{k+1} is slot k+1. Frames are written in strict order, one slot per
-frame, so frame number g (counted since construction) lives in slot g % n_slots. A slot is
-``valid`` (sampleable) once its outgoing transition is known; the newest frame (pending, or the
-last frame of a finished episode) never is. The original stored every state as a separate float
-GPU clone, which is what ran out of memory at 512x512 frames.
-
-Capacity: there are ``capacity + extra_slots`` frame slots but never more than ``capacity``
-valid transitions (the oldest are evicted). Each episode costs one extra slot for its last
-frame, so the memory holds exactly ``capacity`` transitions while the episodes in it average at
-least ``capacity / extra_slots`` (≈10 by default) transitions; with shorter episodes it holds a
-few fewer.
+"""Frozen reference: the DQN's slot replay and its sampling as they were before issue 38 (main
+at 72e26f0). Test code only: the shared replay must give the DQN the same draws and batches.
 """
 
 from __future__ import annotations
 
-import warnings
-from typing import Any
-
 import numpy as np
 
-from pixelreach.budget import available_memory_bytes
-from pixelreach.rl import arrays_state, load_arrays
+from pixelreach.rl.frames import stack_frames
 
 
 def slots_for(capacity: int, extra_slots: int | None = None) -> int:
@@ -50,16 +33,6 @@ class ReplayMemory:
         self.n_slots = slots_for(self.capacity, extra_slots)
         self.obs_shape = tuple(int(d) for d in obs_shape)
         self.rng = rng
-        frame_bytes = int(np.prod(self.obs_shape)) * np.dtype(dtype).itemsize
-        needed = self.n_slots * frame_bytes
-        available = available_memory_bytes()
-        if available is not None and needed > available:
-            warnings.warn(
-                f"ReplayMemory needs {needed / 2**30:.2f} GiB for {self.n_slots} frames of "
-                f"{self.obs_shape} but only {available / 2**30:.2f} GiB is available",
-                UserWarning,
-                stacklevel=2,
-            )
         self.frames = np.zeros((self.n_slots, *self.obs_shape), dtype=dtype)
         self.action = np.zeros(self.n_slots, dtype=np.int64)
         self.reward = np.zeros(self.n_slots, dtype=np.float32)
@@ -174,30 +147,84 @@ class ReplayMemory:
             "mask": mask,
         }
 
-    _ARRAYS = ("frames", "action", "reward", "terminated", "episode", "valid")
-    _SCALARS = ("_written", "_evicted", "_count", "_episode_id", "_open")
 
-    def state_dict(self) -> dict[str, Any]:
-        """A copy of everything (arrays as CPU tensors, cursor, counters), data only so that
-        torch.load(weights_only=True) reads it; the rng belongs to the owner."""
-        # Only the slots written so far: an early checkpoint stays small and quick to write.
-        used = min(self._written, self.n_slots)
-        state: dict[str, Any] = arrays_state(self, self._ARRAYS, used)
-        state.update({name.lstrip("_"): getattr(self, name) for name in self._SCALARS})
-        state["capacity"], state["n_slots"] = self.capacity, self.n_slots
-        return state
+def frame_numbers(replay: ReplayMemory, slots: np.ndarray) -> np.ndarray:
+    """The frame number (counted since construction) that each slot holds now."""
+    newest = replay._written - 1
+    return newest - (newest - np.asarray(slots)) % replay.n_slots
 
-    def load_state_dict(self, state: dict[str, Any]) -> None:
-        """Load state_dict(); older bundles held numpy arrays, which load too."""
-        fits = tuple(state["frames"].shape[1:]) == self.frames.shape[1:]
-        fits = fits and str(state["frames"].dtype).removeprefix("torch.") == self.frames.dtype.name
-        n_slots = state.get("n_slots", len(state["frames"]))  # older bundles kept every slot
-        if state["capacity"] != self.capacity or n_slots != self.n_slots or not fits:
-            raise ValueError(
-                f"replay state for capacity {state['capacity']}, frames "
-                f"{state['frames'].shape[1:]} does not fit capacity {self.capacity}, frames "
-                f"{self.frames.shape[1:]}"
-            )
-        load_arrays(self, self._ARRAYS, state, len(state["frames"]), fill={"episode": -1})
-        for name in self._SCALARS:
-            setattr(self, name, type(getattr(self, name))(state[name.lstrip("_")]))
+
+def stack_slots(replay: ReplayMemory, slots: np.ndarray, k: int) -> np.ndarray:
+    """(B, k) slot indices of the k frames ending at ``slots``, oldest first.
+
+    A stack never leaves its episode: before the episode's first frame that frame is repeated.
+    Where the frames before it are already overwritten (only the oldest k - 1 transitions of a
+    wrapped memory), the oldest frame still held is repeated the same way.
+    """
+    slots = np.asarray(slots)
+    oldest = max(0, replay._written - replay.n_slots)
+    episode = replay.episode[slots]
+    cur, g = slots.copy(), frame_numbers(replay, slots)
+    columns = [cur]
+    for _ in range(k - 1):
+        prev = (cur - 1) % replay.n_slots
+        ok = (g - 1 >= oldest) & (replay.episode[prev] == episode)
+        cur, g = np.where(ok, prev, cur), np.where(ok, g - 1, g)
+        columns.append(cur)
+    return np.stack(columns[::-1], axis=1)
+
+
+def n_step_returns(
+    replay: ReplayMemory, slots: np.ndarray, n: int, gamma: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """For valid transition slots: (return, discount, bootstrap slot, terminated).
+
+    return = Σ_{i<m} γ^i r_{t+i} over the m ≤ n transitions stored before the episode ends;
+    the target is return + discount · max_a Q(bootstrap frame, a), with discount γ^m, or 0
+    when the episode terminated inside the m steps. Truncated episodes (and the still-open
+    one) bootstrap from their last stored frame with γ^m.
+    """
+    ns = replay.n_slots
+    cur = np.asarray(slots).copy()
+    active = np.ones(len(cur), dtype=bool)
+    ret = np.zeros(len(cur))
+    power = np.ones(len(cur))  # γ^m for the transition at cur
+    discount = np.zeros(len(cur))
+    terminated = np.zeros(len(cur), dtype=bool)
+    boot = (cur + 1) % ns
+    for m in range(n):
+        ret += np.where(active, power * replay.reward[cur], 0.0)
+        term = replay.terminated[cur]
+        boot = np.where(active, (cur + 1) % ns, boot)
+        discount = np.where(active, np.where(term, 0.0, power * gamma), discount)
+        terminated = np.where(active, term, terminated)
+        if m == n - 1:
+            break
+        nxt = (cur + 1) % ns
+        # A valid successor slot is the same episode's next transition; the episode's last
+        # frame (and the pending frame) is never valid, which is where the walk stops.
+        active &= ~term & replay.valid[nxt] & (replay.episode[nxt] == replay.episode[cur])
+        cur = np.where(active, nxt, cur)
+        power = power * gamma
+    return ret.astype(np.float32), discount.astype(np.float32), boot, terminated
+
+
+def build_batch(
+    replay: ReplayMemory, slots: np.ndarray, frame_stack: int, n_step: int, gamma: float
+) -> dict[str, np.ndarray]:
+    """ReplayMemory.sample's keys for the given transition slots, with stacked frames and
+    n-step rewards, plus ``discount`` (B,) float32, the bootstrap factor (0 when terminated)."""
+    reward, discount, boot, terminated = n_step_returns(replay, slots, n_step, gamma)
+    if frame_stack == 1:
+        obs, next_obs = replay.frames[slots], replay.frames[boot]
+    else:
+        obs = stack_frames(replay.frames[stack_slots(replay, slots, frame_stack)])
+        next_obs = stack_frames(replay.frames[stack_slots(replay, boot, frame_stack)])
+    return {
+        "obs": obs,
+        "action": replay.action[slots],
+        "reward": reward,
+        "next_obs": next_obs,
+        "terminated": terminated,
+        "discount": discount,
+    }

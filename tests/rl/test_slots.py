@@ -1,8 +1,9 @@
 import numpy as np
 import pytest
 
-from pixelreach.dqn import ReplayMemory
-from pixelreach.dqn import replay as replay_module
+from pixelreach.dqn.per import PrioritizedReplay
+from pixelreach.rl import replay as replay_module
+from pixelreach.rl.replay import ReplayMemory
 
 SHAPE = (4, 4, 3)
 
@@ -82,12 +83,42 @@ def test_wraparound_keeps_exactly_the_newest_capacity_transitions():
     assert np.array_equal(nep, ep) and np.array_equal(nt, t + 1)
 
 
-def test_short_episodes_hold_fewer_but_still_the_newest():
-    memory = ReplayMemory(20, SHAPE, np.random.default_rng(3))
+@pytest.mark.parametrize("prioritized", [False, True])
+def test_short_episodes_still_hold_exactly_the_newest_capacity(prioritized):
+    """Each episode keeps a slot for its last frame; where the episodes held are too short
+    for the spare slots, the ring grows instead of losing transitions."""
+    if prioritized:
+        memory = PrioritizedReplay(20, SHAPE, np.random.default_rng(3), alpha=0.6, eps=1e-3)
+    else:
+        memory = ReplayMemory(20, SHAPE, np.random.default_rng(3))
+    base = memory.n_slots
     truth = fill(memory, [1, 2] * 30)
-    assert 0 < len(memory) <= 20
+    assert len(memory) == 20 and memory.n_slots > base
     ep, t, _ = decode(all_transitions(memory)["obs"])
-    assert sorted(zip(ep, t, strict=True)) == sorted((e, s) for e, s, *_ in truth[-len(memory) :])
+    assert sorted(zip(ep, t, strict=True)) == sorted((e, s) for e, s, *_ in truth[-20:])
+    b = memory.sample(20)
+    assert np.array_equal(decode(b["next_obs"])[1], decode(b["obs"])[1] + 1)
+    if prioritized:
+        assert np.array_equal(memory.tree.leaves > 0, memory.valid)
+        slots, _ = memory.sample_prioritized(16, 0.4)
+        assert memory.valid[slots].all()
+    state = memory.state_dict()  # a grown ring resumes into a fresh one
+    clone = type(memory)(
+        20, SHAPE, np.random.default_rng(3), **({"alpha": 0.6, "eps": 1e-3} if prioritized else {})
+    )
+    clone.load_state_dict(state)
+    assert clone.n_slots == memory.n_slots and len(clone) == 20
+    for m in (memory, clone):
+        m.rng = np.random.default_rng(0)
+    a, b = memory.sample(20), clone.sample(20)
+    assert all(np.array_equal(a[k], b[k]) for k in a)
+
+
+def test_long_episodes_never_grow_the_ring():
+    memory = ReplayMemory(30, SHAPE, np.random.default_rng(3))
+    base = memory.n_slots
+    fill(memory, [10, 12, 9, 11] * 5)
+    assert len(memory) == 30 and memory.n_slots == base
 
 
 def test_final_and_pending_frames_are_never_the_obs_of_a_transition():
