@@ -5,8 +5,8 @@ from pixelreach.dqn.agent import DQNAgent
 from pixelreach.dqn.config import AgentConfig
 from pixelreach.dqn.network import QNetwork
 from pixelreach.dqn.original import OriginalConfig, OriginalDQNAgent
-from pixelreach.dqn.replay import ReplayMemory
 from pixelreach.dqn.schedule import epsilon_at
+from pixelreach.rl.replay import ReplayMemory
 
 __all__ = [
     "AgentConfig",

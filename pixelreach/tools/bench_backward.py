@@ -54,12 +54,14 @@ def filled(
         return rng.standard_normal(shape).astype(np.float32)
 
     for _ in range(cfg.replay_size):
+        if not agent.replay.open:  # each state stored once: an episode ends where one stops
+            agent.replay.add_first(observation())
         agent.replay.add(
-            observation(),
             rng.uniform(-1, 1, act).astype(np.float32),
             float(rng.standard_normal()),
             observation(),
             bool(rng.random() < 0.05),
+            False,
         )
     return agent
 
