@@ -10,6 +10,6 @@ if __name__ == "__main__":
     # import can be swallowed or turn into an ImportError. The app takes them once it is up.
     if hasattr(signal, "pthread_sigmask"):  # POSIX; Windows has no signal masks
         signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
-    from pixelreach.training.app import train
+    from pixelreach.cli.app import train
 
     train()

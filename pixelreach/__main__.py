@@ -28,12 +28,12 @@ def main() -> int:
     command = sys.argv.pop(1)
     sys.argv[0] = f"pixelreach-{command}"
     if command == "train":
-        from pixelreach.training.app import train
+        from pixelreach.cli.app import train
 
         train()
         return 0
     if command == "evaluate":
-        from pixelreach.training.app import evaluate_main
+        from pixelreach.cli.app import evaluate_main
 
         evaluate_main()
         return 0

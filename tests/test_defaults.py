@@ -43,8 +43,8 @@ def schema_for(path: Path) -> type:
 
     @dataclasses.dataclass
     class Top(Config):
-        agent: agents.schema(agents.DEFAULT) = dataclasses.field(
-            default_factory=agents.schema(agents.DEFAULT)
+        agent: agents.config_class(agents.DEFAULT) = dataclasses.field(
+            default_factory=agents.config_class(agents.DEFAULT)
         )
 
     return Top

@@ -117,6 +117,8 @@ class AgentConfig:
     hidden_sizes: tuple[int, ...] = (256, 256)
     """env.obs=state only: widths of the MLP's hidden layers in place of the conv trunk
     (units); pixels ignore it."""
+    kind: str = "dqn"
+    """The agent it configures (set by agent=dqn): a saved config names its agent by it."""
 
     def validate(self, prefix: str = "") -> AgentConfig:
         """Raise ConfigError ``<prefix><key>=<value> <bound>`` for the first bad field (NaN and

@@ -135,6 +135,8 @@ class SACConfig(OffPolicyConfig):
     """Lower clamp of the Gaussian's log standard deviation (log of pre-tanh action units)."""
     log_std_max: float = 2.0
     """Upper clamp of the Gaussian's log standard deviation (log of pre-tanh action units)."""
+    kind: str = "sac"
+    """The agent it configures (set by agent=sac): a saved config names its agent by it."""
 
     def validate(self, prefix: str = "") -> SACConfig:
         super().validate(prefix)
@@ -178,6 +180,8 @@ class TD3Config(OffPolicyConfig):
     """Critic updates per actor and target update (updates); 2."""
     exploration_noise: float = 0.1
     """Std of the Gaussian noise added to the actor when acting (action units); 0.1."""
+    kind: str = "td3"
+    """The agent it configures (set by agent=td3): a saved config names its agent by it."""
 
     def validate(self, prefix: str = "") -> TD3Config:
         super().validate(prefix)

@@ -94,8 +94,8 @@ def cmd_learn(args: argparse.Namespace) -> int:
 
 
 def cmd_sac(args: argparse.Namespace) -> int:
+    from pixelreach.cli.checks import Refused, refuse
     from pixelreach.tools.bench_sac import bench_sac, compose, print_sac
-    from pixelreach.training.preflight import Refused, refuse
 
     try:
         base = compose(args.overrides)

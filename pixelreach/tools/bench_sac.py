@@ -40,8 +40,8 @@ def reach_rate(outcomes: list[str]) -> float | None:
 
 
 def compose(overrides: list[str]) -> Config:
-    """reach_sac's config with ``overrides``, validated (preflight.Refused: one line)."""
-    from pixelreach.training.preflight import config_of
+    """reach_sac's config with ``overrides``, validated (checks.Refused: one line)."""
+    from pixelreach.cli.checks import config_of
 
     return config_of(["+experiment=reach_sac", *overrides])
 

@@ -42,7 +42,7 @@ TARGET_SPEEDUP = 2.0  # our pixel SAC over SB3's CnnPolicy SAC, in agent steps p
 
 
 def compose(preset: str, overrides: list[str]) -> Config:
-    from pixelreach.training.preflight import config_of
+    from pixelreach.cli.checks import config_of
 
     return config_of([f"+experiment={preset}", *overrides])
 
@@ -122,7 +122,7 @@ def figures(steps, wall, cpu, env: Outcomes, acting, learning) -> dict:
 
 
 def arm_configs(preset: str, overrides: list[str]) -> dict[str, Config]:
-    """Each of our arms' config (preflight.Refused, one line, if one is bad)."""
+    """Each of our arms' config (checks.Refused, one line, if one is bad)."""
     return {arm: compose(preset, [*overrides, *extra]) for arm, extra in ARMS.items()}
 
 
@@ -256,9 +256,9 @@ def add_parser(sub) -> None:
 
 
 def cmd_sac_pixels(args) -> int:
+    from pixelreach.cli.checks import Refused, refuse
     from pixelreach.tools.bench_env import machine_info, now
     from pixelreach.training.files import write_json
-    from pixelreach.training.preflight import Refused, refuse
 
     try:
         base = arm_configs(args.preset, args.overrides)

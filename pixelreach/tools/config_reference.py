@@ -229,7 +229,7 @@ def render() -> str:
             "",
             f"## train.py: `agent={kind}` ({cls.__name__})",
             "",
-            table(rows(agents.schema(kind), "agent.")),
+            table(rows(agents.config_class(kind), "agent.")),
         ]
     parts += ["", "## evaluate.py", "", table(rows(EvalConfig, ""))]
     return "\n".join(parts) + "\n"

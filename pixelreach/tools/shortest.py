@@ -214,9 +214,9 @@ def add_parser(sub) -> None:
 
 
 def cmd_shortest(args) -> int:
+    from pixelreach.cli.checks import Refused, config_of, refuse
     from pixelreach.tools.bench_env import machine_info, now
     from pixelreach.training.files import write_json
-    from pixelreach.training.preflight import Refused, config_of, refuse
 
     try:
         cfg = config_of(args.overrides)

@@ -5,7 +5,7 @@ The app composes conf/config.yaml onto ``Config``; an unknown key or a value of 
 refused by Hydra before anything runs, and ``validate`` refuses out-of-range values with one line
 naming the key and its bound. The env's fields are ``EnvConfig``'s (pixelreach.env.config) and
 the agent's those of its dataclass (pixelreach.dqn / pixelreach.sac), picked by the ``agent``
-group (training/agents.py): each parameter is declared once, there.
+group (training/agents.py): each parameter is declared once, there, the agent's ``kind`` too.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import os
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from datetime import datetime
 from pathlib import Path
 from typing import Any
@@ -108,13 +108,13 @@ class Config:
     device: str = "auto"
     """"auto" (cuda when available), "cpu" or "cuda"."""
     env: EnvConfig = field(default_factory=EnvConfig)
-    # Any, not one dataclass: the agent group merges in the typed node of its agent (agents.py);
+    # Any, not one dataclass: the agent group merges in the typed node of its agent (register);
     # a typed default here would refuse the others. Config() in Python gets the DQN.
     agent: Any = MISSING
     train: TrainConfig = field(default_factory=TrainConfig)
 
     def __post_init__(self):
-        self.agent = agents.as_schema(self.agent)
+        self.agent = agents.as_config(self.agent)
         if self.lr is None:  # Config() in Python: the agent's own default, as the YAML's resolver
             self.lr = self.agent.lr
         elif self.agent.lr == agents.default_of(self.agent, "lr"):
@@ -169,7 +169,7 @@ class Config:
         """Rebuild (and re-check) a config saved with dataclasses.asdict; ``agent.kind`` picks
         the agent's dataclass (configs saved before the group are the DQN's)."""
         base = OmegaConf.structured(Config)
-        base.agent = OmegaConf.structured(agents.schema_for(saved.get("agent", {})))
+        base.agent = OmegaConf.structured(agents.config_for(saved.get("agent", {})))
         return OmegaConf.to_object(OmegaConf.merge(base, saved))
 
 
@@ -187,7 +187,7 @@ def output_subdir_of(resume: str | None) -> str | None:
 
 
 def agent_default(key: str, *, _root_: DictConfig) -> Any:
-    """``${agent_default:lr}``: the chosen agent's own default of ``key``, read from its schema,
+    """``${agent_default:lr}``: the chosen agent's own default of ``key``, read from its class,
     so the top-level lr repeats no number of an agent's."""
     return agents.default_of(OmegaConf.get_type(_root_, "agent"), key)
 
@@ -199,8 +199,13 @@ def stamp() -> str:
 
 
 def register() -> None:
-    ConfigStore.instance().store(name="schema", node=Config)
-    agents.register()
+    """The schema, each registered agent as a choice of the ``agent`` group (its config class,
+    placed at ``agent``: the registry is the only list of them, no YAML per agent), and the
+    resolvers conf/config.yaml uses."""
+    store = ConfigStore.instance()
+    store.store(name="schema", node=Config)
+    for kind in agents.kinds():
+        store.store(group="agent", name=kind, node=agents.config_class(kind), package="agent")
     resolvers = (
         ("run_dir", run_dir_of),
         ("output_subdir", output_subdir_of),
@@ -232,7 +237,7 @@ def is_key(key: str, kinds: tuple[str, ...] | None = None) -> bool:
     head, _, rest = key.partition(".")
     if head == "agent" and rest:
         kinds = (agents.DEFAULT,) if kinds is None else kinds
-        schemas = [agents.schema(k) for k in kinds if k in agents.kinds()]
+        schemas = [agents.config_class(k) for k in kinds if k in agents.kinds()]
         return any(known_key(structured(s), rest) for s in schemas)
     return known_key(structured(Config), key)
 
@@ -279,3 +284,13 @@ def leaf_keys(cfg: DictConfig, prefix: str = "") -> list[str]:
 def env_kwargs(cfg: Config) -> dict[str, Any]:
     """PixelReachEnv keyword arguments: the env config as plain data."""
     return asdict(cfg.env)
+
+
+def train_settings(
+    saved: TrainConfig, caller: TrainConfig, named: frozenset[str] | None
+) -> TrainConfig:
+    """A resumed run's train.*: its own, except train.resume and the keys the command line
+    named (all of the caller's when ``named`` is None, as for a call from Python)."""
+    if named is None:
+        return caller
+    return replace(saved, **{k: getattr(caller, k) for k in named | {"resume"}}).validate()

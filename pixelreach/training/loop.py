@@ -16,9 +16,9 @@ from tqdm import tqdm
 
 from pixelreach.agent import UpdatesStopped
 from pixelreach.env import PixelReachEnv
-from pixelreach.training import checkpoint, diverged, heap, resume
+from pixelreach.training import checkpoint, diverged, heap
 from pixelreach.training.agents import make_agent
-from pixelreach.training.config import Config, env_kwargs
+from pixelreach.training.config import Config, env_kwargs, train_settings
 from pixelreach.training.files import remove_orphans
 from pixelreach.training.finish import finish
 from pixelreach.training.heldout import HeldOut
@@ -92,7 +92,7 @@ def resumed(cfg: Config, named: frozenset[str] | None) -> tuple[Config, dict | N
     except checkpoint.CheckpointError as err:
         raise checkpoint.CheckpointError(f"train.resume={cfg.train.resume}: {err}") from None
     saved = Config.from_dict(bundle["config"])
-    settings = resume.train_settings(saved.train, cfg.train, named)
+    settings = train_settings(saved.train, cfg.train, named)
     return replace(saved, train=settings, device=cfg.device), bundle
 
 

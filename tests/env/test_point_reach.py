@@ -261,8 +261,8 @@ def test_the_goal_shows_in_the_64x64_frame_wherever_it_is_placed(make_env):
 def test_the_pixel_presets_goal_is_a_few_pixels_wide_in_every_placement(make_env):
     """+experiment=reach_sac_pixels draws a larger sphere and frames the arm's reach: at least
     4 pixels across and 12 in all, in each held-out placement."""
+    from pixelreach.cli.checks import config_of
     from pixelreach.training.config import env_kwargs
-    from pixelreach.training.preflight import config_of
 
     kwargs = env_kwargs(config_of(["+experiment=reach_sac_pixels"]))
     env = make_env(**kwargs)

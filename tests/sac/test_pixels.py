@@ -142,8 +142,8 @@ def test_the_pixel_fields_are_bounded():
 
 
 def test_the_footprint_counts_uint8_stacks_and_the_encoders_work():
+    from pixelreach.cli.checks import config_of
     from pixelreach.sac.footprint import footprint
-    from pixelreach.training.preflight import config_of
 
     cfg = config_of(["+experiment=reach_sac_pixels"])
     fp = footprint(cfg.agent, cfg.env)

@@ -62,6 +62,6 @@ def test_the_page_is_what_the_schemas_render(tmp_path):
 
 
 def test_a_bound_and_a_doc_are_read_from_the_source():
-    rows = {r[0]: r for r in config_reference.rows(agents.schema("dqn"), "agent.")}
+    rows = {r[0]: r for r in config_reference.rows(agents.config_class("dqn"), "agent.")}
     key, type_, default, bound, doc = rows["agent.optimizer"]
     assert "RMSprop" in bound and "Adam" in bound and doc.startswith("Optimizer")

@@ -5,9 +5,9 @@ import json
 import numpy as np
 import pytest
 
+from pixelreach.cli.checks import config_of
 from pixelreach.tools import shortest
 from pixelreach.tools.bench import main
-from pixelreach.training.preflight import config_of
 
 
 @pytest.fixture

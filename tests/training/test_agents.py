@@ -16,9 +16,9 @@ import pytest
 from hydra import compose, initialize_config_dir
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
+from pixelreach.cli import checks
 from pixelreach.dqn import AgentConfig
 from pixelreach.sac import SACConfig, TD3Config
-from pixelreach.training import agents
 from pixelreach.training.config import Config, register, validate
 from pixelreach.training.evaluate import EvalConfig, evaluate
 from pixelreach.training.loop import train
@@ -69,9 +69,9 @@ def test_python_configs_get_their_kind_and_round_trip():
         Config(lr=3e-4, agent=SACConfig(gamma=0.9))
     torque = replace(Config().env, control="torque", obs="state", gamma=0.9)
     sac = Config(lr=3e-4, env=torque, agent=SACConfig(gamma=0.9))
-    assert isinstance(sac.agent, agents.SACSchema) and sac.agent.kind == "sac"
+    assert type(sac.agent) is SACConfig and sac.agent.kind == "sac"
     saved = asdict(validate(compose_cfg("agent=td3", *TORQUE)))
-    assert isinstance(Config.from_dict(saved).agent, agents.TD3Schema)
+    assert type(Config.from_dict(saved).agent) is TD3Config
     old = asdict(Config())
     del old["agent"]["kind"]  # a config saved before the agent group
     assert Config.from_dict(old).agent.kind == "dqn"
@@ -123,8 +123,8 @@ def test_bad_agent_input_is_one_line_and_nonzero(tmp_path, args, needle):
 
 
 def test_bad_agent_choice_reads_only_the_agent_key():
-    assert agents.bad_agent_choice(["agent=td3", "objective=x", "agent_x=1"]) is None
-    assert "'x'" in agents.bad_agent_choice(["+agent=x"])
+    assert checks.bad_agent_choice(["agent=td3", "objective=x", "agent_x=1"]) is None
+    assert "'x'" in checks.bad_agent_choice(["+agent=x"])
 
 
 def test_episode_keeps_extra_learn_keys():

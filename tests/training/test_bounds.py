@@ -17,8 +17,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pixelreach.agent import AGENTS
+from pixelreach.cli import checks
 from pixelreach.tools.config_reference import rows
-from pixelreach.training import agents, preflight
+from pixelreach.training import agents
 from pixelreach.training.config import Config
 from pixelreach.training.loop import train
 
@@ -34,7 +35,7 @@ def numeric_keys(kind: str) -> list[tuple[str, str]]:
     """(dotted key, type name) of every int or float leaf of agent=``kind``'s config."""
     top = [r for r in rows(Config, "") if not r[0].startswith("agent")]
     out = []
-    for key, type_name, *_ in top + rows(agents.schema(kind), "agent."):
+    for key, type_name, *_ in top + rows(agents.config_class(kind), "agent."):
         if key == "agent.kind" or "bool" in type_name:
             continue
         if "int" in type_name or "float" in type_name:
@@ -66,8 +67,8 @@ def overrides(kind: str, key: str, value: str) -> list[str]:
 def outcome(kind: str, key: str, value: str) -> Config | str:
     """The validated config, or the refusal's one line."""
     try:
-        return preflight.config_of(overrides(kind, key, value))
-    except preflight.Refused as err:
+        return checks.config_of(overrides(kind, key, value))
+    except checks.Refused as err:
         return str(err)
 
 

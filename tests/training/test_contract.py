@@ -16,8 +16,9 @@ import torch
 from hydra import compose, initialize_config_module
 
 from pixelreach.agent import AGENTS
+from pixelreach.cli import resume
 from pixelreach.env.registry import CONTROLS
-from pixelreach.training import agents, checkpoint, resume
+from pixelreach.training import agents, checkpoint
 from pixelreach.training.config import register, validate
 from pixelreach.training.evaluate import EvalError
 from pixelreach.training.evaluate import load as eval_load

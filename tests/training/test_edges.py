@@ -349,24 +349,26 @@ if not torch.cuda.is_available():
 def test_every_bad_value_is_refused_naming_key_and_bound(args, expected, tmp_path, monkeypatch):
     """What train.py runs before Hydra, in this process (the CLI test below runs a few, the slow
     one every one)."""
-    from pixelreach.training import config, preflight
+    from pixelreach.cli import checks
+    from pixelreach.training import config
 
     config.register()
     monkeypatch.chdir(tmp_path)
-    with pytest.raises(preflight.Refused) as err:
-        preflight.prepare([*args.split(), f"hydra.run.dir={tmp_path / 'run'}"])
+    with pytest.raises(checks.Refused) as err:
+        checks.prepare([*args.split(), f"hydra.run.dir={tmp_path / 'run'}"])
     assert expected in str(err.value)
     assert "+" not in str(err.value).split("is not a key")[-1]  # no advice to add the typo
     assert os.listdir(tmp_path) == []
 
 
 def test_a_key_of_the_agent_a_preset_chooses_is_accepted(tmp_path, monkeypatch):
-    from pixelreach.training import config, preflight
+    from pixelreach.cli import checks
+    from pixelreach.training import config
 
     config.register()
     monkeypatch.chdir(tmp_path)
     argv = ["+experiment=reach_sac", "agent.tau=0.01", f"hydra.run.dir={tmp_path / 'r'}"]
-    assert preflight.prepare(argv)[:2] == argv[:2]  # SAC's key, SAC chosen by the preset
+    assert checks.prepare(argv)[:2] == argv[:2]  # SAC's key, SAC chosen by the preset
 
 
 def _refused_through_the_cli(cases, tmp_path, cli) -> None:

@@ -1,7 +1,7 @@
 """Faults of the second pass, one test per class member: refused by the preflight in one line
 (before Hydra writes anything), with the directory named left as it was.
 
-In process through ``preflight.prepare`` (what train.py runs on its command line), where the
+In process through ``checks.prepare`` (what train.py runs on its command line), where the
 refusal's text is the line printed; the CLI tests at the end check that plumbing once each for
 the filesystem and Hydra classes.
 """
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from pixelreach.training import preflight
+from pixelreach.cli import app, checks
 from pixelreach.training.config import register
 
 from .conftest import ROOT, TINY, one_line_error, run_cli, tree
@@ -28,8 +28,8 @@ def _registered():
 
 
 def refused(*argv: str) -> str:
-    with pytest.raises(preflight.Refused) as err:
-        preflight.prepare(list(argv))
+    with pytest.raises(checks.Refused) as err:
+        checks.prepare(list(argv))
     line = str(err.value)
     assert "\n" not in line
     return line
@@ -62,7 +62,7 @@ def test_a_resume_refuses_a_key_it_would_not_honour(run6, override, named):
 
 
 def test_a_resume_takes_its_own_values_and_train_keys(run6):
-    preflight.prepare([f"train.resume={run6}", "lr=0.01", "train.episodes=7"])
+    checks.prepare([f"train.resume={run6}", "lr=0.01", "train.episodes=7"])
 
 
 def test_a_resume_cannot_un_train(run6):
@@ -129,17 +129,17 @@ def test_a_sweep_jobs_folder_as_a_value_says_how_to_quote_it(tmp_path):
 
     job = tmp_path / "0_+experiment=task_2d,seed=0"
     evaluate.register()
-    with pytest.raises(preflight.Refused) as err:
-        preflight.check_evaluate([f"checkpoint={job}"])
+    with pytest.raises(checks.Refused) as err:
+        app.check_evaluate([f"checkpoint={job}"])
     assert str(err.value).endswith(
         f"quote a value holding = , + spaces or brackets: checkpoint='{job}'"
     )
-    preflight.check_evaluate([f"checkpoint='{job}'"])  # quoted, it composes
+    app.check_evaluate([f"checkpoint='{job}'"])  # quoted, it composes
 
 
 def test_hydras_full_error_is_still_the_way_to_its_trace(tmp_path, monkeypatch):
     monkeypatch.setenv("HYDRA_FULL_ERROR", "1")
-    assert preflight.prepare(["env.max_steps"]) == ["env.max_steps"]  # left to Hydra
+    assert checks.prepare(["env.max_steps"]) == ["env.max_steps"]  # left to Hydra
 
 
 # ------------------------------------------------ D. the filesystem, B4. a start that was killed
@@ -162,7 +162,7 @@ def test_a_dir_holding_only_the_lock_of_a_killed_start_is_free_again(tmp_path):
     run = tmp_path / "run"
     run.mkdir()
     (run / "run.lock").touch()
-    preflight.prepare([*TINY, f"hydra.run.dir={run}"])
+    checks.prepare([*TINY, f"hydra.run.dir={run}"])
 
 
 def test_a_read_only_run_dir_is_one_line_through_the_cli(tmp_path):

@@ -3,8 +3,8 @@
 import pytest
 
 from pixelreach.checks import ConfigError
-from pixelreach.training.config import TrainConfig
-from pixelreach.training.resume import named_train_keys, train_settings
+from pixelreach.cli.resume import named_train_keys
+from pixelreach.training.config import TrainConfig, train_settings
 
 
 def test_the_train_keys_a_command_line_names():

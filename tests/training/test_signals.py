@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from pixelreach.training import preflight, resume
+from pixelreach.cli import checks, resume
 from pixelreach.training.config import register
 
 from .conftest import ROOT
@@ -67,7 +67,7 @@ def check_usable(run: Path) -> None:
     if (run / "checkpoint.pt").exists():
         resume.check(run)
     else:
-        preflight.prepare([*TRAIN, f"hydra.run.dir={run}"])
+        checks.prepare([*TRAIN, f"hydra.run.dir={run}"])
 
 
 def train_case(tmp_path: Path, delay: float, args=TRAIN) -> None:

@@ -1,4 +1,12 @@
-"""What train.py runs inside Hydra: validate, train, and turn failures into one clear line."""
+"""The command-line apps: Hydra entry points over the configs shipped in pixelreach/conf, and
+the job that train.py runs inside Hydra (validate, train, and turn failures into one line).
+
+Installed as console scripts (``pixelreach-train``, ``pixelreach-evaluate``), reachable as
+``python -m pixelreach train|evaluate ...``, and wrapped by the repository's train.py and
+evaluate.py. The configs live inside the package, so an installed wheel runs from any directory.
+Torch, Hydra and the rest are imported inside the entry points, so that a Ctrl-C while they load
+is one line too; run_job runs once they are loaded, inside Hydra.
+"""
 
 from __future__ import annotations
 
@@ -10,25 +18,101 @@ import sys
 import traceback
 from dataclasses import replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import numpy as np
-from hydra.core.hydra_config import HydraConfig
-from hydra.types import RunMode
-from hydra.utils import to_absolute_path
-from omegaconf import DictConfig, OmegaConf
+from pixelreach.training import startup
 
-from pixelreach.checks import ConfigError
-from pixelreach.training import checkpoint, lock, resume, startup, sweep
-from pixelreach.training.checkpoint import CheckpointError
-from pixelreach.training.config import Config, validate
-from pixelreach.training.files import write_json
-from pixelreach.training.loop import Interrupted, NonFiniteError, train
+if TYPE_CHECKING:
+    from omegaconf import DictConfig
 
+    from pixelreach.training.config import Config
+
+CONFIGS = "pkg://pixelreach.conf"
 log = logging.getLogger("pixelreach")
+
+
+def train() -> None:
+    """``pixelreach-train [overrides]``: train (``-m`` sweeps), the report's values by default."""
+    # Ctrl-C and SIGTERM are recorded until the loop's own handler takes over, and acted on
+    # after the imports, after the checks, and before the run starts (training/startup.py).
+    startup.install()
+    try:
+        import hydra
+
+        from pixelreach.cli import checks
+        from pixelreach.training import config
+
+        startup.check()
+        bad = checks.bad_agent_choice(sys.argv[1:])
+        if bad:  # Hydra's own message for an unknown group option spans several lines
+            print(f"error: bad config: {bad}", file=sys.stderr)
+            sys.exit(2)
+        config.register()
+        try:
+            sys.argv[1:] = checks.prepare(sys.argv[1:])
+        except checks.Refused as err:
+            checks.refuse(err)
+        startup.check()
+        hydra.main(version_base="1.3", config_path=CONFIGS, config_name="config")(run_job)()
+    except KeyboardInterrupt as err:  # while starting up: nothing to resume
+        print(f"error: interrupted ({err or 'SIGINT'}) before training started", file=sys.stderr)
+        sys.exit(130)
+    finally:  # however it ends, what it wrote is final: a signal now would only kill the exit
+        startup.done()
+
+
+def evaluate_main() -> None:
+    """``pixelreach-evaluate checkpoint=<run dir> [episodes=100] [sim_gap=true]``."""
+    startup.install()  # as train(): recorded while loading, raised where it lands once playing
+    try:
+        import hydra
+
+        from pixelreach.cli import checks
+        from pixelreach.training import evaluate
+
+        startup.check()
+        evaluate.register()
+        try:
+            check_evaluate(sys.argv[1:])
+        except checks.Refused as err:
+            checks.refuse(err)
+        startup.check()
+        hydra.main(version_base="1.3", config_path=CONFIGS, config_name="evaluate")(evaluate.cli)()
+    except KeyboardInterrupt as err:  # its results are written at the end, atomically
+        why = err or "SIGINT"
+        print(f"error: interrupted ({why}) before the results were written", file=sys.stderr)
+        sys.exit(130)
+    finally:
+        startup.done()
+
+
+def check_evaluate(argv: list[str]) -> None:
+    """evaluate.py's overrides compose (a type, an unknown key), or Refused in one line where
+    Hydra's own message spans several. Its schema must be registered first."""
+    from hydra import compose, initialize_config_module
+    from hydra.errors import HydraException
+
+    from pixelreach.cli.checks import Refused, one_line, parse
+
+    if any(a.startswith("-") for a in argv):
+        return  # --help, --cfg ...: Hydra's own options
+    parse(argv)
+    try:
+        with initialize_config_module("pixelreach.conf", version_base="1.3"):
+            compose("evaluate", overrides=argv)
+    except HydraException as err:
+        raise Refused(f"bad config: {one_line(err)}") from None
 
 
 def run_job(cfg: DictConfig) -> float:
     """Accuracy over the last 100 episodes (what a sweeper maximises); NaN for a failed job."""
+    # Imported here, as in train(): a console script imports this module with no signal held.
+    from hydra.core.hydra_config import HydraConfig
+    from hydra.types import RunMode
+    from hydra.utils import to_absolute_path
+
+    from pixelreach.training import sweep
+
     hydra_cfg = HydraConfig.get()
     in_sweep = hydra_cfg.mode == RunMode.MULTIRUN
     run_dir = Path(hydra_cfg.runtime.output_dir)
@@ -47,6 +131,17 @@ def run_job(cfg: DictConfig) -> float:
 
 
 def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
+    from hydra.core.hydra_config import HydraConfig
+    from hydra.utils import to_absolute_path
+    from omegaconf import OmegaConf
+
+    from pixelreach.checks import ConfigError
+    from pixelreach.cli import resume
+    from pixelreach.training import checkpoint, sweep
+    from pixelreach.training.checkpoint import CheckpointError
+    from pixelreach.training.config import validate
+    from pixelreach.training.loop import Interrupted, NonFiniteError
+
     in_sweep = sweep_dir is not None
     # A refused new run leaves no directory behind; a resumed one's directory is the user's.
     new = not OmegaConf.select(cfg, "train.resume")
@@ -60,14 +155,14 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
         )
     try:
         startup.check()  # a Ctrl-C while Hydra composed the config
-        lock.hold(run_dir)
+        resume.hold(run_dir)
         named = resume.named_train_keys(list(HydraConfig.get().overrides.task))
         if typed.train.resume:
-            if in_sweep:  # outside a sweep, preflight checked it before Hydra started
+            if in_sweep:  # outside a sweep, checks.prepare did before Hydra started
                 resume.check(typed.train.resume, "cpu", typed.train, named)
             resume.record(run_dir)  # only a resume that will run is logged
         results = train_repeats(typed, run_dir, in_sweep, named)
-    except lock.LockedError as err:
+    except resume.LockedError as err:
         return _fail(run_dir, str(err), in_sweep, code=sweep.REFUSED)
     except Interrupted as err:
         if in_sweep:
@@ -112,8 +207,14 @@ def train_repeats(
 
     Resuming the parent directory continues them all: finished seeds are read back, the
     interrupted one resumes, the ones not yet begun start. A resume keeps the run's train.*
-    but for the keys in ``named`` (resume.train_settings)."""
-    parent = resume.repeats_parent(cfg.train.resume) if cfg.train.resume else None
+    but for the keys in ``named`` (config.train_settings)."""
+    import numpy as np
+
+    from pixelreach.cli.resume import repeats_parent, seed_config
+    from pixelreach.training.files import write_json
+    from pixelreach.training.loop import Interrupted, train
+
+    parent = repeats_parent(cfg.train.resume) if cfg.train.resume else None
     if cfg.train.repeats == 1 and parent is None:
         return train(cfg, run_dir, in_sweep=in_sweep, named=named)
     base = parent or cfg  # a resumed run keeps its own env/agent/seeds
@@ -121,7 +222,7 @@ def train_repeats(
     for seed in range(base.seed, base.seed + base.train.repeats):
         sub = run_dir / f"seed_{seed}"
         sub.mkdir(exist_ok=True)
-        one = resume.seed_config(base, cfg, seed, sub, named) if parent else replace(cfg, seed=seed)
+        one = seed_config(base, cfg, seed, sub, named) if parent else replace(cfg, seed=seed)
         done = _finished(sub, one.train.episodes)
         if done is not None:
             runs.append(done)
@@ -153,6 +254,8 @@ def _finished(run_dir: Path, episodes: int) -> dict | None:
 def _fail(
     run_dir: Path, message: str, in_sweep: bool, code: int, keep: bool = True, detail: str = ""
 ) -> float:
+    from pixelreach.training.files import write_json
+
     if in_sweep:  # recorded for the study; the sweep goes on
         log.error(message)
         write_json(
@@ -167,8 +270,10 @@ def _fail(
 
 def _nothing_kept(run_dir: Path) -> bool:
     """A new run's directory holding nothing a run keeps: Hydra's record, the log, the lock
-    and TensorBoard's first events (the preflight found it new or empty)."""
-    early = (".hydra", "train.log", lock.FILENAME, "by_step")
+    and TensorBoard's first events (checks.prepare found it new or empty)."""
+    from pixelreach.cli import resume
+
+    early = (".hydra", "train.log", resume.LOCK, "by_step")
     return run_dir.is_dir() and all(
         p.name in early or p.name.startswith("events.out.tfevents.") for p in run_dir.iterdir()
     )

@@ -1,9 +1,14 @@
-"""What ``train.resume=<run dir or checkpoint.pt>`` may point at, checked before anything is
-written: a run's own checkpoint that this version reads back whole (config, weights, replay,
-env state), or a ``train.repeats`` run's parent directory (its seed_<n>/ runs)."""
+"""A run directory's continuity: one process at a time holds it (an exclusive flock on
+<run dir>/run.lock, held until the process exits; the kernel drops it even on a kill -9, so a
+crashed run never stays locked), and what ``train.resume=<run dir or checkpoint.pt>`` may point
+at, checked before anything is written: a run's own checkpoint that this version reads back
+whole (config, weights, replay, env state), or a ``train.repeats`` run's parent directory (its
+seed_<n>/ runs)."""
 
 from __future__ import annotations
 
+import fcntl
+import os
 import shlex
 import sys
 from dataclasses import asdict, replace
@@ -16,11 +21,48 @@ from pixelreach import checks
 from pixelreach.env import PixelReachEnv
 from pixelreach.training import agents, checkpoint
 from pixelreach.training.checkpoint import CheckpointError
-from pixelreach.training.config import Config, TrainConfig, env_kwargs
+from pixelreach.training.config import Config, TrainConfig, env_kwargs, train_settings
 from pixelreach.training.files import write_text
 from pixelreach.training.progress import Progress
 
 LOG = Path(".hydra") / "resumes.log"
+LOCK = "run.lock"
+_held: dict[Path, int] = {}  # flock is per open file: a second open in this process would clash
+
+
+class LockedError(RuntimeError):
+    """Another process holds the run directory."""
+
+
+def hold(run_dir: str | Path) -> None:
+    """Lock ``run_dir`` (which must exist) for the life of this process; LockedError if taken."""
+    run_dir = Path(run_dir).resolve()
+    if run_dir in _held:
+        return
+    path = run_dir / LOCK
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        os.close(fd)
+        raise LockedError(f"{run_dir} is in use by another pixelreach process") from None
+    _held[run_dir] = fd
+
+
+def is_held_elsewhere(run_dir: str | Path) -> bool:
+    """Whether another process holds ``run_dir``, found without creating anything in it."""
+    run_dir = Path(run_dir).resolve()
+    path = run_dir / LOCK
+    if run_dir in _held or not run_dir.is_dir() or not path.is_file():
+        return False
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(fd)  # closing drops the probe's lock
+    return False
 
 
 def run_config(run_dir: Path) -> Config | None:
@@ -128,6 +170,11 @@ def check(
 HONOURED = ("train.", "device", "hydra.")  # what a resume takes from its command line
 
 
+def honoured(overrides: list[str]) -> list[str]:
+    """The overrides of keys a resume takes from its command line (HONOURED)."""
+    return [o for o in overrides if o.partition("=")[0].lstrip("+~").startswith(HONOURED)]
+
+
 def unhonoured(mine: Config, defaults: Config, saved: Config, named: list[str]) -> str | None:
     """The first key a resume's command line sets (``mine`` differs from ``defaults`` there)
     to other than the run's own value (``saved``), as ``key=value <why>``; None if none. A
@@ -182,16 +229,6 @@ def named_train_keys(overrides: list[str]) -> frozenset[str]:
     """The ``train.*`` keys a command line names (``train.episodes=3000`` -> ``episodes``)."""
     keys = (o.split("=", 1)[0].lstrip("+~") for o in overrides)
     return frozenset(k.split(".")[1] for k in keys if k.startswith("train."))
-
-
-def train_settings(
-    saved: TrainConfig, caller: TrainConfig, named: frozenset[str] | None
-) -> TrainConfig:
-    """A resumed run's train.*: its own, except train.resume and the keys the command line
-    named (all of the caller's when ``named`` is None, as for a call from Python)."""
-    if named is None:
-        return caller
-    return replace(saved, **{k: getattr(caller, k) for k in named | {"resume"}}).validate()
 
 
 def seed_config(

@@ -1,0 +1,295 @@
+"""What train.py's command line is checked for before Hydra runs, because Hydra creates the run
+directory, .hydra/ and train.log before the task function starts: a refused command leaves
+nothing behind, not even an empty directory, and does not touch the directory it named. Each
+refusal is one line and exit 2 where Hydra's own spans several (``HYDRA_FULL_ERROR=1`` leaves
+them to Hydra): the overrides' grammar, the config they compose (a type, a group option, a key
+under a null node), a sweep's every value and job folder; for one run (no ``-m``) the validated
+config, the run directory and any ``train.resume`` target, then the directory is created,
+locked and pinned on the command line so that Hydra uses exactly that one.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import shutil
+import sys
+from importlib import resources
+from pathlib import Path
+
+from hydra import compose, initialize_config_module
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.errors import HydraException
+from omegaconf import DictConfig, OmegaConf, open_dict
+
+from pixelreach import checks
+from pixelreach.agent import AGENTS
+from pixelreach.cli import resume
+from pixelreach.training import agents
+from pixelreach.training.checkpoint import CheckpointError
+from pixelreach.training.config import UNKNOWN, Config, is_key, register, structured, validate
+
+MULTIRUN = ("-m", "--multirun")
+
+
+def prepare(argv: list[str]) -> list[str]:
+    """``argv`` to hand to Hydra (with the run directory pinned), or Refused."""
+    if any(a.startswith("-") and a not in MULTIRUN for a in argv):
+        return argv  # --cfg, --help, --config-name ...: Hydra's own options, its own checks
+    overrides = [a for a in argv if a not in MULTIRUN]
+    if os.environ.get("HYDRA_FULL_ERROR") == "1":
+        return argv  # the way to Hydra's own messages, each with its full trace
+    parsed = parse(overrides)
+    try:
+        refuse_unknown_keys(parsed)
+    except checks.ConfigError as err:
+        raise Refused(f"bad config: {err}") from None
+    if len(overrides) < len(argv):
+        check_sweep(overrides, parsed)
+        return argv  # each job validates itself and the sweep reports the failures
+    cfg = composed(overrides)
+    run_dir = Path(str(cfg.hydra.run.dir)).expanduser()
+    typed = validated(cfg)
+    try:
+        saved = check_run_dir(run_dir, typed, resume.named_train_keys(overrides))
+    except OSError as err:  # a name too long, a folder that cannot be read
+        raise Refused(cannot_use("hydra.run.dir", run_dir, err)) from None
+    if saved is not None and len(kept := resume.honoured(overrides)) < len(overrides):
+        keys = [o.partition("=")[0].lstrip("+~") for o in overrides]
+        why = resume.unhonoured(typed, validated(composed(kept)), saved, keys)
+        if why:  # a key a resume would not take from the command line, set there
+            raise Refused(f"bad config: {why}")
+    claim(run_dir)
+    return [*argv, f"hydra.run.dir={quote(str(run_dir.resolve()))}"]
+
+
+def config_of(overrides: list[str]) -> Config:
+    """The validated config train.py would run with these overrides (no sweep), or Refused."""
+    register()
+    try:
+        refuse_unknown_keys(OverridesParser.create().parse_overrides(overrides))
+    except HydraException as err:
+        raise Refused(f"bad overrides: {one_line(err)}") from None
+    except checks.ConfigError as err:
+        raise Refused(f"bad config: {err}") from None
+    return validated(composed(overrides))
+
+
+def validated(cfg: DictConfig) -> Config:
+    with open_dict(cfg):
+        del cfg["hydra"]
+    try:
+        return validate(cfg)
+    except ValueError as err:
+        raise Refused(f"bad config: {err}") from None
+
+
+def refuse_unknown_keys(parsed) -> None:
+    """A key the schema lacks, however it is spelled (``agent.gama=``, ``+agent.gama=``)."""
+    groups = {p.name for p in resources.files("pixelreach.conf").iterdir() if p.is_dir()}
+    groups.add("agent")  # its choices are the agent registry's, stored by config.register
+    # Without agent=, a preset (+experiment=reach_sac) may choose any agent: a key of none is
+    # refused here, and the composed config checks the rest against the agent it has.
+    kinds = agents.kinds()
+    for o in parsed:  # the agents chosen (several in a sweep): their fields are agent.<key>
+        if o.key_or_group == "agent":
+            kinds = tuple(
+                str(v) for v in (o.sweep_iterator() if o.is_sweep_override() else [o.value()])
+            )
+    for o in parsed:
+        key = o.key_or_group
+        if key in groups or "/" in key or key.split(".")[0] == "hydra":
+            continue
+        if not is_key(key, kinds):
+            value = o.input_line.partition("=")[2] if o.is_sweep_override() else o.value()
+            checks.require(key, value, False, UNKNOWN)
+
+
+def check_run_dir(run_dir: Path, cfg: Config, named: frozenset[str]) -> Config | None:
+    """Refused unless ``run_dir`` can take this run; the resumed run's config, if one is."""
+    here = Path.cwd().resolve()
+    if str(run_dir) in ("", ".") or run_dir.resolve() == here:
+        raise Refused(
+            f"hydra.run.dir={str(run_dir)!r} is the current directory: a run needs a directory "
+            "of its own (leave hydra.run.dir out for outputs/runs/<time>)"
+        )
+    if resume.is_held_elsewhere(run_dir):
+        raise Refused(f"{run_dir} is in use by another pixelreach process (a run still going)")
+    saved = None
+    if cfg.train.resume:
+        try:
+            saved = resume.check(cfg.train.resume, "cpu", cfg.train, named)
+        except (FileNotFoundError, CheckpointError) as err:
+            raise Refused(str(err)) from None
+        except checks.ConfigError as err:  # the run's own train.* with those named here
+            raise Refused(f"bad config: {err}") from None
+    if run_dir.exists() and not run_dir.is_dir():
+        raise Refused(f"hydra.run.dir={run_dir} is a file, not a directory")
+    # run.lock alone is a start that was killed before it wrote anything: free, not a run
+    left = [p for p in run_dir.iterdir() if p.name != resume.LOCK] if run_dir.is_dir() else []
+    if not cfg.train.resume and left:
+        raise Refused(
+            f"hydra.run.dir={run_dir} is not empty: a new run needs a new or empty directory "
+            f"(to continue a run there, train.resume={run_dir})"
+        )
+    return saved
+
+
+def claim(run_dir: Path) -> None:
+    """The run directory, created and locked for this process; Refused naming the path and the
+    cause where the filesystem will not have it, with any folder made here removed again."""
+    made = next((p for p in reversed([run_dir, *run_dir.parents]) if not p.exists()), None)
+    try:
+        run_dir.mkdir(parents=True, exist_ok=True)
+        resume.hold(run_dir)
+    except resume.LockedError as err:
+        raise Refused(str(err)) from None
+    except OSError as err:
+        if made is not None and made.is_dir():
+            shutil.rmtree(made, ignore_errors=True)  # only folders this call created
+        raise Refused(cannot_use("hydra.run.dir", run_dir, err)) from None
+
+
+def cannot_use(key: str, path: Path, err: OSError) -> str:
+    where = f" ({err.filename})" if err.filename and str(err.filename) != str(path) else ""
+    return f"{key}={path}: cannot create the run's files there{where}: {err.strerror or err}"
+
+
+def quote(path: str) -> str:
+    """A path as one Hydra override value, whatever ``=``, ``,`` or quotes it holds."""
+    return "'" + path.replace("\\", "\\\\").replace("'", "\\'") + "'"
+
+
+def refuse(err: Refused) -> None:
+    print(f"error: {err}", file=sys.stderr)
+    sys.exit(2)
+
+
+class Refused(Exception):
+    """The command cannot run; the message is the one line to print."""
+
+
+def parse(overrides: list[str]) -> list:
+    """Hydra's parse of the overrides, or Refused naming the one it cannot read."""
+    parser = OverridesParser.create()
+    for override in overrides:
+        try:
+            parser.parse_overrides([override])
+        except HydraException as err:
+            reason = str(err).splitlines()[0].strip() if str(err).strip() else "unreadable"
+            fix = "key=value; quote a value with spaces or brackets, 'like this'"
+            key, _, value = override.partition("=")
+            if any(c in value for c in "=,+ []{}()") and not value.startswith(("'", '"')):
+                # a Hydra job folder's name holds = , and +: quoted, it is one value
+                fix = f"key=value; quote a value holding = , + spaces or brackets: {key}='{value}'"
+            if "=" not in override:
+                key = override.lstrip("+~")
+                fix = f"key=value, e.g. {key}=<value> (python train.py --cfg job shows them)"
+            raise Refused(f"bad override {override!r}: {reason}; an override is {fix}") from None
+    return parser.parse_overrides(overrides)
+
+
+def check_sweep(overrides: list[str], parsed: list) -> None:
+    """Each value a sweep lists composes (its type, its group option), with the other sweeps
+    at their first value: one Hydra cannot merge is refused before any job starts, naming the
+    value and the sweep. A value out of its bound is left to its job, which fails alone and
+    is summarised with the sweep."""
+    lists = {}
+    for o in parsed:
+        if o.is_sweep_override() and not o.is_interval_sweep():  # an interval: Optuna's draws
+            lists[o.input_line] = [f"{o.get_key_element()}={v}" for v in o.sweep_string_iterator()]
+    first = [lists[o][0] if o in lists else o for o in overrides]
+    total = math.prod(len(c) for c in lists.values())
+    for line, choices in lists.items():
+        at = overrides.index(line)
+        for choice in choices:
+            job = [*first[:at], choice, *first[at + 1 :]]
+            try:
+                cfg = composed(job)
+            except Refused as err:
+                raise Refused(f"{err} (a value of the sweep {line})") from None
+            check_job_dir(cfg, job, total)
+
+
+def check_job_dir(cfg: DictConfig, job: list[str], jobs: int) -> None:
+    """A sweep job's folder name (its number, then its overrides) fits the filesystem."""
+    sweep = cfg.hydra.sweep
+    if "override_dirname" not in OmegaConf.to_container(sweep, resolve=False)["subdir"]:
+        return  # a folder name of the user's own pattern
+    named = cfg.hydra.job.config.override_dirname
+    keys = [o.partition("=")[0].lstrip("+~") for o in job]
+    kept = sorted(
+        o
+        for o, k in zip(job, keys, strict=True)
+        if k not in named.exclude_keys and not k.startswith(("hydra.", "hydra/"))
+    )
+    name = f"{jobs - 1}_" + named.item_sep.join(kept).replace("=", named.kv_sep)
+    parent = Path(str(sweep.dir)).expanduser().resolve()
+    existing = next(p for p in [parent, *parent.parents] if p.exists())
+    try:
+        limit = os.pathconf(existing, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        limit = 255
+    if len(name.encode()) > limit:
+        raise Refused(
+            f"bad config: a job of this sweep would be a folder named {name[:60]}... of "
+            f"{len(name.encode())} bytes, over the filesystem's {limit}: shorten the swept "
+            "values, or name the jobs by number (hydra.sweep.subdir=${hydra.job.num})"
+        )
+
+
+def composed(overrides: list[str]) -> DictConfig:
+    try:
+        with initialize_config_module("pixelreach.conf", version_base="1.3"):
+            return compose("config", overrides=overrides, return_hydra_config=True)
+    except HydraException as err:
+        unknown = re.search(r"Could not override '([^']+)'\. Key '[^']+' not in", one_line(err))
+        if unknown:  # a key the chosen agent lacks (another agent's, or a typo)
+            key = unknown.group(1)
+            given = (o.partition("=")[2] for o in overrides if o.lstrip("+").startswith(f"{key}="))
+            value = next(given, None)
+            if value is not None:  # else a preset names it: Hydra's own message says which
+                raise Refused(f"bad config: {key}={value} {UNKNOWN}") from None
+        raise Refused(f"bad config: {one_line(err)}") from None
+    except AssertionError:  # OmegaConf's, for a key set under a node that is null
+        raise Refused(f"bad config: {under_null(overrides)}") from None
+
+
+def under_null(overrides: list[str]) -> str:
+    """The override that sets a key of an optional node left null (env.camera2.fov= without
+    env.camera2), as ``key=value <why>``."""
+    for override in overrides:
+        key, _, value = override.lstrip("+~").partition("=")
+        parts = key.split(".")
+        for i in range(1, len(parts)):
+            parent = ".".join(parts[:i])
+            if OmegaConf.select(structured(Config), parent, default=0) is None:
+                return (
+                    f"{key}={value} is a key of {parent}, which is null here: set "
+                    f"{parent}={{}} (its defaults) or a preset that sets it, then its keys"
+                )
+    return "an override sets a key under a node that is null"
+
+
+def one_line(err: BaseException) -> str:
+    """Hydra's message and its cause, without the search path and the indented details."""
+    lines = []
+    for part in (err, err.__cause__):
+        for line in str(part or "").splitlines():
+            if line.startswith("Config search path"):
+                break
+            if line.strip() and not line.startswith("    ") and "To append" not in line:
+                lines.append(line.strip())
+    return " ".join(lines)
+
+
+def bad_agent_choice(argv: list[str]) -> str | None:
+    """One line for an ``agent=<name>`` override naming no agent (Hydra's own is several)."""
+    for arg in argv:
+        key, sep, value = arg.partition("=")
+        if sep and key.lstrip("+~") == "agent":
+            for name in value.split(","):  # a -m sweep lists several
+                if name not in AGENTS:
+                    return f"agent={name!r} must be one of {', '.join(agents.kinds())}"
+    return None
