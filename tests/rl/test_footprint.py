@@ -8,7 +8,7 @@ import torch
 
 from pixelreach.rl.replay import ReplayMemory, replay_nbytes
 from pixelreach.sac.footprint import footprint
-from pixelreach.training.preflight import config_of
+from pixelreach.cli.checks import config_of
 
 TARGET = 0.6e9  # bytes
 
