@@ -3,7 +3,7 @@ agents by name. An agent package defines one subclass of Agent, decorated with
 ``@register("<name>")``; nothing else learns its name.
 
 Per step the loop calls ``act(obs)``, steps the env, ``observe(...)`` and ``learn()``; at an
-env reset ``begin_episode(obs)``; before a greedy evaluation episode ``reset_hidden()``. The
+env reset ``begin_episode(obs)``; before a greedy evaluation episode ``begin_greedy_episode()``. The
 whole state is data (``state_dict``), so a checkpoint is read with ``weights_only=True``."""
 
 from __future__ import annotations
@@ -64,7 +64,7 @@ class Agent(abc.ABC):
         """A training episode starts at ``obs`` (reset any per-episode state, start storing)."""
 
     @abc.abstractmethod
-    def reset_hidden(self) -> None:
+    def begin_greedy_episode(self) -> None:
         """A greedy evaluation episode starts: reset per-episode state, store nothing."""
 
     @abc.abstractmethod

@@ -40,16 +40,16 @@ def test_the_reports_run_fits(machine):
 @pytest.mark.parametrize(
     "overrides, key",
     [
-        (dict(replay_memory=10**7), "agent.replay_memory=10000000"),  # 10^7 frames of 12 KiB
+        (dict(replay_size=10**7), "agent.replay_size=10000000"),  # 10^7 frames of 12 KiB
         (dict(lstm_size=10**5, use_lstm=True), "agent.lstm_size=100000"),
-        (dict(frame_stack=100, batch_size=3000, replay_memory=3000), "agent.frame_stack=100"),
+        (dict(frame_stack=100, batch_size=3000, replay_size=3000), "agent.frame_stack=100"),
     ],
 )
 def test_a_dqn_that_cannot_fit_is_refused_naming_its_largest_part(machine, overrides, key):
-    from pixelreach.dqn import AgentConfig
+    from pixelreach.dqn import DQNConfig
 
     with pytest.raises(ConfigError) as err:
-        Config(agent=AgentConfig(**overrides))
+        Config(agent=DQNConfig(**overrides))
     line = str(err.value)
     assert line.startswith(key) and "GiB" in line and "the 8.0 GiB this machine" in line
     assert "\n" not in line
@@ -70,18 +70,18 @@ def test_updates_that_would_take_minutes_a_step_are_refused_with_the_machines_fi
 
 @pytest.mark.parametrize("obs, many", [("pixels", 10**6), ("state", 10**7)])  # over 60 s
 def test_the_dqns_replay_ratio_multiplies_its_updates(machine, obs, many):
-    from pixelreach.dqn import AgentConfig
+    from pixelreach.dqn import DQNConfig
     from pixelreach.dqn.footprint import footprint
     from pixelreach.env.config import EnvConfig
 
     env = EnvConfig(obs=obs)
 
     def flops(n: int) -> float:
-        return sum(p.amount for p in footprint(AgentConfig(updates_per_step=n), env).flops)
+        return sum(p.amount for p in footprint(DQNConfig(updates_per_step=n), env).flops)
 
     assert flops(many) == pytest.approx(flops(1) * many)
     with pytest.raises(ConfigError, match=rf"^agent.updates_per_step={many} makes one agent"):
-        Config(env=env, agent=AgentConfig(updates_per_step=many))
+        Config(env=env, agent=DQNConfig(updates_per_step=many))
 
 
 def test_the_machines_speed_is_measured_and_positive():

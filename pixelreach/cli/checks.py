@@ -28,7 +28,15 @@ from pixelreach.agent import AGENTS
 from pixelreach.cli import resume
 from pixelreach.training import agents
 from pixelreach.training.checkpoint import CheckpointError
-from pixelreach.training.config import UNKNOWN, Config, is_key, register, structured, validate
+from pixelreach.training.config import (
+    UNKNOWN,
+    Config,
+    is_key,
+    register,
+    structured,
+    unknown_key,
+    validate,
+)
 
 MULTIRUN = ("-m", "--multirun")
 
@@ -103,7 +111,7 @@ def refuse_unknown_keys(parsed) -> None:
             continue
         if not is_key(key, kinds):
             value = o.input_line.partition("=")[2] if o.is_sweep_override() else o.value()
-            checks.require(key, value, False, UNKNOWN)
+            checks.require(key, value, False, unknown_key(key, kinds))
 
 
 def check_run_dir(run_dir: Path, cfg: Config, named: frozenset[str]) -> Config | None:

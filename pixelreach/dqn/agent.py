@@ -21,13 +21,20 @@ import torch
 
 from pixelreach.agent import Agent, UpdatesStopped, register
 from pixelreach.budget import Footprint
-from pixelreach.dqn import average, build
-from pixelreach.dqn.config import AgentConfig, check_env, divergence_causes, without_original_keys
+from pixelreach.dqn import build
+from pixelreach.dqn.config import (
+    DQNConfig,
+    check_env,
+    divergence_causes,
+    with_renamed_keys,
+    without_original_keys,
+)
 from pixelreach.dqn.footprint import footprint
 from pixelreach.dqn.loss import TDLoss
 from pixelreach.dqn.network import Hidden
 from pixelreach.dqn.sampling import component_batch, uses_components
 from pixelreach.dqn.schedule import epsilon_at
+from pixelreach.rl.average import PolicyAverage
 from pixelreach.rl.frames import FrameStack, live_outputs
 
 
@@ -40,7 +47,7 @@ class DQNAgent(Agent):
     ``observe(a, r, obs', terminated, truncated)``, ``learn()``.
     """
 
-    config_cls = AgentConfig
+    config_cls = DQNConfig
     loss_cls = TDLoss
     actions = "discrete"  # 2·dof moves: a joint up or down (env.control=position, velocity)
     observations = ("pixels", "state")
@@ -50,7 +57,7 @@ class DQNAgent(Agent):
         self,
         obs_space: gym.spaces.Box,
         action_space: gym.spaces.Discrete,
-        cfg: AgentConfig | None = None,
+        cfg: DQNConfig | None = None,
         device: str | torch.device = "cpu",
         seed: int = 0,
     ) -> None:
@@ -64,7 +71,7 @@ class DQNAgent(Agent):
                 f"DQNAgent needs a uint8 (H, W, C) image or a float32 (D,) state space, "
                 f"got {obs_space}"
             )
-        self.cfg = (cfg or AgentConfig()).validate()
+        self.cfg = (cfg or DQNConfig()).validate()
         self.device = torch.device(device)
         self.seed = int(seed)
         self.n_actions = int(action_space.n)
@@ -76,8 +83,9 @@ class DQNAgent(Agent):
             self.online.to(memory_format=torch.channels_last)
         c = self.cfg
         self.target = build.frozen_copy(self.online) if c.target_update > 0 else None
-        # The evaluation policy's weights: an average of the online ones (cfg.eval_ema).
-        self.averaged = build.frozen_copy(self.online) if c.eval_ema > 0 else None
+        # Greedy episodes' weights: an average of the online ones (cfg.policy_average).
+        tau = c.policy_average
+        self.average = PolicyAverage({"online": self.online}, tau) if tau else None
         self.loss = self.loss_cls(self.online, self.target, self.cfg, self.device)
         self.optimizer = build.optimizer(self.cfg, self.online)
         self.rng = np.random.Generator(np.random.PCG64(self.seed))
@@ -109,7 +117,7 @@ class DQNAgent(Agent):
         """uint8 (..., H, W, C) → float (..., C, H, W) on the device, converted once."""
         return self.loss.input(frames)
 
-    def reset_hidden(self) -> None:
+    def begin_greedy_episode(self) -> None:
         """Zero the acting LSTM state and frame stack (greedy evaluation episodes, which store
         no replay)."""
         self._hidden = None
@@ -118,7 +126,7 @@ class DQNAgent(Agent):
     def begin_episode(self, obs: np.ndarray) -> None:
         """Call at every training env reset: zero the acting LSTM state, start a replay episode.
 
-        Greedy evaluation episodes, which store nothing, call reset_hidden() instead.
+        Greedy evaluation episodes, which store nothing, call begin_greedy_episode() instead.
         """
         self._hidden = None
         self._stack.reset()
@@ -147,6 +155,11 @@ class DQNAgent(Agent):
         explore = self.rng.random() < self.epsilon
         self.steps += 1
         return explore
+
+    @property
+    def averaged(self) -> torch.nn.Module | None:
+        """The averaged copy of the online network that greedy episodes act with, or None."""
+        return None if self.average is None else self.average.copies["online"]
 
     def _acting_net(self, greedy: bool) -> torch.nn.Module:
         """The network that acts, in eval mode: BatchNorm's running statistics (batch 1 works)."""
@@ -213,9 +226,9 @@ class DQNAgent(Agent):
         self.updates += 1
         if self.target is not None and self.updates % c.target_update == 0:
             self.sync_target()
-        if self.averaged is not None:
+        if self.average is not None:  # a BatchNorm copy's statistics: from its own activations
             frames = batch["frames"] if self.loss.on_sequences else batch["obs"]
-            average.follow(self.averaged, self.online, c.eval_ema, lambda: self.loss.input(frames))
+            self.average.update(lambda net: net.trunk_statistics(self.loss.input(frames)))
         figures = {"loss": loss.item(), "q_mean": q_sa.detach().mean().item()}
         return figures | ({"encoder_live": live[-1].item()} if live else {})
 
@@ -226,19 +239,19 @@ class DQNAgent(Agent):
         return c.per_beta + (1.0 - c.per_beta) * min(1.0, self.steps / c.per_beta_steps)
 
     @classmethod
-    def check_env(cls, cfg: AgentConfig, env: Any) -> None:
+    def check_env(cls, cfg: DQNConfig, env: Any) -> None:
         check_env(cfg, env)
 
     @classmethod
     def saved_config(cls, saved: dict[str, Any]) -> dict[str, Any]:
-        return without_original_keys(saved)
+        return with_renamed_keys(without_original_keys(saved))
 
     @classmethod
-    def footprint(cls, cfg: AgentConfig, env: Any) -> Footprint:
+    def footprint(cls, cfg: DQNConfig, env: Any) -> Footprint:
         return footprint(cfg, env)
 
     @classmethod
-    def divergence_causes(cls, cfg: AgentConfig, env: Any) -> list[str]:
+    def divergence_causes(cls, cfg: DQNConfig, env: Any) -> list[str]:
         return divergence_causes(cfg, env)
 
     def sync_target(self) -> None:
@@ -275,7 +288,7 @@ class DQNAgent(Agent):
         self.online.load_state_dict(state["online"])
         if self.target is not None:
             self.target.load_state_dict(state["target"] or state["online"])
-        if self.averaged is not None:  # bundles from before eval_ema: start from the online
+        if self.averaged is not None:  # bundles from before the average: start from the online
             self.averaged.load_state_dict(state.get("averaged") or state["online"])
         self.optimizer.load_state_dict(state["optimizer"])
         hidden = state["hidden"]

@@ -8,7 +8,7 @@ from collections.abc import Callable
 import numpy as np
 import torch
 
-from pixelreach.dqn.config import AgentConfig
+from pixelreach.dqn.config import DQNConfig
 from pixelreach.dqn.network import QNetwork
 from pixelreach.dqn.per import PrioritizedReplay
 from pixelreach.dqn.state_network import StateQNetwork
@@ -16,7 +16,7 @@ from pixelreach.rl.replay import ReplayMemory
 
 
 def online_network(
-    cfg: AgentConfig,
+    cfg: DQNConfig,
     obs_shape: tuple[int, ...],
     n_actions: int,
     seed: int,
@@ -45,7 +45,7 @@ def online_network(
     return net
 
 
-def optimizer(cfg: AgentConfig, net: torch.nn.Module) -> torch.optim.Optimizer:
+def optimizer(cfg: DQNConfig, net: torch.nn.Module) -> torch.optim.Optimizer:
     """The optimizer over the trainable weights (those with requires_grad), built after the
     whole network exists: the original built its head after the optimizer, so it never
     trained (agent=dqn_original's lazy_head brings that back)."""
@@ -58,7 +58,7 @@ def optimizer(cfg: AgentConfig, net: torch.nn.Module) -> torch.optim.Optimizer:
     return opt_cls(trainable, lr=cfg.lr, foreach=True)
 
 
-def clip_gradients(cfg: AgentConfig, net: torch.nn.Module) -> None:
+def clip_gradients(cfg: DQNConfig, net: torch.nn.Module) -> None:
     """Clip ``net``'s gradients as cfg.grad_clip says: each element to ±grad_clip_value (the
     original's), their global norm to it, or not at all."""
     if cfg.grad_clip == "value":
@@ -73,11 +73,11 @@ def frozen_copy(net: torch.nn.Module) -> torch.nn.Module:
 
 
 def replay(
-    cfg: AgentConfig, shape: tuple[int, ...], dtype: np.dtype, rng: np.random.Generator
+    cfg: DQNConfig, shape: tuple[int, ...], dtype: np.dtype, rng: np.random.Generator
 ) -> ReplayMemory:
     """The replay of ``shape`` observations of ``dtype``: uniform, or prioritized."""
     if cfg.prioritized:
         return PrioritizedReplay(
-            cfg.replay_memory, shape, rng, cfg.per_alpha, cfg.per_eps, dtype=dtype
+            cfg.replay_size, shape, rng, cfg.per_alpha, cfg.per_eps, dtype=dtype
         )
-    return ReplayMemory(cfg.replay_memory, shape, rng, dtype=dtype)
+    return ReplayMemory(cfg.replay_size, shape, rng, dtype=dtype)

@@ -3,8 +3,9 @@ agent's choices, with its bugs fixed; agent=dqn_original (dqn/original.py) bring
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 from pixelreach import checks
 
@@ -18,17 +19,30 @@ QUIRKS = (
     "bn_train_acting",
     "lstm_greedy_only",
 )
+# Keys renamed on 2026-12-24 to the names SAC and TD3 use for the same ideas: old name -> the
+# new one, how an old value reads as the new key, and what the refusal adds. The command line
+# refuses an old name in one line naming the new one; a saved config's are carried over.
+RENAMED: dict[str, tuple[str, Callable[[Any], Any], str]] = {
+    "replay_memory": ("replay_size", lambda size: size, ""),
+    "eval_ema": (
+        "policy_average",
+        lambda decay: 1.0 - decay if decay else 0.0,
+        ", a Polyak weight per update: 1 - the old decay",
+    ),
+}
 
 
 @dataclass
-class AgentConfig:
+class DQNConfig:
     """Everything the DQN agent needs to know; nothing about the environment."""
+
+    renamed: ClassVar[dict[str, tuple[str, Callable[[Any], Any], str]]] = RENAMED
 
     optimizer: str = "RMSprop"
     """Optimizer name: "RMSprop" | "Adam" (PyTorch defaults otherwise)."""
     lr: float = 0.01
     """Learning rate (per optimizer step)."""
-    replay_memory: int = 10000
+    replay_size: int = 10000
     """Replay capacity (transitions)."""
     batch_size: int = 8
     """Transitions per update (sequences per update with use_lstm)."""
@@ -98,17 +112,17 @@ class AgentConfig:
     updates_per_step: int = 1
     """Gradient updates after each agent step once learning has started (updates per step):
     the replay ratio."""
-    eval_ema: float = 0.0
-    """Greedy acting (evaluation) uses an exponential moving average of the online weights
-    with this decay per update (fraction, in [0, 1); 0.99 averages about 100 updates);
-    0 = the online weights themselves."""
+    policy_average: float = 0.0
+    """Polyak weight of the online network in each update of an averaged copy that greedy
+    episodes act with (fraction per update; rl/average.py): 0.01 averages about 100 updates;
+    0 = greedy episodes act with the online network. Training never reads the copy."""
     hidden_sizes: tuple[int, ...] = (256, 256)
     """env.obs=state only: widths of the MLP's hidden layers in place of the conv trunk
     (units); pixels ignore it."""
     kind: str = "dqn"
     """The agent it configures (set by agent=dqn): a saved config names its agent by it."""
 
-    def validate(self, prefix: str = "") -> AgentConfig:
+    def validate(self, prefix: str = "") -> DQNConfig:
         """Raise ConfigError ``<prefix><key>=<value> <bound>`` for the first bad field (NaN and
         inf included); return self for chaining."""
         p = prefix
@@ -116,7 +130,7 @@ class AgentConfig:
         checks.positive(f"{p}eps_decay", self.eps_decay)
         checks.positive32(f"{p}per_eps", self.per_eps)  # added to float32 TD errors
         for name in (
-            "replay_memory",
+            "replay_size",
             "batch_size",
             "lstm_size",
             "seq_len",
@@ -128,8 +142,7 @@ class AgentConfig:
             checks.integer(f"{p}{name}", getattr(self, name), 1)
         for name in ("gamma", "eps_start", "eps_end", "per_alpha", "per_beta"):
             checks.within(f"{p}{name}", getattr(self, name), 0.0, 1.0)
-        checks.within(f"{p}eval_ema", self.eval_ema, 0.0, 1.0)
-        checks.require(f"{p}eval_ema", self.eval_ema, self.eval_ema < 1, "must be < 1")
+        checks.within(f"{p}policy_average", self.policy_average, 0.0, 1.0)
         checks.require(
             f"{p}eps_end",
             self.eps_end,
@@ -179,8 +192,8 @@ class AgentConfig:
             checks.require(
                 f"{p}{name}",
                 getattr(self, name),
-                getattr(self, name) <= self.replay_memory,
-                f"must not exceed {p}replay_memory={self.replay_memory}",
+                getattr(self, name) <= self.replay_size,
+                f"must not exceed {p}replay_size={self.replay_size}",
             )
         return self
 
@@ -201,7 +214,7 @@ PIXELS_ONLY = {
 }
 
 
-def check_env(cfg: AgentConfig, env: Any) -> None:
+def check_env(cfg: DQNConfig, env: Any) -> None:
     """The DQN's bounds that depend on the env's config too (its camera, its episode length,
     its observation), as ConfigError naming the key."""
     pixels = env.obs == "pixels"
@@ -226,7 +239,7 @@ def check_env(cfg: AgentConfig, env: Any) -> None:
     )
 
 
-def divergence_causes(cfg: AgentConfig, env: Any) -> list[str]:
+def divergence_causes(cfg: DQNConfig, env: Any) -> list[str]:
     """Settings likelier than the learning rate to make the DQN's loss non-finite."""
     causes = []
     if cfg.grad_clip == "none":
@@ -245,4 +258,13 @@ def without_original_keys(saved: dict[str, Any]) -> dict[str, Any]:
                 f"agent.{name}={saved[name]!r} is agent=dqn_original's now: this run was saved "
                 f"before it, as agent=dqn; start it again with agent=dqn_original"
             )
+    return kept
+
+
+def with_renamed_keys(saved: dict[str, Any]) -> dict[str, Any]:
+    """A DQN config saved before RENAMED, in today's names (its old values converted)."""
+    kept = dict(saved)
+    for old, (new, convert, _) in RENAMED.items():
+        if old in kept:
+            kept[new] = convert(kept.pop(old))
     return kept

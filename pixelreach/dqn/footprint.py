@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from pixelreach.budget import Footprint, Part, forward_flops, on_meta
-from pixelreach.dqn.config import AgentConfig
+from pixelreach.dqn.config import DQNConfig
 from pixelreach.dqn.network import QNetwork
 from pixelreach.dqn.state_network import StateQNetwork
 from pixelreach.rl.replay import replay_nbytes
@@ -16,7 +16,7 @@ from pixelreach.rl.replay import replay_nbytes
 FLOAT = 4  # bytes of a float32
 
 
-def footprint(cfg: AgentConfig, env: Any) -> Footprint:
+def footprint(cfg: DQNConfig, env: Any) -> Footprint:
     if env.obs == "state":
         return _state_footprint(cfg, env)
     cam = env.camera
@@ -47,10 +47,10 @@ def footprint(cfg: AgentConfig, env: Any) -> Footprint:
     elif stack == 1:
         net_key = ("env.camera.width", cam.width)
     # the replay as build.py makes it: uint8 frames, int64 actions, float32 rewards
-    replay = replay_nbytes(cfg.replay_memory, (cam.height, cam.width, channels), np.uint8)
+    replay = replay_nbytes(cfg.replay_size, (cam.height, cam.width, channels), np.uint8)
     return Footprint(
         memory=[
-            Part("agent.replay_memory", cfg.replay_memory, "replay", replay),
+            Part("agent.replay_size", cfg.replay_size, "replay", replay),
             Part(*batch_key, "update batches", batch_bytes),
             Part(*net_key, "networks", params * FLOAT * copies),
         ],
@@ -58,7 +58,7 @@ def footprint(cfg: AgentConfig, env: Any) -> Footprint:
     )
 
 
-def _state_footprint(cfg: AgentConfig, env: Any) -> Footprint:
+def _state_footprint(cfg: DQNConfig, env: Any) -> Footprint:
     """The state oracle's: float32 vectors in the replay, an MLP in place of the trunk."""
     dim, n_actions = env.state_size, 2 * env.dof
     net, params = on_meta(lambda: StateQNetwork(dim, n_actions, cfg.hidden_sizes, cfg.dueling))
@@ -69,10 +69,10 @@ def _state_footprint(cfg: AgentConfig, env: Any) -> Footprint:
     return Footprint(
         memory=[
             Part(
-                "agent.replay_memory",
-                cfg.replay_memory,
+                "agent.replay_size",
+                cfg.replay_size,
                 "replay",
-                replay_nbytes(cfg.replay_memory, (dim,), np.float32),
+                replay_nbytes(cfg.replay_size, (dim,), np.float32),
             ),
             Part("agent.batch_size", cfg.batch_size, "update batches", activations),
             Part(*widths, "networks", params * FLOAT * copies),
@@ -81,13 +81,13 @@ def _state_footprint(cfg: AgentConfig, env: Any) -> Footprint:
     )
 
 
-def _copies(cfg: AgentConfig) -> int:
+def _copies(cfg: DQNConfig) -> int:
     """The network's copies held: weights, gradients, the optimizer's state (RMSprop one
     tensor, Adam two), a target copy."""
     return 2 + (2 if cfg.optimizer == "Adam" else 1) + (cfg.target_update > 0 or cfg.double_dqn)
 
 
-def _updates(cfg: AgentConfig, key: tuple[str, Any], flops: float) -> Part:
+def _updates(cfg: DQNConfig, key: tuple[str, Any], flops: float) -> Part:
     """One agent step's updates: ``flops`` each, agent.updates_per_step of them (the key named
     when there are several, else ``key``, what sizes one update)."""
     if cfg.updates_per_step > 1:

@@ -10,7 +10,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from pixelreach.dqn.config import AgentConfig
+from pixelreach.dqn.config import DQNConfig
 from pixelreach.dqn.network import QNetwork
 from pixelreach.rl import td_target
 from pixelreach.rl.frames import to_input
@@ -20,7 +20,7 @@ class TDLoss:
     """``loss(batch)`` → (loss, Q(s, a), target) for the online net and, if any, its target."""
 
     def __init__(
-        self, online: QNetwork, target: QNetwork | None, cfg: AgentConfig, device: torch.device
+        self, online: QNetwork, target: QNetwork | None, cfg: DQNConfig, device: torch.device
     ) -> None:
         self.online, self.target, self.cfg, self.device = online, target, cfg, device
         self.on_sequences = cfg.use_lstm  # the LSTM trains on stored sequences

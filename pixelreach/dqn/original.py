@@ -28,7 +28,7 @@ from pixelreach import checks
 from pixelreach.agent import register
 from pixelreach.dqn import build
 from pixelreach.dqn.agent import DQNAgent
-from pixelreach.dqn.config import QUIRKS, AgentConfig
+from pixelreach.dqn.config import QUIRKS, DQNConfig, with_renamed_keys
 from pixelreach.dqn.loss import TDLoss
 from pixelreach.dqn.network import QNetwork
 from pixelreach.dqn.original_parts import LateTransitions, init_like_torch_0_3
@@ -46,9 +46,10 @@ COMPONENTS = {
 
 
 @dataclass
-class OriginalConfig(AgentConfig):
+class OriginalConfig(DQNConfig):
     """The DQN's hyperparameters and the original agent's switches, all the original's."""
 
+    kind: str = "dqn_original"
     allow_random: bool = True
     """Take random actions at all; False = always greedy (the original's ALLOW_RANDOM)."""
     scale_input: bool = False
@@ -188,7 +189,7 @@ class OriginalDQNAgent(DQNAgent):
 
     @classmethod
     def saved_config(cls, saved: dict[str, Any]) -> dict[str, Any]:
-        return saved  # its own keys, not the DQN's leftovers
+        return with_renamed_keys(saved)  # its own keys, not the DQN's leftovers
 
     def state_dict(self) -> dict[str, Any]:
         state = super().state_dict()

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pixelreach.dqn.config import AgentConfig
+from pixelreach.dqn.config import DQNConfig
 from pixelreach.dqn.per import PrioritizedReplay
 from pixelreach.rl.frames import random_shift
 from pixelreach.rl.replay import ReplayMemory
@@ -29,13 +29,13 @@ def build_batch(
     }
 
 
-def uses_components(cfg: AgentConfig) -> bool:
+def uses_components(cfg: DQNConfig) -> bool:
     """Whether a batch needs component_batch: stacks, n-step returns, shifts or priorities."""
     return cfg.frame_stack > 1 or cfg.n_step > 1 or cfg.augment_shift > 0 or cfg.prioritized
 
 
 def component_batch(
-    replay: ReplayMemory, cfg: AgentConfig, rng: np.random.Generator, per_beta: float
+    replay: ReplayMemory, cfg: DQNConfig, rng: np.random.Generator, per_beta: float
 ) -> dict[str, np.ndarray]:
     """A batch with the optional components: stacked frames and n-step returns from the stored
     slots, drawn uniformly or by priority (importance exponent ``per_beta``), then randomly

@@ -15,10 +15,10 @@ from pixelreach import checks
 from pixelreach.agent import Agent, UpdatesStopped
 from pixelreach.budget import Footprint
 from pixelreach.rl import polyak_update
+from pixelreach.rl.average import PolicyAverage
 from pixelreach.rl.replay import ReplayMemory
 from pixelreach.rl.stacks import row_batch
 from pixelreach.sac import checkpoint
-from pixelreach.sac.average import PolicyAverage
 from pixelreach.sac.config import OffPolicyConfig
 from pixelreach.sac.footprint import footprint
 from pixelreach.sac.pixels import PixelInput, check_env, is_frames
@@ -90,7 +90,8 @@ class OffPolicyAgent(Agent):
             self._build(self.obs_dim, self.act_dim)
         encoder = self.pixels.encoder if self.pixels else None
         tau = self.cfg.policy_average
-        self.average = PolicyAverage(self.actor, encoder, tau) if tau else None
+        acting = {"actor": self.actor} | ({"encoder": encoder} if encoder else {})
+        self.average = PolicyAverage(acting, tau) if tau else None
         self.generator = torch.Generator(device=self.device)
         self.generator.manual_seed(self.seed)
         self.rng = np.random.Generator(np.random.PCG64(self.seed))
@@ -171,7 +172,7 @@ class OffPolicyAgent(Agent):
     def _to_action(self, action: torch.Tensor) -> np.ndarray:
         return action.cpu().numpy().reshape(self.action_shape).astype(np.float32)
 
-    def reset_hidden(self) -> None:
+    def begin_greedy_episode(self) -> None:
         """A greedy episode starts: from pixels, its frame stack starts afresh."""
         if self.pixels:
             self.pixels.reset()
@@ -197,8 +198,8 @@ class OffPolicyAgent(Agent):
         averaged one with agent.policy_average), no random draws, steps unchanged."""
         if greedy:
             stack = self.pixels.greedy_stack(obs) if self.pixels else obs
-            average = self.average
-            actor, encoder = (average.actor, average.encoder) if average else (self.actor, None)
+            copies = self.average.copies if self.average else {"actor": self.actor}
+            actor, encoder = copies["actor"], copies.get("encoder")
             with torch.inference_mode():
                 features = self._obs_tensor(stack, encoder)
                 return self._to_action(self._greedy_action(actor, features))

@@ -56,7 +56,7 @@ class OffPolicyConfig:
     from the last observation."""
     policy_average: float = 0.0
     """Polyak weight of the online actor (and encoder) in each update of averaged copies that
-    greedy episodes act with (fraction per update; sac/average.py); 0 = greedy episodes act
+    greedy episodes act with (fraction per update; rl/average.py); 0 = greedy episodes act
     with the online actor. Training never reads the copies."""
     backward: str = "manual"
     """How an update's gradients are computed: "manual" (sac/fast.py, the default: faster from

@@ -21,7 +21,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from pixelreach.rl import polyak_update
-from pixelreach.sac.networks import Draw, SquashedGaussianActor, TwinQ, mlp_activations
+from pixelreach.sac.actor_critic import Draw, SquashedGaussianActor, TwinQ, mlp_activations
 
 if TYPE_CHECKING:  # sac.py and td3.py import this module, so it names only their base
     from pixelreach.sac.base import Batch, OffPolicyAgent

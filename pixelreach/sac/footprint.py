@@ -10,9 +10,9 @@ import numpy as np
 
 from pixelreach.budget import Footprint, Part, forward_flops, on_meta
 from pixelreach.rl.replay import replay_nbytes
+from pixelreach.sac.actor_critic import TwinQ
 from pixelreach.sac.config import OffPolicyConfig
 from pixelreach.sac.encoder import PixelEncoder
-from pixelreach.sac.networks import TwinQ
 
 FLOAT = 4  # bytes of a float32
 

@@ -12,9 +12,9 @@ import torch.nn.functional as F
 from pixelreach.agent import register
 from pixelreach.rl import adam, descend, td_target
 from pixelreach.sac import fast
+from pixelreach.sac.actor_critic import SquashedGaussianActor, TwinQ
 from pixelreach.sac.base import Batch, OffPolicyAgent
 from pixelreach.sac.config import SACConfig
-from pixelreach.sac.networks import SquashedGaussianActor, TwinQ
 
 
 def alpha_loss(

@@ -11,9 +11,9 @@ import torch.nn.functional as F
 from pixelreach.agent import register
 from pixelreach.rl import adam, descend, polyak_update, td_target
 from pixelreach.sac import fast
+from pixelreach.sac.actor_critic import DeterministicActor, TwinQ
 from pixelreach.sac.base import Batch, OffPolicyAgent
 from pixelreach.sac.config import TD3Config
-from pixelreach.sac.networks import DeterministicActor, TwinQ
 
 
 def target_policy_noise(

@@ -30,7 +30,7 @@ from typing import Any
 
 import torch
 
-from pixelreach.dqn import AgentConfig, DQNAgent
+from pixelreach.dqn import DQNAgent, DQNConfig
 from pixelreach.tools.bench_env import interleave, timed_calls
 from pixelreach.tools.bench_loops import EnvLoop, bench_lstm, bench_sb3, make_env
 from pixelreach.tools.filled import filled_agent
@@ -57,7 +57,7 @@ UPDATE_VARIANTS: dict[str, dict[str, Any]] = {
 def _variant_agent(kw: dict[str, Any], batch: int) -> DQNAgent:
     kw = dict(kw)
     relu_copies = kw.pop("_relu_copies", False)
-    agent = filled_agent(AgentConfig(batch_size=batch, **kw))
+    agent = filled_agent(DQNConfig(batch_size=batch, **kw))
     if relu_copies:
         for module in agent.online.modules():
             if isinstance(module, torch.nn.ReLU):
@@ -91,7 +91,7 @@ def bench_update(repeats: int, updates: int = 30, batch: int = 8) -> dict[str, A
 
 
 def bench_act(repeats: int, calls: int = 300) -> dict[str, Any]:
-    agent = filled_agent(AgentConfig())
+    agent = filled_agent(DQNConfig())
     obs = agent.replay.frames[0]
     x = agent._input(obs[None])
     agent.online.eval()
@@ -132,7 +132,7 @@ def train_steps_per_s(agent_overrides: dict[str, Any], episodes: int, seed: int 
     cfg = Config(
         seed=seed,
         device="cpu",
-        agent=AgentConfig(**agent_overrides),
+        agent=DQNConfig(**agent_overrides),
         train=TrainConfig(
             episodes=episodes, progress=False, video_episodes=0, checkpoint_every=episodes
         ),
@@ -171,7 +171,7 @@ def sum_of_parts(report: dict[str, Any]) -> dict[str, Any]:
     # The same parts timed inside a bare act/step/learn loop: what they cost interleaved (each
     # evicts the others' caches), apart from what the training loop adds around them.
     env = make_env()
-    loop = EnvLoop(DQNAgent(env.observation_space, env.action_space, AgentConfig(), seed=0), env)
+    loop = EnvLoop(DQNAgent(env.observation_space, env.action_space, DQNConfig(), seed=0), env)
     loop.steps(50)
     in_loop = loop.timed_steps(600)
     env.close()

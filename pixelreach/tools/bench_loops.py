@@ -10,7 +10,7 @@ from typing import Any
 
 import torch
 
-from pixelreach.dqn import AgentConfig, DQNAgent
+from pixelreach.dqn import DQNAgent, DQNConfig
 from pixelreach.tools.bench_env import interleave
 
 # SB3's DQN defaults where they shape the cost, and what pixelreach needs to match them.
@@ -76,11 +76,11 @@ def make_env():
 
 def sb3_like_agent(env, **speed: Any) -> DQNAgent:
     """pixelreach's agent at SB3 DQN's settings (fixed ε as in the SB3 runs here)."""
-    cfg = AgentConfig(
+    cfg = DQNConfig(
         optimizer="Adam",
         lr=1e-4,
         batch_size=SB3_COMMON["batch_size"],
-        replay_memory=SB3_COMMON["buffer_size"],
+        replay_size=SB3_COMMON["buffer_size"],
         learning_starts=SB3_COMMON["learning_starts"],
         gamma=SB3_COMMON["gamma"],
         target_update=10_000,  # SB3's target_update_interval (one update per step here)
@@ -214,7 +214,7 @@ def bench_lstm(repeats: int, block_steps: int, threads: int = 1) -> dict[str, An
         env = make_env()
         envs.append(env)
         loops[name] = EnvLoop(
-            DQNAgent(env.observation_space, env.action_space, AgentConfig(**kw), seed=0), env
+            DQNAgent(env.observation_space, env.action_space, DQNConfig(**kw), seed=0), env
         )
     for loop in loops.values():
         loop.steps(20)

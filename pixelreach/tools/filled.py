@@ -6,14 +6,14 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from pixelreach.dqn import AgentConfig, DQNAgent
+from pixelreach.dqn import DQNAgent, DQNConfig
 
 FRAME = (64, 64, 3)
 N_ACTIONS = 6  # only sizes the head; the update's cost is the trunk's
 
 
 def filled_agent(
-    cfg: AgentConfig, transitions: int = 400, seed: int = 0, frame: tuple = FRAME
+    cfg: DQNConfig, transitions: int = 400, seed: int = 0, frame: tuple = FRAME
 ) -> DQNAgent:
     """An agent on (H, W, C) ``frame``s whose replay holds ``transitions`` smooth random frames
     in 40-step episodes, past learning_starts, so that learn() updates at once."""

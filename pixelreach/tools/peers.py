@@ -1,6 +1,6 @@
 """What the side-by-side benchmarks share: the env wrapper that records outcomes and the time
-spent stepping, SB3 models behind the act/reset_hidden interface that play_greedy drives, and
-Stable-Baselines3 SAC's keywords for one of our SAC configs."""
+spent stepping, SB3 models behind the act/begin_greedy_episode interface that play_greedy
+drives, and Stable-Baselines3 SAC's keywords for one of our SAC configs."""
 
 from __future__ import annotations
 
@@ -29,7 +29,7 @@ class Outcomes(gym.Wrapper):
 
 
 class GreedySB3:
-    """An SB3 model behind the act/reset_hidden interface that play_greedy drives."""
+    """An SB3 model behind the act/begin_greedy_episode interface that play_greedy drives."""
 
     def __init__(self, model):
         self.model = model
@@ -37,18 +37,18 @@ class GreedySB3:
     def act(self, obs, greedy: bool = True):
         return self.model.predict(obs, deterministic=greedy)[0]
 
-    def reset_hidden(self) -> None:
+    def begin_greedy_episode(self) -> None:
         pass
 
 
 class StackedSB3:
-    """An SB3 model behind act/reset_hidden, stacking frames as VecFrameStack does (oldest
+    """An SB3 model behind act/begin_greedy_episode, stacking frames as VecFrameStack does (oldest
     first, channels last), for the held-out episodes."""
 
     def __init__(self, model, k: int):
         self.model, self.k, self.stack = model, k, None
 
-    def reset_hidden(self) -> None:
+    def begin_greedy_episode(self) -> None:
         self.stack = None
 
     def act(self, obs, greedy: bool = True):

@@ -228,8 +228,22 @@ def validate(cfg: DictConfig) -> Config:
     kind = agents.node_kind(node_type)
     for key in leaf_keys(cfg):
         # `+agent.gama=0.5` adds a key past the schema's struct flag; refuse it, not ignore it
-        checks.require(key, OmegaConf.select(cfg, key), is_key(key, (kind,)), UNKNOWN)
+        value = OmegaConf.select(cfg, key)
+        checks.require(key, value, is_key(key, (kind,)), unknown_key(key, (kind,)))
     return OmegaConf.to_object(cfg)
+
+
+def unknown_key(key: str, kinds: tuple[str, ...] | None = None) -> str:
+    """What a key no schema has is told: the new name where an agent of ``kinds`` renamed it
+    (its config's ``renamed``), else UNKNOWN."""
+    head, _, rest = key.partition(".")
+    for kind in (kinds or (agents.DEFAULT,)) if head == "agent" else ():
+        if kind in agents.kinds():
+            renamed = getattr(agents.config_class(kind), "renamed", {})
+            if rest in renamed:
+                new, _, note = renamed[rest]
+                return f"was renamed agent.{new}{note}"
+    return UNKNOWN
 
 
 MOVED = "is agent=dqn_original's agent.original_accuracy now; start the run again with it"

@@ -53,7 +53,7 @@ def play_greedy(
     step takes a uniformly random action with that probability, drawn from ``seed``: the agent
     still acts on every frame, so its frame stack and LSTM state advance as in training."""
     obs, info = env.reset(seed=seed, options=options)
-    agent.reset_hidden()
+    agent.begin_greedy_episode()
     seen = [obs] if frames else []
     shown = [env.render()] if views else []
     kept = [{k: info[k] for k in trace if k in info}] if trace else []

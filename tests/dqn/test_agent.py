@@ -4,7 +4,7 @@ import pytest
 import torch
 import torch.nn.functional as F
 
-from pixelreach.dqn import AgentConfig, DQNAgent, epsilon_at
+from pixelreach.dqn import DQNAgent, DQNConfig, epsilon_at
 from pixelreach.rl import td_target
 
 from .fake_env import DotLineEnv
@@ -12,8 +12,8 @@ from .fake_env import DotLineEnv
 
 def make_agent(seed: int = 0, env: gym.Env | None = None, **cfg) -> DQNAgent:
     env = env or DotLineEnv()
-    cfg.setdefault("replay_memory", 500)
-    return DQNAgent(env.observation_space, env.action_space, AgentConfig(**cfg), seed=seed)
+    cfg.setdefault("replay_size", 500)
+    return DQNAgent(env.observation_space, env.action_space, DQNConfig(**cfg), seed=seed)
 
 
 def run(agent: DQNAgent, env: gym.Env, steps: int, learn: bool = True, seed: int = 0):
@@ -49,11 +49,11 @@ def hand_batch(rng: np.random.Generator, n: int = 4) -> dict[str, np.ndarray]:
 def test_rejects_non_image_or_non_discrete_spaces():
     box = gym.spaces.Box(0, 255, (32, 32, 3), np.uint8)
     with pytest.raises(ValueError):
-        DQNAgent(box, gym.spaces.Box(-1, 1, (2,)), AgentConfig())
+        DQNAgent(box, gym.spaces.Box(-1, 1, (2,)), DQNConfig())
     with pytest.raises(ValueError):
         DQNAgent(gym.spaces.Box(0, 1, (32, 32, 3), np.float32), gym.spaces.Discrete(2))
     with pytest.raises(ValueError, match="lr"):
-        DQNAgent(box, gym.spaces.Discrete(2), AgentConfig(lr=0))
+        DQNAgent(box, gym.spaces.Discrete(2), DQNConfig(lr=0))
 
 
 def test_epsilon_follows_the_schedule_over_episodes():
@@ -165,7 +165,7 @@ def test_lstm_acting_state_advances_on_random_steps_and_resets_per_episode():
     agent.act(obs, greedy=True)
     stored = len(agent.replay.frames[agent.replay.episode >= 0])
     rng_state = agent.rng.bit_generator.state
-    agent.reset_hidden()  # evaluation episodes: fresh state, nothing stored, no rng draws
+    agent.begin_greedy_episode()  # evaluation episodes: fresh state, nothing stored, no rng draws
     assert agent._hidden is None
     agent.act(obs, greedy=True)
     assert agent._hidden is not None

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import torch
 
-from pixelreach.dqn import AgentConfig, DQNAgent
+from pixelreach.dqn import DQNAgent, DQNConfig
 
 from .fake_env import DotLineEnv
 from .test_agent import make_agent, run
@@ -40,7 +40,7 @@ def lockstep(a: DQNAgent, b: DQNAgent, env_a, env_b, obs_a, obs_b, steps: int):
 )
 def test_save_load_continues_exactly(tmp_path, extra):
     env = DotLineEnv()
-    cfg = AgentConfig(replay_memory=300, batch_size=4, seq_len=4, **extra)
+    cfg = DQNConfig(replay_size=300, batch_size=4, seq_len=4, **extra)
     agent = DQNAgent(env.observation_space, env.action_space, cfg, seed=5)
     obs, _ = run(agent, env, 45, seed=3)
     agent.act(obs)  # mid-episode, with an advanced LSTM state

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import torch
 
-from pixelreach.dqn import AgentConfig, DQNAgent, QNetwork, ReplayMemory
+from pixelreach.dqn import DQNAgent, DQNConfig, QNetwork, ReplayMemory
 from pixelreach.dqn.network import dueling_q
 from pixelreach.dqn.per import PrioritizedReplay, SumTree
 from pixelreach.dqn.sampling import build_batch
@@ -84,7 +84,7 @@ def test_n_step_target_by_hand_with_termination_truncation_and_an_open_episode()
 
 def test_agent_target_is_the_n_step_return_plus_discounted_bootstrap():
     space = gym.spaces.Box(0, 255, (32, 32, 3), np.uint8)
-    cfg = AgentConfig(replay_memory=50, batch_size=3, n_step=3, gamma=0.5)
+    cfg = DQNConfig(replay_size=50, batch_size=3, n_step=3, gamma=0.5)
     agent = DQNAgent(space, gym.spaces.Discrete(2), cfg, seed=0)
     rng = np.random.default_rng(1)
     frames = rng.integers(0, 256, (5, 32, 32, 3), dtype=np.uint8)
@@ -202,7 +202,7 @@ def test_stack_frames_groups_channels_oldest_first_for_any_channel_count():
 
 def test_acting_stacks_are_the_replays_stacks():
     env = DotLineEnv()
-    cfg = AgentConfig(replay_memory=200, batch_size=4, frame_stack=3)
+    cfg = DQNConfig(replay_size=200, batch_size=4, frame_stack=3)
     agent = DQNAgent(env.observation_space, env.action_space, cfg, seed=0)
     assert agent.online.in_shape == (9, 32, 32)
     seen = []
@@ -220,13 +220,13 @@ def test_acting_stacks_are_the_replays_stacks():
     assert len(slots) == len(seen)
     batch = build_batch(agent.replay, slots, 3, 1, 0.9)
     assert np.array_equal(batch["obs"], np.stack(seen))
-    agent.reset_hidden()
+    agent.begin_greedy_episode()
     assert agent._stack.frames is None
 
 
 def test_six_channel_frames_stack_and_learn():
     space = gym.spaces.Box(0, 255, (32, 32, 6), np.uint8)
-    cfg = AgentConfig(replay_memory=50, batch_size=4, frame_stack=2, n_step=2)
+    cfg = DQNConfig(replay_size=50, batch_size=4, frame_stack=2, n_step=2)
     agent = DQNAgent(space, gym.spaces.Discrete(3), cfg, seed=0)
     assert agent.online.in_shape == (12, 32, 32)
     rng = np.random.default_rng(0)
@@ -320,25 +320,25 @@ ALL_ON = {
 )
 def test_validate_rejects_bad_component_values(field, value):
     with pytest.raises(ValueError, match=field):
-        AgentConfig(**{field: value}).validate()
+        DQNConfig(**{field: value}).validate()
 
 
 @pytest.mark.parametrize("field", ["frame_stack", "n_step", "augment_shift", "prioritized"])
 def test_components_that_need_single_transitions_refuse_lstm(field):
     with pytest.raises(ValueError, match=f"{field}=.* is not supported with use_lstm"):
-        AgentConfig(use_lstm=True, **{field: ALL_ON[field]}).validate()
-    AgentConfig(use_lstm=True, dueling=True).validate()
+        DQNConfig(use_lstm=True, **{field: ALL_ON[field]}).validate()
+    DQNConfig(use_lstm=True, dueling=True).validate()
 
 
 def test_defaults_switch_every_component_off():
-    cfg = AgentConfig()
+    cfg = DQNConfig()
     assert (cfg.frame_stack, cfg.n_step, cfg.dueling) == (1, 1, False)
     assert (cfg.augment_shift, cfg.prioritized) == (0, False)
 
 
 def test_per_beta_anneals_to_one():
     env = DotLineEnv()
-    cfg = AgentConfig(replay_memory=100, prioritized=True, per_beta=0.4, per_beta_steps=10)
+    cfg = DQNConfig(replay_size=100, prioritized=True, per_beta=0.4, per_beta_steps=10)
     agent = DQNAgent(env.observation_space, env.action_space, cfg)
     assert agent.per_beta == pytest.approx(0.4)
     run(agent, env, 5, learn=False)
@@ -349,7 +349,7 @@ def test_per_beta_anneals_to_one():
 
 def test_lstm_with_a_dueling_head_learns():
     env = DotLineEnv()
-    cfg = AgentConfig(replay_memory=100, batch_size=2, seq_len=3, use_lstm=True, dueling=True)
+    cfg = DQNConfig(replay_size=100, batch_size=2, seq_len=3, use_lstm=True, dueling=True)
     agent = DQNAgent(env.observation_space, env.action_space, cfg)
     _, results = run(agent, env, 12)
     assert results[-1] is not None and np.isfinite(results[-1]["loss"])
@@ -357,7 +357,7 @@ def test_lstm_with_a_dueling_head_learns():
 
 def test_save_load_continues_exactly_with_every_component_on(tmp_path):
     env = DotLineEnv()
-    cfg = AgentConfig(replay_memory=300, batch_size=4, target_update=5, **ALL_ON)
+    cfg = DQNConfig(replay_size=300, batch_size=4, target_update=5, **ALL_ON)
     agent = DQNAgent(env.observation_space, env.action_space, cfg, seed=5)
     obs, _ = run(agent, env, 45, seed=3)
     agent.act(obs)  # mid-episode, with a part-filled acting stack
@@ -376,7 +376,7 @@ def test_save_load_continues_exactly_with_every_component_on(tmp_path):
 @pytest.mark.slow
 def test_learns_the_fake_env_with_every_component_on():
     env = DotLineEnv()
-    cfg = AgentConfig(replay_memory=3000, **ALL_ON)
+    cfg = DQNConfig(replay_size=3000, **ALL_ON)
     agent = DQNAgent(env.observation_space, env.action_space, cfg, seed=0)
     run(agent, env, 1800, seed=1)
     assert success_rate(env, Greedy(agent)) >= 0.9

@@ -1,12 +1,12 @@
 import pytest
 
-from pixelreach.dqn import AgentConfig, epsilon_at
+from pixelreach.dqn import DQNConfig, epsilon_at
 
 
 def test_defaults_are_the_reports_and_valid():
-    cfg = AgentConfig()
+    cfg = DQNConfig()
     assert cfg.validate() is cfg
-    assert (cfg.optimizer, cfg.lr, cfg.replay_memory, cfg.batch_size, cfg.gamma) == (
+    assert (cfg.optimizer, cfg.lr, cfg.replay_size, cfg.batch_size, cfg.gamma) == (
         "RMSprop",
         0.01,
         10000,
@@ -24,7 +24,7 @@ def test_defaults_are_the_reports_and_valid():
         ("lr", -1e-3),
         ("lr", float("nan")),
         ("batch_size", 0),
-        ("replay_memory", 0),
+        ("replay_size", 0),
         ("lstm_size", 0),
         ("seq_len", -1),
         ("eps_decay", 0),
@@ -41,16 +41,16 @@ def test_defaults_are_the_reports_and_valid():
 )
 def test_validate_rejects_bad_value_naming_the_field(field, value):
     with pytest.raises(ValueError, match=field):
-        AgentConfig(**{field: value}).validate()
+        DQNConfig(**{field: value}).validate()
 
 
 def test_validate_rejects_batch_larger_than_replay():
     with pytest.raises(ValueError, match="batch_size"):
-        AgentConfig(batch_size=64, replay_memory=32).validate()
+        DQNConfig(batch_size=64, replay_size=32).validate()
 
 
 def test_grad_clip_value_is_free_when_clipping_is_off():
-    AgentConfig(grad_clip="none", grad_clip_value=0.0).validate()
+    DQNConfig(grad_clip="none", grad_clip_value=0.0).validate()
 
 
 @pytest.mark.parametrize(
@@ -83,13 +83,13 @@ def test_epsilon_decays_monotonically_to_end():
 )
 def test_messages_are_the_one_format_with_the_callers_prefix(field, value, message):
     with pytest.raises(ValueError) as err:
-        AgentConfig(**{field: value}).validate("agent.")
+        DQNConfig(**{field: value}).validate("agent.")
     assert str(err.value).startswith(message)
 
 
 def test_nan_is_refused_even_where_clipping_is_off():
     with pytest.raises(ValueError, match="grad_clip_value=nan"):
-        AgentConfig(grad_clip="none", grad_clip_value=float("nan")).validate()
+        DQNConfig(grad_clip="none", grad_clip_value=float("nan")).validate()
 
 
 @pytest.mark.parametrize("obs", ["pixels", "state"])
@@ -97,6 +97,6 @@ def test_unclipped_gradients_are_a_divergence_cause(obs):
     from pixelreach.dqn.agent import DQNAgent
     from pixelreach.env.config import EnvConfig
 
-    assert DQNAgent.divergence_causes(AgentConfig(), EnvConfig(obs=obs)) == []
-    unclipped = DQNAgent.divergence_causes(AgentConfig(grad_clip="none"), EnvConfig(obs=obs))
+    assert DQNAgent.divergence_causes(DQNConfig(), EnvConfig(obs=obs)) == []
+    unclipped = DQNAgent.divergence_causes(DQNConfig(grad_clip="none"), EnvConfig(obs=obs))
     assert unclipped == ["gradients are not clipped (agent.grad_clip=none)"]

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from pixelreach.dqn import AgentConfig, DQNAgent
+from pixelreach.dqn import DQNAgent, DQNConfig
 
 from .fake_env import DotLineEnv
 from .test_agent import run
@@ -29,7 +29,7 @@ class Greedy:
         self.agent = agent
 
     def begin(self, obs):
-        self.agent.reset_hidden()  # evaluation: nothing goes to the replay
+        self.agent.begin_greedy_episode()  # evaluation: nothing goes to the replay
 
     def __call__(self, obs):
         return self.agent.act(obs, greedy=True)
@@ -62,11 +62,9 @@ SEEDS = range(5)
     [  # the report's hyperparameters, feed-forward and recurrent
         # slow with the others: 50 s of the default suite's one core, and SAC's learning test
         # (tests/sac/test_learning.py) keeps a learner in the default suite
-        pytest.param(AgentConfig(replay_memory=3000), 1800, marks=pytest.mark.slow),
-        pytest.param(
-            AgentConfig(replay_memory=3000, batch_norm=False), 1800, marks=pytest.mark.slow
-        ),
-        pytest.param(AgentConfig(replay_memory=3000, use_lstm=True), 1200, marks=pytest.mark.slow),
+        pytest.param(DQNConfig(replay_size=3000), 1800, marks=pytest.mark.slow),
+        pytest.param(DQNConfig(replay_size=3000, batch_norm=False), 1800, marks=pytest.mark.slow),
+        pytest.param(DQNConfig(replay_size=3000, use_lstm=True), 1200, marks=pytest.mark.slow),
     ],
     ids=["report-defaults", "no-batch-norm", "report-defaults-lstm"],
 )

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import torch
 
-from pixelreach.dqn import AgentConfig, DQNAgent, OriginalConfig, OriginalDQNAgent, build
+from pixelreach.dqn import DQNAgent, DQNConfig, OriginalConfig, OriginalDQNAgent, build
 from pixelreach.dqn.loss import TDLoss
 from pixelreach.dqn.original import QUIRKS, SWITCHES
 from pixelreach.env.config import EnvConfig
@@ -28,7 +28,7 @@ FIXED = {**dict.fromkeys(QUIRKS, False), "scale_input": True, "original_accuracy
 def make_original(seed: int = 0, env=None, **cfg) -> OriginalDQNAgent:
     """agent=dqn_original with every switch off but those in ``cfg``."""
     env = env or DotLineEnv()
-    cfg = {"replay_memory": 500, **FIXED, **cfg}
+    cfg = {"replay_size": 500, **FIXED, **cfg}
     return OriginalDQNAgent(
         env.observation_space, env.action_space, OriginalConfig(**cfg), seed=seed
     )
@@ -69,9 +69,9 @@ def test_the_switches_are_the_originals_by_default_and_must_be_bools():
 
 
 def test_the_dqn_has_none_of_the_switches():
-    assert not {f.name for f in dataclasses.fields(AgentConfig)} & set(SWITCHES)
+    assert not {f.name for f in dataclasses.fields(DQNConfig)} & set(SWITCHES)
     with pytest.raises(TypeError):
-        AgentConfig(lazy_head=True)
+        DQNConfig(lazy_head=True)
     # act, its hooks, the feed, the loss and the network builder name no switch
     hooked = (DQNAgent.act, DQNAgent._explores, DQNAgent._acting_net, DQNAgent.observe, TDLoss)
     source = "".join(inspect.getsource(f) for f in (*hooked, build.online_network))
@@ -309,7 +309,7 @@ def test_lstm_greedy_only_advances_the_state_on_greedy_steps_and_trains_from_zer
 def test_the_original_agent_trains_and_resumes_exactly(tmp_path, use_lstm):
     """Every quirk on at once, mid-episode save and load, then lockstep with the original."""
     env = DotLineEnv(size=40)
-    cfg = OriginalConfig(replay_memory=200, batch_size=4, use_lstm=use_lstm)  # all on
+    cfg = OriginalConfig(replay_size=200, batch_size=4, use_lstm=use_lstm)  # all on
     agent = OriginalDQNAgent(env.observation_space, env.action_space, cfg, seed=5)
     obs, results = run(agent, env, 40, seed=3)
     assert agent.updates > 0 and all(np.isfinite(r["loss"]) for r in results if r)

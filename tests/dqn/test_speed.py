@@ -3,7 +3,7 @@
 import pytest
 import torch
 
-from pixelreach.dqn import AgentConfig
+from pixelreach.dqn import DQNConfig
 from pixelreach.dqn.config import SPEED_SWITCHES
 from pixelreach.dqn.network import QNetwork
 from tests.golden.trajectories import AGENT_CONFIGS
@@ -15,12 +15,12 @@ from .test_quirks import seeded_run
 
 
 def test_only_the_exact_speed_switch_is_on_by_default_and_all_must_be_bools():
-    cfg = AgentConfig()
+    cfg = DQNConfig()
     on = {name for name in SPEED_SWITCHES if getattr(cfg, name)}
     assert on == {"channels_last"} and cfg.burn_in == 0
     for name in SPEED_SWITCHES:
         with pytest.raises(ValueError, match=f"^{name}=.* must be a bool"):
-            AgentConfig(**{name: "false"}).validate()
+            DQNConfig(**{name: "false"}).validate()
 
 
 @pytest.mark.parametrize(
@@ -34,7 +34,7 @@ def test_only_the_exact_speed_switch_is_on_by_default_and_all_must_be_bools():
 )
 def test_validate_rejects_bad_speed_settings(cfg, match):
     with pytest.raises(ValueError, match=match):
-        AgentConfig(**cfg).validate()
+        DQNConfig(**cfg).validate()
 
 
 EXACT_CASES = {
@@ -112,9 +112,9 @@ def test_bf16_update_is_close_to_fp32_and_keeps_fp32_weights(use_lstm):
 @pytest.mark.parametrize(
     "cfg",
     [
-        pytest.param(AgentConfig(replay_memory=3000, bf16=True), marks=pytest.mark.slow),
+        pytest.param(DQNConfig(replay_size=3000, bf16=True), marks=pytest.mark.slow),
         pytest.param(
-            AgentConfig(replay_memory=3000, use_lstm=True, seq_len=8, burn_in=4, batch_size=4),
+            DQNConfig(replay_size=3000, use_lstm=True, seq_len=8, burn_in=4, batch_size=4),
             marks=pytest.mark.slow,
         ),
     ],

@@ -9,7 +9,7 @@ import torch
 from gymnasium.utils.env_checker import check_env
 
 from pixelreach.agent import UpdatesStopped
-from pixelreach.dqn import AgentConfig, DQNAgent
+from pixelreach.dqn import DQNAgent, DQNConfig
 from pixelreach.dqn.state_network import StateQNetwork
 
 from .fake_env import DotLineStateEnv
@@ -19,8 +19,8 @@ from .test_learning import Fixed, Greedy, success_rate
 
 def make(seed: int = 0, **cfg) -> tuple[DQNAgent, DotLineStateEnv]:
     env = DotLineStateEnv()
-    cfg.setdefault("replay_memory", 3000)
-    return DQNAgent(env.observation_space, env.action_space, AgentConfig(**cfg), seed=seed), env
+    cfg.setdefault("replay_size", 3000)
+    return DQNAgent(env.observation_space, env.action_space, DQNConfig(**cfg), seed=seed), env
 
 
 def test_the_state_env_passes_the_gymnasium_checker():
@@ -56,7 +56,7 @@ def test_the_state_dqn_learns_the_task_far_beyond_random():
 
 
 def test_a_checkpoint_round_trip_acts_and_learns_the_same(tmp_path):
-    agent, env = make(eval_ema=0.9, learning_starts=10, batch_size=8)
+    agent, env = make(policy_average=0.1, learning_starts=10, batch_size=8)
     obs, _ = run(agent, env, 60)
     agent.save(tmp_path / "a.pt")
     back = DQNAgent.load(tmp_path / "a.pt", env.observation_space, env.action_space)
@@ -69,7 +69,7 @@ def test_a_checkpoint_round_trip_acts_and_learns_the_same(tmp_path):
 
 
 def test_greedy_acting_reads_the_averaged_weights_and_exploring_the_online_ones():
-    agent, env = make(eval_ema=0.99, learning_starts=10, batch_size=8)
+    agent, env = make(policy_average=0.01, learning_starts=10, batch_size=8)
     run(agent, env, 80)
     online, averaged = agent.online.state_dict(), agent.averaged.state_dict()
     assert any(not torch.equal(online[k], averaged[k]) for k in online)
@@ -78,7 +78,7 @@ def test_greedy_acting_reads_the_averaged_weights_and_exploring_the_online_ones(
     with torch.no_grad():
         want = int(agent.averaged(x)[0].argmax())
     assert agent.act(obs, greedy=True) == want
-    agent.cfg.eval_ema = 0.0  # the average's decay: at 0 it is the online net after an update
+    agent.average.tau = 1.0  # a Polyak weight of 1: the copy is the online net after an update
     agent.learn()
     for k, v in agent.online.state_dict().items():
         assert torch.equal(agent.averaged.state_dict()[k], v)

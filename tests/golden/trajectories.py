@@ -80,7 +80,7 @@ def env_digest(records: list[dict]) -> str:
 
 def agent_trajectory(name: str, **change) -> dict:
     """Actions, learn() figures and the final parameter sum of the DQN's 14 seeded steps
-    (``change``: AgentConfig fields on top of the configuration, to test the guard)."""
+    (``change``: DQNConfig fields on top of the configuration, to test the guard)."""
     from tests.dqn.test_quirks import seeded_run
 
     actions, results, agent = seeded_run(**{**AGENT_CONFIGS[name], **change})

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 import torch
 
+from pixelreach.cli.checks import config_of
 from pixelreach.rl.replay import ReplayMemory, replay_nbytes
 from pixelreach.sac.footprint import footprint
-from pixelreach.cli.checks import config_of
 
 TARGET = 0.6e9  # bytes
 

@@ -220,13 +220,13 @@ def test_updates_per_step_runs_several_updates_per_call():
 
 
 @pytest.mark.parametrize("kind", KINDS)
-def test_reset_hidden_is_a_no_op_and_obs_of_any_shape_work(kind):
+def test_begin_greedy_episode_is_a_no_op_and_obs_of_any_shape_work(kind):
     agent_cls, cfg_cls = AGENTS[kind]
     obs_space = gym.spaces.Box(-1, 1, (2, 3), np.float32)
     action_space = gym.spaces.Box(-1, 1, (2, 1), np.float32)
     cfg = cfg_cls(hidden_sizes=(8,), batch_size=4, learning_starts=0, replay_size=50)
     agent = agent_cls(obs_space, action_space, cfg)
-    agent.reset_hidden()
+    agent.begin_greedy_episode()
     obs = np.zeros((2, 3), np.float32)
     agent.begin_episode(obs)
     for _ in range(6):

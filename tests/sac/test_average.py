@@ -42,7 +42,7 @@ def test_greedy_episodes_act_with_the_average(kind, obs_kind):
     kept = [p.clone() for p in average.actor.parameters()]
     for p, q in zip(average.actor.parameters(), agent.actor.parameters(), strict=True):
         assert not torch.equal(p, q)  # it lags the online actor
-    agent.reset_hidden()
+    agent.begin_greedy_episode()
     greedy = agent.act(obs, greedy=True)
     # The same action by hand: the averaged encoder's features, the averaged actor's output
     stack = FrameStack(agent.cfg.frame_stack).push(obs)[None] if agent.pixels else obs[None]

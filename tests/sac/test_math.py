@@ -7,7 +7,7 @@ import pytest
 import torch
 
 from pixelreach.rl import polyak_update, td_target
-from pixelreach.sac.networks import (
+from pixelreach.sac.actor_critic import (
     DeterministicActor,
     SquashedGaussianActor,
     TwinQ,

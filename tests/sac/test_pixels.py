@@ -48,17 +48,17 @@ def test_a_training_act_must_see_the_frame_last_stored():
     agent.act(other, greedy=True)  # a greedy episode keeps its own stack: no error
 
 
-def test_a_greedy_episode_stacks_its_own_frames_and_reset_hidden_restarts_them():
+def test_a_greedy_episode_stacks_its_own_frames_and_begin_greedy_episode_restarts_them():
     env = PixelPointEnv()
     agent = make_agent("sac", env, frame_stack=2)
     first, _ = env.reset(seed=0)
     second, *_ = env.step(np.ones(2, np.float32))
-    agent.reset_hidden()
+    agent.begin_greedy_episode()
     a = agent.act(first, greedy=True)
     b = agent.act(second, greedy=True)  # the stack now holds first and second
-    agent.reset_hidden()
+    agent.begin_greedy_episode()
     assert np.array_equal(agent.act(first, greedy=True), a)
-    agent.reset_hidden()
+    agent.begin_greedy_episode()
     fresh = agent.act(second, greedy=True)  # second alone, twice
     assert not np.array_equal(fresh, b)
 

@@ -2,7 +2,7 @@
 
 import torch
 
-from pixelreach.dqn import AgentConfig
+from pixelreach.dqn import DQNConfig
 from pixelreach.tools import bench_learner, bench_loops
 from pixelreach.tools.bench import build_parser
 from pixelreach.tools.filled import filled_agent
@@ -22,12 +22,12 @@ def test_update_and_act_benchmarks_report_every_variant():
 
 
 def test_filled_agent_learns_at_once():
-    agent = filled_agent(AgentConfig(use_lstm=True, seq_len=4, burn_in=2))
+    agent = filled_agent(DQNConfig(use_lstm=True, seq_len=4, burn_in=2))
     assert agent.learn() is not None
 
 
 def test_filled_agent_takes_two_camera_frames_with_every_component():
-    cfg = AgentConfig(frame_stack=2, n_step=3, dueling=True, augment_shift=2, prioritized=True)
+    cfg = DQNConfig(frame_stack=2, n_step=3, dueling=True, augment_shift=2, prioritized=True)
     agent = filled_agent(cfg, frame=(64, 64, 6))
     assert agent.replay.frames.shape[1:] == (64, 64, 6)
     assert agent.online.trunk.conv1.in_channels == 12 and agent.learn() is not None

@@ -31,14 +31,14 @@ def test_the_sb3_side_stacks_frames_as_vecframestack_does():
     model = Recording()
     policy = peers.StackedSB3(model, 3)
     a, b = np.full((2, 2, 3), 7, np.uint8), np.full((2, 2, 3), 9, np.uint8)
-    policy.reset_hidden()
+    policy.begin_greedy_episode()
     policy.act(a)
     policy.act(b)
     first, second = model.seen
     assert first.shape == (2, 2, 9) and np.all(first[..., :6] == 0) and np.all(first[..., 6:] == 7)
     assert np.all(second[..., :3] == 0) and np.all(second[..., 3:6] == 7)
     assert np.all(second[..., 6:] == 9)
-    policy.reset_hidden()
+    policy.begin_greedy_episode()
     policy.act(b)
     assert np.all(model.seen[-1][..., :6] == 0)  # a new episode starts from zeros again
 

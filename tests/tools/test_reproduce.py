@@ -113,7 +113,7 @@ def test_a_run_is_published_into_docs_and_its_tables_rendered(tmp_path, monkeypa
 def test_the_pipeline_writes_the_page(tmp_path):
     out = tmp_path / "reproduce"
     cmd = [sys.executable, "-m", "pixelreach", "reproduce", "--out", str(out),
-           "train.episodes=3", "env.max_steps=8", "agent.replay_memory=500"]  # fmt: skip
+           "train.episodes=3", "env.max_steps=8", "agent.replay_size=500"]  # fmt: skip
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr[-2000:]
     page = (out / "reproduction.md").read_text()

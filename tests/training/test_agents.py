@@ -17,7 +17,7 @@ from hydra import compose, initialize_config_dir
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
 from pixelreach.cli import checks
-from pixelreach.dqn import AgentConfig
+from pixelreach.dqn import DQNConfig
 from pixelreach.sac import SACConfig, TD3Config
 from pixelreach.training.config import Config, register, validate
 from pixelreach.training.evaluate import EvalConfig, evaluate
@@ -57,7 +57,7 @@ def test_agent_group_builds_its_dataclass_with_its_default_lr(kind, cls, lr):
 
 def test_dqn_is_the_default_and_unchanged():
     cfg = validate(compose_cfg())
-    assert isinstance(cfg.agent, AgentConfig) and cfg.agent.kind == "dqn"
+    assert isinstance(cfg.agent, DQNConfig) and cfg.agent.kind == "dqn"
     assert cfg.lr == cfg.agent.lr == 0.01
     assert validate(compose_cfg("lr=0.01", "objective=gripper")).env.objective == "gripper"
     assert validate(compose_cfg("agent=dqn", "+experiment=report", "lr=0.1")).agent.lr == 0.1

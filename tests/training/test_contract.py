@@ -34,7 +34,6 @@ CASES = [
 ]
 # Smaller than the defaults, where the agent has such a field: a few seconds a run.
 SMALL = {
-    "replay_memory": 300,
     "replay_size": 300,
     "batch_size": 8,
     "learning_starts": 8,

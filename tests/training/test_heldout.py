@@ -86,7 +86,7 @@ class FirstAction:
     def __init__(self):
         self.calls = 0
 
-    def reset_hidden(self):
+    def begin_greedy_episode(self):
         pass
 
     def act(self, obs, greedy=False):

@@ -74,7 +74,7 @@ def strip_volatile(results: dict) -> dict:
 def test_defaults_are_the_report_values():
     cfg = validate(compose_cfg())
     a = cfg.agent
-    assert (a.optimizer, a.lr, a.replay_memory, a.batch_size, a.gamma) == (
+    assert (a.optimizer, a.lr, a.replay_size, a.batch_size, a.gamma) == (
         "RMSprop",
         0.01,
         10000,

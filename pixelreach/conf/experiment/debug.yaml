@@ -3,7 +3,7 @@
 env:
   max_steps: 20
 agent:
-  replay_memory: 500
+  replay_size: 500
 train:
   episodes: 6
   checkpoint_every: 3

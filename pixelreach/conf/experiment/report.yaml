@@ -10,7 +10,7 @@ env:
   reward_beta: null
 agent:
   optimizer: RMSprop
-  replay_memory: 10000
+  replay_size: 10000
   batch_size: 8
   gamma: 0.9
   eps_start: 0.9

@@ -13,7 +13,7 @@ agent:
   optimizer: Adam
   hidden_sizes: [256, 256]  # units per hidden layer of the MLP
   batch_size: 64  # transitions per update
-  replay_memory: 100000  # transitions: every step of a 1,500-episode run
+  replay_size: 100000  # transitions: every step of a 1,500-episode run
   learning_starts: 1000  # agent steps before the first update
   target_update: 500  # updates between hard syncs of the target network
   double_dqn: true  # the online net picks the next action, the target net values it

@@ -11,7 +11,7 @@ lr: 5.0e-4  # Adam per optimizer step
 agent:
   optimizer: Adam
   batch_size: 8  # transitions per update: the report's (at 32 a 2-D run took about 3x the minutes)
-  replay_memory: 50000  # transitions: every step of a 1,500-episode run
+  replay_size: 50000  # transitions: every step of a 1,500-episode run
   learning_starts: 1000  # agent steps before the first update
   target_update: 500  # updates between hard syncs of the target network
   double_dqn: true  # the online net picks the next action, the target net values it

@@ -11,4 +11,4 @@ agent:
   # Held-out episodes are played by weights averaged over ~500 updates (with BatchNorm
   # statistics of their own), which swing less than the online ones; training never reads
   # them (docs/task2d.md, docs/preset-choices.md).
-  eval_ema: 0.998  # Polyak weight per update
+  policy_average: 0.002  # Polyak weight per update

@@ -10,4 +10,4 @@ agent:
   double_dqn: true     # the online net picks the next action, the target net values it
   eps_decay: 5000      # agent steps: epsilon's time constant (about 150 episodes of task_2d)
   gamma: 0.95          # per agent step: a horizon of about 20 steps
-  replay_memory: 30000 # transitions (the whole of about 1,000 episodes)
+  replay_size: 30000 # transitions (the whole of about 1,000 episodes)

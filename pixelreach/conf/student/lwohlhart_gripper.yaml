@@ -19,7 +19,7 @@ env:
 agent:
   optimizer: RMSprop
   batch_size: 128
-  replay_memory: 10000
+  replay_size: 10000
   use_lstm: false
   eps_start: 0.9
   eps_end: 0.01

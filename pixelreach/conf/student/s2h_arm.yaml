@@ -19,7 +19,7 @@ env:
 agent:
   optimizer: RMSprop
   batch_size: 32
-  replay_memory: 10000
+  replay_size: 10000
   use_lstm: true
   lstm_size: 64
   eps_start: 0.7

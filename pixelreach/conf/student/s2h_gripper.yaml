@@ -19,7 +19,7 @@ env:
 agent:
   optimizer: Adam
   batch_size: 256
-  replay_memory: 10000
+  replay_size: 10000
   use_lstm: true
   lstm_size: 256
   eps_start: 0.7

@@ -1,12 +1,12 @@
-"""The DQN's evaluation net (agent.eval_ema) on pixels: averaged weights with BatchNorm running
-statistics of their own activations, never read by training."""
+"""The DQN's averaged net (agent.policy_average) on pixels: averaged weights with BatchNorm
+running statistics of their own activations, never read by training."""
 
 from __future__ import annotations
 
 import pytest
 import torch
 
-from pixelreach.dqn import AgentConfig, DQNAgent
+from pixelreach.dqn import DQNAgent, DQNConfig
 
 from .fake_env import DotLineEnv
 from .test_agent import run
@@ -14,8 +14,8 @@ from .test_agent import run
 
 def make(**cfg) -> tuple[DQNAgent, DotLineEnv]:
     env = DotLineEnv()
-    cfg = {"replay_memory": 500, "learning_starts": 20, "batch_size": 8, **cfg}
-    return DQNAgent(env.observation_space, env.action_space, AgentConfig(**cfg), seed=0), env
+    cfg = {"replay_size": 500, "learning_starts": 20, "batch_size": 8, **cfg}
+    return DQNAgent(env.observation_space, env.action_space, DQNConfig(**cfg), seed=0), env
 
 
 def norms(net) -> list[torch.nn.BatchNorm2d]:
@@ -24,7 +24,7 @@ def norms(net) -> list[torch.nn.BatchNorm2d]:
 
 @pytest.mark.parametrize("components", [{}, {"frame_stack": 2, "n_step": 3, "augment_shift": 2}])
 def test_the_averaged_nets_statistics_are_of_its_own_activations(components):
-    agent, env = make(eval_ema=0.9, **components)
+    agent, env = make(policy_average=0.1, **components)
     run(agent, env, 60)
     before = [bn.running_mean.clone() for bn in norms(agent.averaged)]
     seen = []
@@ -47,7 +47,7 @@ def test_the_averaged_nets_statistics_are_of_its_own_activations(components):
 
 def test_training_is_the_same_with_the_evaluation_net_or_without():
     plain, env_a = make()
-    averaged, env_b = make(eval_ema=0.9)
+    averaged, env_b = make(policy_average=0.1)
     _, a = run(plain, env_a, 80)
     _, b = run(averaged, env_b, 80)
     assert a == b  # every update's loss and mean Q
