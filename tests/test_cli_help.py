@@ -38,7 +38,7 @@ def test_train_help_lists_only_groups_a_user_can_choose():
     groups = proc.stdout.split("== Configuration groups ==", 1)[1].split("== Config ==", 1)[0]
     listed = {line.split(":", 1)[0] for line in groups.splitlines() if ": " in line}
     assert "agent" in listed and "agent_schema" not in listed
-    assert "agent: dqn, sac, td3" in groups  # the registry's names
+    assert "agent: dqn, dqn_original, sac, td3" in groups  # the registry's names
 
 
 def test_evaluate_help_lists_its_own_keys_not_trains_groups():

@@ -117,6 +117,7 @@ class OriginalDQNAgent(DQNAgent):
 
     config_cls = OriginalConfig
     loss_cls = OriginalTDLoss
+    observations = ("pixels",)  # the original's camera frames; its BatchNorm quirk needs them
     cfg: OriginalConfig
 
     def __init__(self, obs_space, action_space, cfg: OriginalConfig | None = None, **kw) -> None:

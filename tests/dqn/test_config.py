@@ -73,7 +73,7 @@ def test_epsilon_decays_monotonically_to_end():
         ("lr", float("inf"), "agent.lr=inf must be a finite number"),
         ("lr", 1e300, "agent.lr=1e+300 must be <= 3.4e38, the largest float32"),
         ("eps_end", 0.95, "agent.eps_end=0.95 must be <= agent.eps_start=0.9 (epsilon decays"),
-        ("learning_starts", 10001, "agent.learning_starts=10001 must not exceed agent.replay_m"),
+        ("learning_starts", 10001, "agent.learning_starts=10001 must not exceed agent.replay_s"),
         ("gamma", float("nan"), "agent.gamma=nan must be a finite number"),
         ("eps_decay", float("inf"), "agent.eps_decay=inf must be a finite number"),
         ("batch_size", 0, "agent.batch_size=0 must be a whole number >= 1"),

@@ -39,30 +39,35 @@ def test_greedy_episodes_act_with_the_average(kind, obs_kind):
     agent = make_agent(kind, env, seed=0, policy_average=0.05)
     obs, _ = run(agent, env, 60, seed=2)
     average = agent.average
-    kept = [p.clone() for p in average.actor.parameters()]
-    for p, q in zip(average.actor.parameters(), agent.actor.parameters(), strict=True):
+    kept = [p.clone() for p in average.copies["actor"].parameters()]
+    for p, q in zip(average.copies["actor"].parameters(), agent.actor.parameters(), strict=True):
         assert not torch.equal(p, q)  # it lags the online actor
     agent.begin_greedy_episode()
     greedy = agent.act(obs, greedy=True)
     # The same action by hand: the averaged encoder's features, the averaged actor's output
     stack = FrameStack(agent.cfg.frame_stack).push(obs)[None] if agent.pixels else obs[None]
     with torch.no_grad():
-        features = agent._obs_tensor(stack[0], average.encoder)
-        by_hand = agent._greedy_action(average.actor, features).numpy().reshape(-1)
+        features = agent._obs_tensor(stack[0], average.copies.get("encoder"))
+        by_hand = agent._greedy_action(average.copies["actor"], features).numpy().reshape(-1)
         online_action = agent._greedy_action(agent.actor, agent._obs_tensor(stack[0]))
     np.testing.assert_array_equal(greedy, by_hand)
     assert not np.array_equal(greedy, online_action.numpy().reshape(-1))
-    assert all(torch.equal(p, q) for p, q in zip(kept, average.actor.parameters(), strict=True))
+    assert all(
+        torch.equal(p, q) for p, q in zip(kept, average.copies["actor"].parameters(), strict=True)
+    )
 
 
 def test_the_average_follows_by_its_weight_per_update():
     env = ENVS["pixels"]()
     agent = make_agent("sac", env, seed=0, policy_average=0.25)
     obs, _ = run(agent, env, 25, seed=0)  # learning starts at step 20
-    before = [p.clone() for p in agent.average.encoder.parameters()]
+    before = [p.clone() for p in agent.average.copies.get("encoder").parameters()]
     run(agent, env, 1, obs=obs)
     for q, old, p in zip(
-        agent.average.encoder.parameters(), before, agent.pixels.encoder.parameters(), strict=True
+        agent.average.copies.get("encoder").parameters(),
+        before,
+        agent.pixels.encoder.parameters(),
+        strict=True,
     ):
         torch.testing.assert_close(q, 0.75 * old + 0.25 * p)
 
@@ -77,7 +82,9 @@ def test_a_checkpoint_carries_the_average_and_refuses_an_agent_without_one(kind)
     clone = make_agent(kind, ENVS["pixels"](), seed=9, policy_average=0.1)
     clone.load_state_dict(state)
     for p, q in zip(
-        clone.average.encoder.parameters(), agent.average.encoder.parameters(), strict=True
+        clone.average.copies.get("encoder").parameters(),
+        agent.average.copies.get("encoder").parameters(),
+        strict=True,
     ):
         assert torch.equal(p, q)
     with pytest.raises(ValueError, match="agent.policy_average on and off"):

@@ -89,7 +89,7 @@ def test_sac_and_td3_take_frames_with_torque_control(kind):
 
 
 BAD = [
-    (["agent=sac"], "env.control='position' is for agent=dqn; agent=sac takes torque"),
+    (["agent=sac"], "env.control='position' is for agent=dqn|dqn_original; agent=sac takes torque"),
     (["agent=td3", "env.control=torque", "agent.frame_stack=0"], "agent.frame_stack=0 must be"),
     (["agent=sac", "env.control=velocity", "env.obs=state"], "env.control='velocity'"),
     (["env.control=torque"], "env.control='torque' is for agent=sac|td3"),
@@ -109,8 +109,8 @@ def test_bad_agent_settings_name_the_key(args, needle):
     "args, needle",
     [
         (BAD[0][0], BAD[0][1]),
-        (["agent=ppo"], "agent='ppo' must be one of dqn, sac, td3"),
-        (["-m", "agent=sac,ppo"], "agent='ppo' must be one of dqn, sac, td3"),
+        (["agent=ppo"], "agent='ppo' must be one of dqn, dqn_original, sac, td3"),
+        (["-m", "agent=sac,ppo"], "agent='ppo' must be one of dqn, dqn_original, sac, td3"),
     ],
 )
 def test_bad_agent_input_is_one_line_and_nonzero(tmp_path, args, needle):

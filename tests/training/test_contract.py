@@ -90,12 +90,15 @@ def test_a_divergence_is_one_line_naming_the_agents_knobs_and_keeps_the_last_che
         return {"loss": math.nan, "q_mean": 0.0} if self.steps > 16 else out
 
     monkeypatch.setattr(cls, "learn", diverging)
+    cfg = tiny_cfg(case)
     with pytest.raises(NonFiniteError) as err:
-        train(tiny_cfg(case), tmp_path)
+        train(cfg, tmp_path)
     message = str(err.value)
     assert "\n" not in message
     assert "the last good checkpoint (episode 2) is kept" in message, message
-    assert all(knob in message for knob in cls.divergence_knobs), message
+    # a setting likelier than the knobs is named instead of them (the original's raw pixels)
+    advice = cls.divergence_causes(cfg.agent, cfg.env) or cls.divergence_knobs
+    assert all(line in message for line in advice), message
     bundle = checkpoint.load(tmp_path)
     assert bundle["progress"]["episode"] == 2 and agents.unsound(bundle) == []
 

@@ -72,7 +72,7 @@ def test_the_groups_are_all_there():
     assert {"debug", "report", "lr_study", "tune", "original", "quirks"} <= set(
         presets("experiment")
     )
-    assert agents.kinds() == ("dqn", "sac", "td3")  # the agent group: the registry, no YAML
+    assert agents.kinds() == ("dqn", "dqn_original", "sac", "td3")  # the registry, no YAML
     assert presets("learner") == ["adam_ddqn"]
     assert {"all", "none"} <= set(presets("quirks")) and {"all", "none"} <= set(
         presets("components")
