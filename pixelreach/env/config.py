@@ -12,18 +12,13 @@ from pixelreach.camera import CameraSpec, TopCameraSpec
 from pixelreach.camera.view import MAX_PIXELS, MIN_PIXELS
 from pixelreach.env import reward_guarded, workspace  # noqa: F401  (reward=guarded)
 from pixelreach.env.objective import OBJECTIVES
-from pixelreach.env.registry import CONTROLS, REWARDS, TASKS
+from pixelreach.env.registry import CONTROLS, REWARDS, ROBOTS, TASKS
 from pixelreach.env.rewards import Reward  # importing it registers the reward modes
 from pixelreach.env.simgap import PRESETS, SimGap, resolve
-from pixelreach.sim import ARM_LINKS
 
 OBSERVATIONS = ("pixels", "state")
 PLACEMENTS = ("line", "annulus")
 STEP_SECONDS = 0.1  # step_seconds' default: one frame of the original's 10 Hz camera
-# Where the tube can stand and still be touched: the arm (joint1 at 0.3 m, 0.71 m to joint2,
-# 0.795 m on to the tip, joints within [-0.75, 2.0] rad) sweeps the tube's height from x ≈ 0.5 m
-# out to x ≈ 1.5 m; turned by the base, that is the radius of the annulus.
-TUBE_X_REACH = (0.5, 1.5)
 MAX_PHYSICS_STEP = 1 / 60  # s: pybullet's joint dynamics go unstable on much longer steps
 
 
@@ -42,8 +37,16 @@ def _span(key: str, value, reach: tuple[float, float], unit: str) -> None:
     )
 
 
+def _turning(robot) -> str:
+    """The robot's DoFs that turn its base, for a message."""
+    dofs = [d for d, joints in robot.controlled.items() if robot.base_joint in joints]
+    return "/".join(map(str, dofs))
+
+
 @dataclass
 class EnvConfig:
+    robot: str = "udacity"
+    """A registered robot (one class each, sim/robots/); the default, udacity, is the original's."""
     objective: str = "arm"
     """Which parts may touch the tube: "arm" (any link) or "gripper" (the gripper base only)."""
     reward: str = "report"
@@ -53,7 +56,7 @@ class EnvConfig:
     """A registered control mode (one class each, env/actuation.py); the default, position,
     nudges one joint's target by ±joint_delta per action."""
     dof: int = 2
-    """Controlled joints: 2 (base locked, the original) or 3 (base unlocked)."""
+    """Controlled joints, one of the robot's: udacity takes 2 (base locked, the original) or 3."""
     task: str = "tube"
     """A registered task (env/task.py, env/point_reach.py); the default, tube, is the original's:
     touch the tube."""
@@ -74,14 +77,16 @@ class EnvConfig:
     """Side of render()'s rgb_array view (pixels); the observation uses camera.width/height."""
     substeps: int = 4
     """Collision checks along each position/velocity step's joint sweep (count)."""
-    joint_delta: float = 0.15
-    """Position-control increment (rad per action; the original's actionJointDelta)."""
+    joint_delta: float | None = None
+    """Position-control increment (rad per action); null = the robot's (udacity: 0.15, the
+    original's actionJointDelta)."""
     velocity_delta: float = 0.1
     """Velocity-control increment (rad/step per action; actionVelDelta)."""
     velocity_max: float = 0.2
     """Velocity-control clamp (rad/step; VELOCITY_MAX)."""
     ground_z: float = 0.05
-    """Ground contact when gripper_middle's lowest point is at or below this height (metres)."""
+    """Ground contact when the probe's lowest point (udacity: gripper_middle's) is at or below
+    this height (metres)."""
     win_links: list[str] | None = None
     """Arm links whose touch wins; null = the objective's (every link, or the gripper base)."""
     wrong_contact: str = "loss"
@@ -148,8 +153,9 @@ class EnvConfig:
     state_offset: bool = False
     """obs=state: also show the target minus the part that must reach it (m): the gripper's box
     centre for the tube, the tip for the point; false = the state as the lesson's SAC sees it."""
-    max_torque: float = 20.0
-    """Torque-control bound per joint (N·m); actions in [-1, 1] are fractions of it."""
+    max_torque: float | None = None
+    """Torque-control bound per joint (N·m); actions in [-1, 1] are fractions of it. null = the
+    robot's (udacity: 20)."""
     torque_substeps: int = 12
     """Physics steps per agent step under torque control (count; 12 = 120 Hz at 0.1 s)."""
     hard_joint_limits: bool = False
@@ -177,6 +183,12 @@ class EnvConfig:
     def validate(self, prefix: str = "") -> EnvConfig:
         """Raise ConfigError ``<prefix><key>=<value> <bound>`` for the first bad field."""
         p = prefix
+        checks.choice(f"{p}robot", self.robot, ROBOTS.names())
+        robot = ROBOTS[self.robot]
+        if self.joint_delta is None:  # the robot's, written in (what results.json records)
+            self.joint_delta = robot.increment
+        if self.max_torque is None:
+            self.max_torque = robot.max_torque
         checks.choice(f"{p}objective", self.objective, OBJECTIVES)
         checks.choice(f"{p}reward", self.reward, REWARDS.names())
         checks.choice(f"{p}control", self.control, CONTROLS.names())
@@ -185,26 +197,31 @@ class EnvConfig:
         checks.require(f"{p}state_offset", self.state_offset, offset_shown, "needs obs=state")
         checks.choice(f"{p}renderer", self.renderer, ("tiny", "egl"))
         checks.choice(f"{p}wrong_contact", self.wrong_contact, ("loss", "ignore"))
-        checks.integer(f"{p}dof", self.dof, 2, 3)
+        dofs = tuple(robot.controlled)
+        checks.integer(f"{p}dof", self.dof, min(dofs), max(dofs))
+        checks.require(
+            f"{p}dof", self.dof, self.dof in dofs, f"is not one of robot={self.robot}'s: {dofs}"
+        )
         checks.integer(f"{p}max_steps", self.max_steps, 1, 100_000)
         checks.integer(f"{p}render_size", self.render_size, MIN_PIXELS, MAX_PIXELS)
         checks.integer(f"{p}substeps", self.substeps, 1, 64)
         checks.integer(f"{p}torque_substeps", self.torque_substeps, 1, 1000)
-        # One increment may sweep at most a joint's whole range (2.75 rad).
-        checks.positive(f"{p}joint_delta", self.joint_delta, 2.75)
-        checks.positive(f"{p}velocity_max", self.velocity_max, 2.75)
-        checks.positive(f"{p}velocity_delta", self.velocity_delta, 2.75)
-        # Above the probe's lowest point at rest (1.735 m) every episode would end at reset.
-        checks.within(f"{p}ground_z", self.ground_z, 0.0, 1.7)
+        # One increment may sweep at most a joint's whole range (udacity: 2.75 rad).
+        low, high = robot.reach.joint_range
+        checks.positive(f"{p}joint_delta", self.joint_delta, high - low)
+        checks.positive(f"{p}velocity_max", self.velocity_max, high - low)
+        checks.positive(f"{p}velocity_delta", self.velocity_delta, high - low)
+        # Above the probe's lowest point at rest every episode would end at reset.
+        checks.within(f"{p}ground_z", self.ground_z, 0.0, robot.ground_z_max)
         checks.finite(f"{p}target_x", self.target_x)
-        low, high = TUBE_X_REACH
+        low, high = robot.tube_reach
         checks.require(
             f"{p}target_x",
             self.target_x,
             low <= self.target_x <= high,
             f"is outside the arm's reach: must be in [{low}, {high}] m",
         )
-        _span(f"{p}target_x_range", self.target_x_range, TUBE_X_REACH, "m")
+        _span(f"{p}target_x_range", self.target_x_range, robot.tube_reach, "m")
         checks.choice(f"{p}task", self.task, TASKS.names())
         checks.positive(f"{p}step_seconds", self.step_seconds, 10.0)
         dt = CONTROLS[self.control].sim_timestep(self)
@@ -216,16 +233,16 @@ class EnvConfig:
                 f"with torque_substeps={self.torque_substeps} makes a physics step of {dt:.4g} s:"
                 f" must be <= 1/60 s (raise torque_substeps)",
             )
-        self._check_tube_placement(p)
-        self._check_point_task(p)
+        self._check_tube_placement(p, robot)
+        self._check_point_task(p, robot)
         TASKS[self.task].check_config(self, p)
         checks.within(f"{p}action_penalty", self.action_penalty, 0.0, 1e6)
         if self.win_links is not None:
             checks.require(
                 f"{p}win_links",
                 self.win_links,
-                len(self.win_links) > 0 and set(self.win_links) <= set(ARM_LINKS),
-                f"must name arm links: {', '.join(ARM_LINKS)}",
+                len(self.win_links) > 0 and set(self.win_links) <= set(robot.links),
+                f"must name arm links: {', '.join(robot.links)}",
             )
         checks.positive(f"{p}reward_k", self.reward_k, 1e6)
         for key, low, high in (("alpha", 0.0, 1.0), ("epsilon", 0.0, 1.0), ("alpha1", -1e3, 0.0)):
@@ -243,7 +260,7 @@ class EnvConfig:
         checks.positive(f"{p}reward_scale", self.reward_scale, 1e6)
         checks.within(f"{p}reward_offset", self.reward_offset, -1e6, 1e6)
         checks.within(f"{p}gamma", self.gamma, 0.0, 1.0)
-        checks.positive(f"{p}max_torque", self.max_torque, 1000.0)
+        checks.positive(f"{p}max_torque", self.max_torque, robot.torque_limit)
         if not isinstance(self.sim_gap, SimGap):  # a hand-made SimGap checks itself
             try:
                 self.sim_gap = resolve(self.sim_gap)  # "true" -> the default preset
@@ -262,11 +279,11 @@ class EnvConfig:
                 )
         return self
 
-    def _check_tube_placement(self, p: str) -> None:
+    def _check_tube_placement(self, p: str, robot) -> None:
         checks.within(f"{p}target_speed", self.target_speed, 0.0, 10.0)
         checks.choice(f"{p}target_placement", self.target_placement, PLACEMENTS)
         checks.positive(f"{p}base_limit", self.base_limit, math.pi)
-        _span(f"{p}target_radius_range", self.target_radius_range, TUBE_X_REACH, "m")
+        _span(f"{p}target_radius_range", self.target_radius_range, robot.tube_reach, "m")
         bearing = (-self.base_limit, self.base_limit)
         if self.target_placement != "annulus":  # the angle range waits for its base_limit
             bearing = (-math.pi, math.pi)
@@ -275,8 +292,9 @@ class EnvConfig:
             checks.require(
                 f"{p}target_placement",
                 self.target_placement,
-                self.dof == 3,
-                f"needs dof=3 (the base turns to face the tube), got dof={self.dof}",
+                robot.base_joint in robot.controlled[self.dof],
+                f"needs dof={_turning(robot)} (the base turns to face the tube), "
+                f"got dof={self.dof}",
             )
             checks.require(
                 f"{p}target_speed",
@@ -285,10 +303,11 @@ class EnvConfig:
                 "slides the tube along x: needs target_placement=line",
             )
 
-    def _check_point_task(self, p: str) -> None:
+    def _check_point_task(self, p: str, robot) -> None:
         checks.positive(f"{p}goal_tolerance", self.goal_tolerance, 0.5)
-        _span(f"{p}goal_radius_range", self.goal_radius_range, workspace.RADIUS_REACH, "m")
-        reach = workspace.angle_reach(*self.goal_radius_range)
+        radii = workspace.radius_reach(robot.reach)
+        _span(f"{p}goal_radius_range", self.goal_radius_range, radii, "m")
+        reach = workspace.angle_reach(robot.reach, *self.goal_radius_range)
         _span(f"{p}goal_angle_range", self.goal_angle_range, reach, "rad at those radii")
         modes = [m for m, mode in REWARDS.items() if mode.suits(TASKS[self.task])]
         checks.require(

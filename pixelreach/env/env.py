@@ -18,7 +18,7 @@ import numpy as np
 
 from pixelreach.env import actuation, point_reach, simgap, task  # noqa: F401  (they register)
 from pixelreach.env.config import STEP_SECONDS, EnvConfig
-from pixelreach.env.observation import Camera, Pixels, State
+from pixelreach.env.observation import Camera, Pixels, State, framed
 from pixelreach.env.registry import CONTROLS, TASKS
 from pixelreach.sim import BulletSim, TubeSpec, World
 
@@ -51,15 +51,18 @@ class PixelReachEnv(gym.Env):
         self.sim = BulletSim(gui=render_mode == "human", renderer=cfg.renderer, **sim_kw)
         task_cls = TASKS[cfg.task]
         tube = TubeSpec(x=cfg.target_x) if task_cls.uses_tube else None
-        self.world = World(self.sim, cfg.dof, tube, cfg.ground_z, base_limit=cfg.base_limit)
+        self.world = World(
+            self.sim, cfg.dof, tube, cfg.ground_z, base_limit=cfg.base_limit, robot=cfg.robot
+        )
         self.arm = self.world.arm
         self.task = task_cls(self.world, cfg)
         self.actuator = actuator(self.world, cfg, self.task.stop_links, self.task.stop_on_ground)
         mount = self.task.reach_point  # where a gripper-mounted camera sits
-        self.camera = Camera(self.sim, cfg.camera, cfg.render_size, mount)
-        self.camera2 = (
-            None if cfg.camera2 is None else Camera(self.sim, cfg.camera2, cfg.render_size, mount)
-        )
+        robot = self.arm.robot
+        self.camera = Camera(self.sim, framed(cfg.camera, robot), cfg.render_size, mount)
+        self.camera2 = None
+        if cfg.camera2 is not None:
+            self.camera2 = Camera(self.sim, framed(cfg.camera2, robot), cfg.render_size, mount)
         if cfg.obs == "state":
             offset = self.task.reach_point if cfg.state_offset else None
             self.observe = State(self.world, self.task.target, offset)

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
-from pixelreach.sim import ARM_LINKS
+from pixelreach.sim import Robot
 
 OBJECTIVES = ("arm", "gripper")
 
-# Objective 1: any arm part; objective 2: the gripper base only (COLLISION_POINT).
-WIN_LINKS = {"arm": ARM_LINKS, "gripper": ("gripperbase",)}
+
+def win_links(objective: str, robot: type[Robot]) -> tuple[str, ...]:
+    """Objective 1, arm: any of the robot's links; objective 2, gripper: its end effector only
+    (the original's COLLISION_POINT)."""
+    return robot.links if objective == "arm" else (robot.end_effector,)
 
 
 def classify(touched: frozenset[str], win_links: frozenset[str]) -> str | None:

@@ -17,11 +17,25 @@ from pixelreach.camera import (
     view_matrix,
 )
 from pixelreach.env.simgap import SimGap
-from pixelreach.sim import BulletSim, World
+from pixelreach.sim import BulletSim, Robot, World
 
 # State bounds: angles (rad), joint velocities (rad/s, clipped), target position (m). Finite, as
 # Gymnasium's checker asks; the arm never comes near 50 rad/s at these torques.
 STATE_BOUNDS = (np.pi, 50.0, 5.0)
+
+
+def framed(spec: CameraSpec, robot: type[Robot]) -> CameraSpec:
+    """``spec`` with the robot's framing in the pose fields it leaves at its class's defaults:
+    the robot's side view for a world mount, its wrist view for a gripper mount. A field the
+    config sets, or one the framing does not change, is left as it is."""
+    framing = robot.wrist_camera if spec.mount == "gripper" else robot.side_camera
+    default = type(spec)()
+    changes = {
+        key: value
+        for key, value in framing.items()
+        if getattr(spec, key) == getattr(default, key) and value != getattr(spec, key)
+    }
+    return replace(spec, **changes) if changes else spec
 
 
 class Camera:

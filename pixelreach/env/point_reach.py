@@ -19,7 +19,7 @@ import numpy as np
 from pixelreach import checks
 from pixelreach.env import placement, workspace
 from pixelreach.env.placement import Span
-from pixelreach.env.registry import TASKS
+from pixelreach.env.registry import ROBOTS, TASKS
 from pixelreach.env.rewards import Reward
 from pixelreach.env.task import TERMINAL, Task
 from pixelreach.sim import Touch, World
@@ -38,7 +38,8 @@ class PointReach(Task):
     @classmethod
     def check_config(cls, cfg: EnvConfig, p: str) -> None:
         floor = cfg.ground_z + cfg.goal_tolerance + workspace.PROBE_CLEARANCE
-        low = workspace.lowest_z(cfg.goal_radius_range, cfg.goal_angle_range)
+        reach = ROBOTS[cfg.robot].reach
+        low = workspace.lowest_z(reach, cfg.goal_radius_range, cfg.goal_angle_range)
         checks.require(
             f"{p}goal_angle_range",
             list(cfg.goal_angle_range),
@@ -70,7 +71,7 @@ class PointReach(Task):
 
     def _set_goal(self, radius: float, angle: float) -> None:
         self.polar = (float(radius), float(angle))
-        x, z = workspace.to_xz(*self.polar)
+        x, z = workspace.to_xz(self.arm.robot.reach, *self.polar)
         self.goal = np.array([x, 0.0, z])
         self.world.sim.move_body(self.marker, self.goal)
 
@@ -83,7 +84,7 @@ class PointReach(Task):
         return self.arm.tip()
 
     def distance(self) -> float:
-        """The tip (gripper_middle's far end) to the goal, metres."""
+        """The tip (the probe's far end) to the goal, metres."""
         return float(np.linalg.norm(self.arm.tip() - self.goal))
 
     def begin(self) -> float:

@@ -17,7 +17,7 @@ import numpy as np
 
 from pixelreach import checks
 from pixelreach.env import placement
-from pixelreach.env.objective import WIN_LINKS, classify
+from pixelreach.env.objective import classify, win_links
 from pixelreach.env.placement import Span
 from pixelreach.env.registry import TASKS
 from pixelreach.env.rewards import TABLE1, TERMINAL, Reward, action_penalty
@@ -93,7 +93,7 @@ class Task:
 class TubeTouch(Task):
     def __init__(self, world: World, cfg: EnvConfig):
         super().__init__(world, cfg)
-        self.win_links = frozenset(cfg.win_links or WIN_LINKS[cfg.objective])
+        self.win_links = frozenset(cfg.win_links or win_links(cfg.objective, self.arm.robot))
         # contacts that end a move and an episode: every arm link, or only the winning ones
         self.stop_links = frozenset(self.arm.link_index) - {"world"}
         if cfg.wrong_contact == "ignore":
@@ -168,11 +168,11 @@ class TubeTouch(Task):
         return (self.world.tube_x, self.world.tube_y, self.world.spec.length / 2)
 
     def reach_point(self) -> np.ndarray:
-        """The centre of gripper_middle's box (metres), where distance() measures from."""
+        """The centre of the probe's box (metres), where distance() measures from."""
         return self.arm.middle_aabb().mean(axis=0)
 
     def distance(self) -> float:
-        """gripper_middle's box to the tube's (metres), the original's BoxDistance."""
+        """The probe's box to the tube's (metres), the original's BoxDistance."""
         return box_distance(self.arm.middle_aabb(), self.world.tube_aabb())
 
     def begin(self) -> float:

@@ -1,14 +1,6 @@
-"""Everything that calls pybullet: the client, the arm, the world, contacts."""
+"""Everything that calls pybullet: the client, the robots and their arm, the world, contacts."""
 
-from pixelreach.sim.arm import (
-    ARM_LINKS,
-    BASE_LIMIT,
-    JOINT_RANGE,
-    LINK1,
-    LINK2,
-    PIVOT_Z,
-    Arm,
-)
+from pixelreach.sim.arm import Arm
 from pixelreach.sim.client import BulletSim
 from pixelreach.sim.control import (
     decode_action,
@@ -17,16 +9,14 @@ from pixelreach.sim.control import (
     velocity_targets,
 )
 from pixelreach.sim.geometry import box_distance, oriented_box_aabb
+from pixelreach.sim.robots import ROBOTS, Reach, Robot
 from pixelreach.sim.world import Touch, TubeSpec, World
 
 __all__ = [
-    "ARM_LINKS",
-    "BASE_LIMIT",
-    "JOINT_RANGE",
-    "LINK1",
-    "LINK2",
-    "PIVOT_Z",
     "Arm",
+    "ROBOTS",
+    "Reach",
+    "Robot",
     "BulletSim",
     "decode_action",
     "joint_torques",

@@ -1,40 +1,14 @@
-"""The two-link arm of the original world, loaded from its URDF asset."""
+"""A robot of the registry (sim/robots/), loaded from its URDF: joint bookkeeping, the
+torque arm's dynamics and the probe's geometry."""
 
 from __future__ import annotations
-
-from importlib import resources
 
 import numpy as np
 
 from pixelreach.sim.client import GRAVITY, BulletSim
 from pixelreach.sim.geometry import oriented_box_aabb
+from pixelreach.sim.robots import DEFAULT, ROBOTS, Robot
 
-URDF = str(resources.files("pixelreach.sim") / "assets" / "arm.urdf")
-
-# The probe at the gripper's centre: the original measured distance and ground contact with it.
-MIDDLE_OFFSET = np.array([0.0, 0.0, 0.76])  # from the joint2 pivot, metres
-MIDDLE_HALF = np.array([0.005, 0.005, 0.035])  # half sizes, metres
-TIP_OFFSET = np.array([0.0, 0.0, 0.795])  # far end of gripper_middle, metres
-
-ARM_LINKS = (
-    "base",
-    "joint1",
-    "link1",
-    "joint2",
-    "link2",
-    "gripperbase",
-    "gripper_middle",
-    "gripper_left",
-    "gripper_right",
-)
-# Farthest any arm point lies from each joint's axis, metres (fingertips: 0.71 + 0.87 m from
-# joint1). Turning a joint by dq moves no point further than radius * dq.
-SWEEP_RADIUS = {"base": 1.9, "joint1": 1.65, "joint2": 0.95}
-REST_POSE = {"base": 0.0, "joint1": 0.0, "joint2": 0.25}  # radians (the original's resetPos)
-BASE_LIMIT = 0.75  # the URDF's base joint range is ±0.75 rad
-LINK1, LINK2 = 0.71, 0.795  # joint1 to joint2 and joint2 to the tip, metres
-PIVOT_Z = 0.30  # joint1's pivot height, metres (x = 0)
-JOINT_RANGE = (-0.75, 2.0)  # the URDF's joint1 and joint2 limits, radians
 # rad: a joint this close to a limit counts as at it (clamps land exactly on it; pybullet's soft
 # limit holds a joint pushed into it a hair past)
 LIMIT_TOL = 1e-6
@@ -44,33 +18,38 @@ class Arm:
     """Joint bookkeeping and link geometry. Motion is kinematic (teleport and hold) in position
     and velocity control; in torque control pybullet's dynamics move the joints."""
 
-    def __init__(self, sim: BulletSim, dof: int = 2, base_limit: float = BASE_LIMIT):
-        if dof not in (2, 3):
-            raise ValueError(f"dof must be 2 or 3, got {dof}")
+    def __init__(
+        self, sim: BulletSim, dof: int = 2, base_limit: float | None = None, robot: str = DEFAULT
+    ):
+        self.robot: type[Robot] = ROBOTS[robot]
+        r = self.robot
+        if dof not in r.controlled:
+            raise ValueError(f"dof must be one of {', '.join(map(str, r.controlled))}, got {dof}")
+        base_limit = r.base_limit if base_limit is None else base_limit
         if not 0 < base_limit <= np.pi:
             raise ValueError(f"base_limit must be in (0, pi] rad, got {base_limit}")
         self.sim = sim
-        self.body = sim.load_urdf(URDF)
+        self.body = sim.load_urdf(r.urdf)
         joints = {name: (idx, child, lo, hi) for idx, name, child, lo, hi in sim.joints(self.body)}
         self.link_names = {-1: "world"} | {idx: child for idx, child, _, _ in joints.values()}
         self.link_index = {name: idx for idx, name in self.link_names.items()}
-        # dof=2 locks the base at 0 (the original's LOCKBASE): only joint1 and joint2 move.
-        self.joint_names = ("base", "joint1", "joint2") if dof == 3 else ("joint1", "joint2")
+        self.joint_names = r.controlled[dof]  # the joints left out stay locked at 0
         self.joints = [joints[n][0] for n in self.joint_names]
         self.lower = np.array([joints[n][2] for n in self.joint_names])
         self.upper = np.array([joints[n][3] for n in self.joint_names])
-        if base_limit != BASE_LIMIT:
+        if base_limit != r.base_limit:
             # The clamps of position/velocity control read lower/upper; torque control meets
             # pybullet's own limit constraint, which changeDynamics moves too.
-            sim.set_joint_limits(self.body, joints["base"][0], -base_limit, base_limit)
-            if "base" in self.joint_names:
-                self.lower[0], self.upper[0] = -base_limit, base_limit
+            sim.set_joint_limits(self.body, joints[r.base_joint][0], -base_limit, base_limit)
+            if r.base_joint in self.joint_names:
+                i = self.joint_names.index(r.base_joint)
+                self.lower[i], self.upper[i] = -base_limit, base_limit
         # a joint within LIMIT_TOL of a limit is at it
         bands = zip(self.lower.tolist(), self.upper.tolist(), strict=True)
         self._bands = [(lo + LIMIT_TOL, hi - LIMIT_TOL) for lo, hi in bands]
-        self.sweep_radius = np.array([SWEEP_RADIUS[n] for n in self.joint_names])
-        self._all_joints = [joints[n][0] for n in ("base", "joint1", "joint2")]
-        self._middle = self.link_index["gripper_middle"]
+        self.sweep_radius = np.array([r.sweep_radius[n] for n in self.joint_names])
+        self._all_joints = [joints[n][0] for n in r.joints]
+        self._middle = self.link_index[r.probe_link]
         self.angles = np.zeros(len(self.joints))
         self.velocities = np.zeros(len(self.joints))  # rad/s, as the physics has them
         self._pose: tuple | None = None  # gripper_middle's (frame, aabb) until the joints move
@@ -99,7 +78,7 @@ class Arm:
 
     @property
     def rest_angles(self) -> np.ndarray:
-        return np.array([REST_POSE[n] for n in self.joint_names])
+        return np.array([self.robot.rest_pose[n] for n in self.joint_names])
 
     def reset(self, angles=None) -> None:
         for j in self._all_joints:
@@ -160,9 +139,9 @@ class Arm:
         return (q <= self.lower + LIMIT_TOL) | (q >= self.upper - LIMIT_TOL)
 
     def torque_mode(self, friction: float = 0.0) -> None:
-        """Motors off on the controlled joints (the base stays locked with dof=2), with Coulomb
-        friction of ``friction`` N·m."""
-        self.sim.disable_motors(self.body, self.joints, friction)
+        """Motors off on the controlled joints (the others stay locked), with Coulomb friction of
+        ``friction`` N·m on top of the robot's own."""
+        self.sim.disable_motors(self.body, self.joints, self.robot.friction + friction)
 
     def scale_mass(self, scale: float) -> None:
         """Every link's mass and inertia times ``scale`` of the URDF's (uniformly denser links)."""
@@ -217,10 +196,10 @@ class Arm:
         frame = self.middle_frame()
         box = self._pose[1]
         if box is None:
-            box = oriented_box_aabb(*frame, MIDDLE_OFFSET, MIDDLE_HALF)
+            box = oriented_box_aabb(*frame, self.robot.probe_offset, self.robot.probe_half)
             self._pose = (frame, box)
         return box
 
     def tip(self) -> np.ndarray:
         pos, rot = self.middle_frame()
-        return pos + rot @ TIP_OFFSET
+        return pos + rot @ self.robot.tip_offset

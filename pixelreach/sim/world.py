@@ -6,8 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pixelreach.sim.arm import BASE_LIMIT, Arm
+from pixelreach.sim.arm import Arm
 from pixelreach.sim.client import BulletSim
+from pixelreach.sim.robots import DEFAULT
 
 
 @dataclass(frozen=True)
@@ -25,7 +26,7 @@ class Touch:
     """What a move ran into, if anything."""
 
     links: frozenset[str]  # arm links touching the tube
-    grounded: bool  # gripper_middle's lowest point at or below the ground threshold
+    grounded: bool  # the probe's lowest point at or below the ground threshold
     limits: int = 0  # controlled joints that were at or past a joint limit during the move
 
     @property
@@ -41,15 +42,17 @@ class World:
         tube: TubeSpec | None = TubeSpec(),
         ground_z: float = 0.05,
         contact_margin: float = 0.0,
-        base_limit: float = BASE_LIMIT,
+        base_limit: float | None = None,
+        robot: str = DEFAULT,
     ):
-        """``tube=None`` builds a world without a tube (the point-reach task's)."""
+        """``tube=None`` builds a world without a tube (the point-reach task's); ``robot`` is a
+        name in sim.robots.ROBOTS, ``base_limit`` None its URDF's."""
         self.sim = sim
         self.spec = tube
         self.ground_z = ground_z  # metres: the original's groundContact
         self.contact_margin = contact_margin  # metres: how close counts as touching
         self.ground = sim.create_plane(20.0, (0.75, 0.75, 0.72, 1.0))
-        self.arm = Arm(sim, dof, base_limit)
+        self.arm = Arm(sim, dof, base_limit, robot)
         self.tube = None
         if tube is not None:
             self.tube = sim.create_cylinder(
@@ -91,7 +94,9 @@ class World:
         """Ready the arm for dynamics: motors off, and the base box, which sits on the ground
         plane, no longer collides with it (a fixed contact that only costs solver time)."""
         self.arm.torque_mode(friction)
-        self.sim.no_collision(self.ground, self.arm.body, -1, self.arm.link_index["base"])
+        self.sim.no_collision(
+            self.ground, self.arm.body, -1, self.arm.link_index[self.arm.robot.ground_link]
+        )
 
     def drive(
         self,

@@ -8,7 +8,7 @@ from gymnasium.utils import seeding
 
 import pixelreach  # noqa: F401  (registers PixelReach-v0)
 from pixelreach.env import STEP_SECONDS
-from pixelreach.sim import ARM_LINKS
+from pixelreach.sim.robots.udacity import ARM_LINKS
 
 INFO_KEYS = {"outcome", "distance", "tip_pos", "tip_speed", "step", "reward_terms"}
 

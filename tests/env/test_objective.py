@@ -1,13 +1,13 @@
 """Which touches win: the two objectives of the original project."""
 
-from pixelreach.env.objective import OBJECTIVES, WIN_LINKS, classify
-from pixelreach.sim import ARM_LINKS
+from pixelreach.env.objective import OBJECTIVES, classify, win_links
+from pixelreach.sim.robots.udacity import ARM_LINKS, Udacity
 
 
 def test_objectives_and_their_links():
     assert OBJECTIVES == ("arm", "gripper")
-    assert set(WIN_LINKS["arm"]) == set(ARM_LINKS)
-    assert tuple(WIN_LINKS["gripper"]) == ("gripperbase",)
+    assert set(win_links("arm", Udacity)) == set(ARM_LINKS)
+    assert tuple(win_links("gripper", Udacity)) == ("gripperbase",)
 
 
 def test_classify():

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from pixelreach.env import workspace
-from pixelreach.sim import JOINT_RANGE
+from pixelreach.sim.robots.udacity import JOINT_RANGE, Udacity
 
 POINT = {"task": "point", "reward": "sparse", "control": "torque", "obs": "state"}
 
@@ -16,7 +16,7 @@ def reach_with_pd(env, options, steps=60):
     """A joint-space PD controller onto the goal's inverse kinematics (gravity is compensated)."""
     obs, info = env.reset(seed=0, options=options)
     goal = info["goal"]
-    target = np.array(workspace.inverse_kinematics(goal[0], goal[2]))
+    target = np.array(workspace.inverse_kinematics(Udacity.reach, goal[0], goal[2]))
     for _ in range(steps):
         q, v = obs[:2], obs[2:4]
         action = np.clip(3.0 * (target - q) - 1.0 * v, -1, 1).astype(np.float32)
@@ -27,7 +27,7 @@ def reach_with_pd(env, options, steps=60):
 
 
 def ik_pose(goal):
-    return {"angles": np.array(workspace.inverse_kinematics(goal[0], goal[2]))}
+    return {"angles": np.array(workspace.inverse_kinematics(Udacity.reach, goal[0], goal[2]))}
 
 
 def test_goal_is_in_the_state_and_in_the_info(make_env):
@@ -48,7 +48,7 @@ def test_goals_lie_in_their_region_span_it_and_are_reachable(make_env):
         rho = math.hypot(goal[0], goal[2] - 0.3)
         phi = math.atan2(goal[0], goal[2] - 0.3)
         polar.append((rho, phi))
-        q = np.array(workspace.inverse_kinematics(goal[0], goal[2]))
+        q = np.array(workspace.inverse_kinematics(Udacity.reach, goal[0], goal[2]))
         assert np.all(q >= JOINT_RANGE[0]) and np.all(q <= JOINT_RANGE[1]), (goal, q)
         env.arm.set_angles(q)  # forward kinematics through pybullet agrees
         np.testing.assert_allclose(env.arm.tip(), goal, atol=1e-6)
@@ -129,7 +129,9 @@ def test_point_rewards_recomputed_by_hand(make_env, mode, penalty):
     for episode in range(3):
         _, info = env.reset(seed=episode)
         if episode == 0:  # one episode that wins, for the win terms
-            target = np.array(workspace.inverse_kinematics(info["goal"][0], info["goal"][2]))
+            target = np.array(
+                workspace.inverse_kinematics(Udacity.reach, info["goal"][0], info["goal"][2])
+            )
         prev = info["distance"]
         for _ in range(40):
             q = env.arm.angles

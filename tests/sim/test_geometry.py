@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from pixelreach.sim import box_distance, oriented_box_aabb
-from pixelreach.sim.arm import MIDDLE_HALF, MIDDLE_OFFSET
+from pixelreach.sim.robots.udacity import MIDDLE_HALF, MIDDLE_OFFSET
 
 
 def box(lo, hi):

@@ -8,7 +8,8 @@ import sys
 import numpy as np
 import pytest
 
-from pixelreach.sim import ARM_LINKS, BulletSim, TubeSpec, World
+from pixelreach.sim import BulletSim, TubeSpec, World
+from pixelreach.sim.robots.udacity import ARM_LINKS
 
 
 @pytest.fixture
