@@ -197,20 +197,23 @@ class EnvConfig:
         checks.require(f"{p}state_offset", self.state_offset, offset_shown, "needs obs=state")
         checks.choice(f"{p}renderer", self.renderer, ("tiny", "egl"))
         checks.choice(f"{p}wrong_contact", self.wrong_contact, ("loss", "ignore"))
-        dofs = tuple(robot.controlled)
-        checks.integer(f"{p}dof", self.dof, min(dofs), max(dofs))
+        dofs = tuple(robot.controlled)  # the robot's (udacity: 2, 3)
+        checks.integer(f"{p}dof", self.dof, 1)
         checks.require(
-            f"{p}dof", self.dof, self.dof in dofs, f"is not one of robot={self.robot}'s: {dofs}"
+            f"{p}dof",
+            self.dof,
+            self.dof in dofs,
+            f"must be one of robot={self.robot}'s dofs: {', '.join(map(str, dofs))}",
         )
         checks.integer(f"{p}max_steps", self.max_steps, 1, 100_000)
         checks.integer(f"{p}render_size", self.render_size, MIN_PIXELS, MAX_PIXELS)
         checks.integer(f"{p}substeps", self.substeps, 1, 64)
         checks.integer(f"{p}torque_substeps", self.torque_substeps, 1, 1000)
         # One increment may sweep at most a joint's whole range (udacity: 2.75 rad).
-        low, high = robot.reach.joint_range
-        checks.positive(f"{p}joint_delta", self.joint_delta, high - low)
-        checks.positive(f"{p}velocity_max", self.velocity_max, high - low)
-        checks.positive(f"{p}velocity_delta", self.velocity_delta, high - low)
+        joint_span = robot.reach.joint_range[1] - robot.reach.joint_range[0]
+        checks.positive(f"{p}joint_delta", self.joint_delta, joint_span)
+        checks.positive(f"{p}velocity_max", self.velocity_max, joint_span)
+        checks.positive(f"{p}velocity_delta", self.velocity_delta, joint_span)
         # Above the probe's lowest point at rest every episode would end at reset.
         checks.within(f"{p}ground_z", self.ground_z, 0.0, robot.ground_z_max)
         checks.finite(f"{p}target_x", self.target_x)
@@ -242,7 +245,7 @@ class EnvConfig:
                 f"{p}win_links",
                 self.win_links,
                 len(self.win_links) > 0 and set(self.win_links) <= set(robot.links),
-                f"must name arm links: {', '.join(robot.links)}",
+                f"must name links of robot={self.robot}: {', '.join(robot.links)}",
             )
         checks.positive(f"{p}reward_k", self.reward_k, 1e6)
         for key, low, high in (("alpha", 0.0, 1.0), ("epsilon", 0.0, 1.0), ("alpha1", -1e3, 0.0)):

@@ -196,7 +196,7 @@ def table(entries) -> str:
 
 def render() -> str:
     from pixelreach.agent import AGENTS
-    from pixelreach.env.registry import CONTROLS, REWARDS, TASKS
+    from pixelreach.env.registry import CONTROLS, REWARDS, ROBOTS, TASKS
     from pixelreach.training import agents
     from pixelreach.training.config import Config
     from pixelreach.training.evaluate import EvalConfig
@@ -218,6 +218,7 @@ def render() -> str:
         f"| `env.task` | {', '.join(TASKS)} |",
         f"| `env.control` | {', '.join(CONTROLS)} |",
         f"| `env.reward` | {', '.join(REWARDS)} |",
+        f"| `env.robot` | {', '.join(ROBOTS)} |",
         "",
         "## train.py: the run, the env and training",
         "",
