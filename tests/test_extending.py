@@ -1,4 +1,4 @@
-"""Each extension point takes a new member from one file: the four recipes of docs/extending.md,
+"""Each extension point takes a new member from one file: the five recipes of docs/extending.md,
 run from the page itself, each registered from here and trained for two episodes through the
 compose-validate-train path of train.py, with no edit to the package."""
 
@@ -14,7 +14,7 @@ import pytest
 from hydra import compose, initialize_config_module
 
 from pixelreach.agent import AGENTS
-from pixelreach.env.registry import CONTROLS, REWARDS, TASKS
+from pixelreach.env.registry import CONTROLS, REWARDS, ROBOTS, TASKS
 from pixelreach.training.config import register, validate
 from pixelreach.training.loop import train
 
@@ -24,6 +24,7 @@ RECIPES = {  # the page's section -> (the registry, the name its recipe register
     "A reward mode": (REWARDS, "constant"),
     "A task": (TASKS, "fixed_tube"),
     "A control mode": (CONTROLS, "half_step"),
+    "A robot": (ROBOTS, "bent_arm"),
 }
 
 
@@ -106,11 +107,27 @@ def test_a_half_step_control_from_one_file(registered, tmp_path):
     assert moved["half_step"] == pytest.approx(moved["position"] / 2)
 
 
+@pytest.mark.parametrize("registered", ["A robot"], indirect=True)
+def test_a_bent_arm_robot_from_one_file(registered, tmp_path):
+    from pixelreach.env import PixelReachEnv
+
+    results = trained(tmp_path, "env.robot=bent_arm")
+    assert results["episodes"] == 2 and results["config"]["env"]["robot"] == "bent_arm"
+    assert results["config"]["env"]["joint_delta"] == 0.1  # the robot's increment, recorded
+    env = PixelReachEnv(robot="bent_arm")
+    _, info = env.reset(seed=0)
+    assert info["angles"].tolist() == [0.0, 0.75]
+    env.step(0)  # joint1 up by one increment
+    assert env.arm.angles.tolist() == pytest.approx([0.1, 0.75])
+    env.close()
+
+
 def test_every_registered_name_is_offered_where_a_user_looks():
     """The names validation accepts are the registries' own: a bad one lists them."""
     from pixelreach.env import PixelReachEnv
 
-    for key, registry in (("control", CONTROLS), ("task", TASKS), ("reward", REWARDS)):
+    keys = (("control", CONTROLS), ("task", TASKS), ("reward", REWARDS), ("robot", ROBOTS))
+    for key, registry in keys:
         with pytest.raises(ValueError) as err:
             PixelReachEnv(**{key: "nope"})
         assert all(name in str(err.value) for name in registry), err.value
