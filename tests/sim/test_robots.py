@@ -98,3 +98,32 @@ def test_a_bad_name_is_refused_naming_the_key_and_the_choices():
 
     with pytest.raises(ValueError, match=r"^robot='nope' must be one of "):
         PixelReachEnv(robot="nope")
+
+
+def test_udacity4_at_wrist_zero_is_the_udacity_arm_box_for_box(sim):
+    """The wrist only adds a joint: straight, every link's box is where the 3-DoF arm has it
+    (to pybullet's float32 link frames)."""
+    from pixelreach.sim.client import pybullet
+
+    three, four = Arm(sim, 3, robot="udacity"), Arm(BulletSim(), 4, robot="udacity4")
+    for angles in ([0.0, 0.0, 0.25], [0.5, 1.1, -0.4], [-0.7, -0.6, 1.9]):
+        three.set_angles(angles)
+        four.set_angles([*angles, 0.0])
+        for link in ROBOTS["udacity"].links:
+            boxes = [
+                np.array(arm.sim.call(pybullet.getAABB, arm.body, arm.link_index[link]))
+                for arm in (three, four)
+            ]
+            assert boxes[1] == pytest.approx(boxes[0], abs=1e-6), (angles, link)
+        assert four.tip() == pytest.approx(three.tip(), abs=1e-6)
+        assert four.middle_aabb() == pytest.approx(three.middle_aabb(), abs=1e-6)
+    four.sim.close()
+
+
+def test_udacity4_wrist_pitches_the_gripper_about_its_pivot():
+    sim = BulletSim()
+    arm = Arm(sim, 4, robot="udacity4")
+    arm.set_angles([0.0, 0.0, 0.0, np.pi / 2])  # arm straight up, gripper pitched to +x
+    assert arm.tip() == pytest.approx([0.135, 0.0, 0.3 + 0.71 + 0.66], abs=1e-6)
+    assert arm.link_names[arm.joints[3]] == "gripperbase"
+    sim.close()
