@@ -26,9 +26,15 @@ STATE_BOUNDS = (np.pi, 50.0, 5.0)
 
 def framed(spec: CameraSpec, robot: type[Robot]) -> CameraSpec:
     """``spec`` with the robot's framing in the pose fields it leaves at its class's defaults:
-    the robot's side view for a world mount, its wrist view for a gripper mount. A field the
-    config sets, or one the framing does not change, is left as it is."""
-    framing = robot.wrist_camera if spec.mount == "gripper" else robot.side_camera
+    the robot's wrist view for a gripper mount, its side view for the side camera (the top
+    camera keeps its own, the whole floor). A field the config sets, or one the framing does
+    not change, is left as it is."""
+    if spec.mount == "gripper":
+        framing = robot.wrist_camera
+    elif type(spec) is CameraSpec:
+        framing = robot.side_camera
+    else:
+        return spec
     default = type(spec)()
     changes = {
         key: value
