@@ -52,7 +52,7 @@ class Arm:
         self._middle = self.link_index[r.probe_link]
         self.angles = np.zeros(len(self.joints))
         self.velocities = np.zeros(len(self.joints))  # rad/s, as the physics has them
-        self._pose: tuple | None = None  # gripper_middle's (frame, aabb) until the joints move
+        self._pose: tuple | None = None  # the probe link's (frame, aabb) until the joints move
         self._init_dynamics()
         self.reset()
 
