@@ -17,8 +17,8 @@ agent:
   # no random shift: the tube and the camera never move, so exact pixel positions are the
   # signal (docs/preset-choices.md)
   augment_shift: 0
-  # greedy episodes act with an averaged actor and encoder, as reach_sac_pixels: the online
-  # actor's evaluations read 1 and 0 by turns (docs/preset-choices.md)
+  # greedy episodes act with an averaged actor and encoder, as reach_sac_pixels (its five
+  # seeds: docs/agents.md)
   policy_average: 0.001  # Polyak weight per update
   feature_dim: 50
   hidden_sizes: [256, 256]
