@@ -39,7 +39,7 @@ def train() -> None:
     try:
         import hydra
 
-        from pixelreach.cli import checks
+        from pixelreach.cli import checks, resume
         from pixelreach.training import config
 
         startup.check()
@@ -48,6 +48,7 @@ def train() -> None:
             print(f"error: bad config: {bad}", file=sys.stderr)
             sys.exit(2)
         config.register()
+        resume.TYPED[:] = sys.argv
         try:
             sys.argv[1:] = checks.prepare(sys.argv[1:])
         except checks.Refused as err:

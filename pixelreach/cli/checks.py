@@ -56,20 +56,57 @@ def prepare(argv: list[str]) -> list[str]:
     if len(overrides) < len(argv):
         check_sweep(overrides, parsed)
         return argv  # each job validates itself and the sweep reports the failures
-    cfg = composed(overrides)
+    # A resume takes only train.*, device and hydra.* from its command line: its other keys
+    # are the run's own agent's (a SAC key), which the default agent's schema may lack.
+    kept = resume.honoured(overrides)
+    cfg = composed(kept) if any(o.key_or_group == "train.resume" for o in parsed) else None
+    if cfg is None or not OmegaConf.select(cfg, "train.resume"):
+        cfg = composed(overrides)  # a new run (train.resume=null is one)
     run_dir = Path(str(cfg.hydra.run.dir)).expanduser()
     typed = validated(cfg)
     try:
         saved = check_run_dir(run_dir, typed, resume.named_train_keys(overrides))
     except OSError as err:  # a name too long, a folder that cannot be read
         raise Refused(cannot_use("hydra.run.dir", run_dir, err)) from None
-    if saved is not None and len(kept := resume.honoured(overrides)) < len(overrides):
-        keys = [o.partition("=")[0].lstrip("+~") for o in overrides]
-        why = resume.unhonoured(typed, validated(composed(kept)), saved, keys)
-        if why:  # a key a resume would not take from the command line, set there
-            raise Refused(f"bad config: {why}")
+    if saved is not None:
+        argv = resumed_overrides(overrides, parsed, saved)
     claim(run_dir)
     return [*argv, f"hydra.run.dir={quote(str(run_dir.resolve()))}"]
+
+
+def resumed_overrides(overrides: list[str], parsed: list, saved: Config) -> list[str]:
+    """A resume's command line for Hydra: its train.*, device and hydra.* keys; Refused in one
+    line naming the first other key it sets to another value than the run's own (``saved``).
+    Those are composed over the run's own agent and compared with the run's values, then
+    dropped: the run goes on with its own config, and under the default agent and env they
+    might not compose (agent.tau) or validate (a SAC run's env.control=torque)."""
+    kept = resume.honoured(overrides)
+    if len(kept) == len(overrides):
+        return overrides
+    kind = saved.agent.kind
+    others = []
+    for line, o in zip(overrides, parsed, strict=True):
+        if o.key_or_group != "agent" or o.is_delete():
+            others.append(line)
+        elif str(o.value()) != kind:  # agent=<its own kind> is accepted, another refused
+            raise Refused(f"bad config: {resume.not_honoured('agent', str(o.value()), kind)}")
+    mine = leaves(composed([f"agent={kind}", *others]))
+    base = leaves(composed([f"agent={kind}", *kept]))
+    keys = [o.partition("=")[0].lstrip("+~") for o in overrides]
+    why = resume.unhonoured(mine, base, saved, keys)
+    if why:  # a key a resume would not take from the command line, set there
+        raise Refused(f"bad config: {why}")
+    return kept
+
+
+def leaves(cfg: DictConfig) -> dict:
+    """A composed config's values by dotted key, resolved, Hydra's own node aside."""
+    with open_dict(cfg):
+        del cfg["hydra"]
+    try:
+        return resume.leaves(OmegaConf.to_container(cfg, resolve=True))
+    except Exception as err:  # an interpolation that cannot resolve, a value of another type
+        raise Refused(f"bad config: {one_line(err)}") from None
 
 
 def config_of(overrides: list[str]) -> Config:

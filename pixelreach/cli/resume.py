@@ -13,6 +13,7 @@ import shlex
 import sys
 from dataclasses import asdict, replace
 from datetime import datetime
+from enum import Enum
 from pathlib import Path
 
 from omegaconf import OmegaConf
@@ -28,6 +29,7 @@ from pixelreach.training.progress import Progress
 LOG = Path(".hydra") / "resumes.log"
 LOCK = "run.lock"
 _held: dict[Path, int] = {}  # flock is per open file: a second open in this process would clash
+TYPED: list[str] = []  # train's command line as typed (checks.prepare drops a resume's no-ops)
 
 
 class LockedError(RuntimeError):
@@ -175,20 +177,34 @@ def honoured(overrides: list[str]) -> list[str]:
     return [o for o in overrides if o.partition("=")[0].lstrip("+~").startswith(HONOURED)]
 
 
-def unhonoured(mine: Config, defaults: Config, saved: Config, named: list[str]) -> str | None:
-    """The first key a resume's command line sets (``mine`` differs from ``defaults`` there)
-    to other than the run's own value (``saved``), as ``key=value <why>``; None if none. A
-    resume continues the run it resumes: only train.* and device are the command line's."""
-    ours, base, theirs = _leaves(asdict(mine)), _leaves(asdict(defaults)), _leaves(asdict(saved))
-    for key in sorted(ours, key=lambda k: k not in named):  # a key as the user typed it first
-        if key.startswith(HONOURED) or ours[key] == base.get(key):
+def unhonoured(mine: dict, base: dict, saved: Config, named: list[str]) -> str | None:
+    """The first key a resume's command line sets to other than the run's own value
+    (``saved``), as ``key=value <why>``; None if none. ``mine`` and ``base`` are the leaves of
+    the command line composed with and without its keys but train.*, device and hydra.*: a key
+    it names is compared, and a key a group it chose (objective=gripper) sets where it differs
+    from ``base``. A resume continues the run it resumes: only HONOURED keys are the command
+    line's."""
+    theirs = leaves(asdict(saved))
+    for key in sorted(mine, key=lambda k: k not in named):  # a key as the user typed it first
+        if key.startswith(HONOURED) or (key not in named and mine[key] == base.get(key)):
             continue
-        if ours[key] != theirs.get(key):
-            return (
-                f"{key}={ours[key]!r} is not honoured by a resume: the run goes on with its own "
-                f"{key}={theirs.get(key)!r} (leave it out, or start a new run to change it)"
-            )
+        if _plain(mine[key]) != _plain(theirs.get(key)):
+            return not_honoured(key, mine[key], theirs.get(key))
     return None
+
+
+def not_honoured(key: str, value, own) -> str:
+    return (
+        f"{key}={value!r} is not honoured by a resume: the run goes on with its own "
+        f"{key}={own!r} (leave it out, or start a new run to change it)"
+    )
+
+
+def _plain(value):
+    """A value as both sides hold it: a composed list, a saved tuple; an enum by its value."""
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value.value if isinstance(value, Enum) else value
 
 
 def not_this_runs(cfg: Config, location: Path) -> str | None:
@@ -202,7 +218,7 @@ def not_this_runs(cfg: Config, location: Path) -> str | None:
         return None
     if started is None:
         return None
-    mine, theirs = _leaves(asdict(cfg)), _leaves(asdict(started))
+    mine, theirs = leaves(asdict(cfg)), leaves(asdict(started))
     # the agent first: a checkpoint of another agent differs in every agent key
     for key in sorted(set(mine) | set(theirs), key=lambda k: (k != "agent.kind", k)):
         if key.startswith("train.") or key == "device":
@@ -215,11 +231,12 @@ def not_this_runs(cfg: Config, location: Path) -> str | None:
     return None
 
 
-def _leaves(tree: dict, prefix: str = "") -> dict:
+def leaves(tree: dict, prefix: str = "") -> dict:
+    """A nested dict's values by dotted key."""
     out = {}
     for key, value in tree.items():
         if isinstance(value, dict):
-            out |= _leaves(value, f"{prefix}{key}.")
+            out |= leaves(value, f"{prefix}{key}.")
         else:
             out[f"{prefix}{key}"] = value
     return out
@@ -247,5 +264,5 @@ def record(run_dir: Path) -> None:
     """Append this resume's time and command line to the run's .hydra/resumes.log."""
     path = run_dir / LOG
     old = path.read_text() if path.is_file() else ""
-    line = f"{datetime.now().isoformat(timespec='seconds')} {shlex.join(sys.argv)}\n"
+    line = f"{datetime.now().isoformat(timespec='seconds')} {shlex.join(TYPED or sys.argv)}\n"
     write_text(old + line, path)
