@@ -20,6 +20,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from pixelreach.tools import args as a
 from pixelreach.tools import table_data
 from pixelreach.tools.bench_env import bench_env, machine_info, now
 from pixelreach.training.files import write_json
@@ -117,7 +118,7 @@ def cmd_sac(args: argparse.Namespace) -> int:
 
 # -- command line ---------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = a.Parser(
         prog="pixelreach-bench",
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -125,27 +126,31 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     env = sub.add_parser("env", help="env.step rate vs the bare render rate")
-    env.add_argument("--steps", type=int, default=2000, help="calls per repeat (default 2000)")
-    env.add_argument("--repeats", type=int, default=5, help="repeats, median taken (default 5)")
-    env.add_argument("--seed", type=int, default=0)
+    env.add_argument("--steps", type=a.STEPS, default=2000, help="calls per repeat (default 2000)")
+    env.add_argument(
+        "--repeats", type=a.REPEATS, default=5, help="repeats, median taken (default 5)"
+    )
+    env.add_argument("--seed", type=a.SEED, default=0)
     env.add_argument("--out", default="outputs/bench/env.json", help="JSON file to write")
     env.set_defaults(func=cmd_env)
 
     learn = sub.add_parser("learn", help="both objectives x seeds through train.py")
-    learn.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
-    learn.add_argument("--jobs", type=int, default=2, help="runs at a time (default 2)")
-    learn.add_argument("--episodes-arm", type=int, default=200)
-    learn.add_argument("--episodes-gripper", type=int, default=300)
-    learn.add_argument("--objectives", nargs="+", default=["arm", "gripper"])
+    learn.add_argument("--seeds", type=a.SEED, nargs="+", default=[0, 1, 2, 3, 4])
+    learn.add_argument("--jobs", type=a.JOBS, default=2, help="runs at a time (default 2)")
+    learn.add_argument("--episodes-arm", type=a.EPISODES, default=200)
+    learn.add_argument("--episodes-gripper", type=a.EPISODES, default=300)
+    learn.add_argument(
+        "--objectives", nargs="+", choices=("arm", "gripper"), default=["arm", "gripper"]
+    )
     learn.add_argument("--out", default="outputs/bench/learn.json", help="JSON file to write")
     table_data.add_flag(learn, "the report")
     learn.add_argument("overrides", nargs="*", help="extra train.py overrides, after --")
     learn.set_defaults(func=cmd_learn)
 
     sac = sub.add_parser("sac", help="our SAC beside Stable-Baselines3's (pip install .[sb3])")
-    sac.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    sac.add_argument("--seeds", type=a.SEED, nargs="+", default=[0, 1, 2])
     sac.add_argument(
-        "--episodes", type=int, default=300, help="our episodes; SB3 gets as many steps"
+        "--episodes", type=a.EPISODES, default=300, help="our episodes; SB3 gets as many steps"
     )
     sac.add_argument("--out", default="outputs/bench/sac.json", help="JSON file to write")
     table_data.add_flag(sac, "a row per seed and the medians")

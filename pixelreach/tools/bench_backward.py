@@ -112,9 +112,11 @@ def print_backward(report: dict) -> None:
 
 
 def add_parser(sub) -> None:
+    from pixelreach.tools import args as a
+
     p = sub.add_parser("backward", help="SAC/TD3 update: hand-written gradients vs autograd")
-    p.add_argument("--repeats", type=int, default=7, help="interleaved repeats (default 7)")
-    p.add_argument("--updates", type=int, default=200, help="updates per timed block")
+    p.add_argument("--repeats", type=a.REPEATS, default=7, help="interleaved repeats (default 7)")
+    p.add_argument("--updates", type=a.UPDATES, default=200, help="updates per timed block")
     p.add_argument(
         "--obs", choices=("state", "pixels"), default="state", help="the agents' observation"
     )

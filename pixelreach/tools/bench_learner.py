@@ -254,11 +254,18 @@ def print_learner(report: dict[str, Any]) -> None:
 
 
 def add_parser(sub) -> None:
+    from pixelreach.tools import args as a
+
     p = sub.add_parser("learner", help="DQN update/act cost, training steps/s, vs SB3 DQN")
-    p.add_argument("--repeats", type=int, default=5, help="interleaved repeats (default 5)")
-    p.add_argument("--updates", type=int, default=30, help="updates per timed block")
-    p.add_argument("--block-steps", type=int, default=150, help="env steps per timed block")
-    p.add_argument("--train-episodes", type=int, default=30, help="episodes per real run, 0 skips")
+    p.add_argument("--repeats", type=a.REPEATS, default=5, help="interleaved repeats (default 5)")
+    p.add_argument("--updates", type=a.UPDATES, default=30, help="updates per timed block")
+    p.add_argument("--block-steps", type=a.STEPS, default=150, help="env steps per timed block")
+    p.add_argument(
+        "--train-episodes",
+        type=a.count(10_000_000, low=0),
+        default=30,
+        help="episodes per real run, 0 skips",
+    )
     p.add_argument("--no-sb3", action="store_true", help="skip the Stable-Baselines3 runs")
     p.add_argument("--no-lstm", action="store_true", help="skip the LSTM runs")
     p.add_argument("--out", default="outputs/bench/learner.json", help="JSON file to write")

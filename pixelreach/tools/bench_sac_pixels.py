@@ -243,9 +243,11 @@ def heap_words(kept: bool | None) -> str:
 
 
 def add_parser(sub) -> None:
+    from pixelreach.tools import args as a
+
     p = sub.add_parser("sac-pixels", help="SAC from pixels: 4 arms with SB3's CnnPolicy SAC")
-    p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
-    p.add_argument("--steps", type=int, default=3000, help="agent steps per arm and seed")
+    p.add_argument("--seeds", type=a.SEED, nargs="+", default=[0, 1, 2])
+    p.add_argument("--steps", type=a.STEPS, default=3000, help="agent steps per arm and seed")
     p.add_argument("--preset", default="reach_sac_pixels", help="the +experiment to run")
     p.add_argument("--out", default="outputs/bench/sac-pixels.json", help="JSON file to write")
     from pixelreach.tools.table_data import add_flag

@@ -1,5 +1,9 @@
 """One job directory of a sweep (or any run directory), as the study reads it: what its command
-line named, what it ran with, how it ended, and its episodes' wins."""
+line named, what it ran with, how it ended, and its episodes' wins.
+
+Every file of a job is read here, through :func:`load`: a damaged one (truncated, not the JSON
+or YAML it should be, not the object or list it should hold) makes its job "damaged", with one
+line naming the path and the fault, and the study summarises the other jobs."""
 
 from __future__ import annotations
 
@@ -19,10 +23,11 @@ from pixelreach.training.sweep import NOT_STARTED, REFUSED
 class Job:
     path: Path
     overrides: dict[str, str]
-    status: str  # finished | failed | unfinished | not started
+    status: str  # finished | failed | unfinished | not started | damaged
     results: dict | None = None
     error: str | None = None
     wins: list[bool] = field(default_factory=list)
+    evaluated: dict | None = None  # evaluate.py's eval_clean.json, where it was run on the job
 
     recorded: tuple[dict, dict] | None = field(default=None, repr=False)  # read on first use
 
@@ -87,15 +92,45 @@ def spelled(value, text: str | None = None) -> str:
     return str(value) if text is None else text
 
 
+class Damaged(Exception):
+    """A job's file that cannot be read as what it should hold: the message is one line that
+    names the path and the fault."""
+
+
+def load(path: Path, kind: type = dict):
+    """A JSON (.json) or YAML file's content, which must be a ``kind`` (an empty YAML file is an
+    empty one); Damaged otherwise."""
+    try:
+        text = path.read_text()
+        data = json.loads(text) if path.suffix == ".json" else yaml.safe_load(text)
+    except json.JSONDecodeError as err:
+        raise Damaged(
+            f"{path}: not JSON ({err.msg}, line {err.lineno} column {err.colno})"
+        ) from None
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f", line {mark.line + 1} column {mark.column + 1}" if mark else ""
+        raise Damaged(
+            f"{path}: not YAML ({getattr(err, 'problem', None) or 'unreadable'}{where})"
+        ) from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise Damaged(f"{path}: cannot be read ({err})") from None
+    if data is None and path.suffix != ".json":
+        data = kind()
+    if not isinstance(data, kind):
+        what = {dict: "an object (a mapping)", list: "a list"}.get(kind, kind.__name__)
+        raise Damaged(f"{path}: holds {type(data).__name__} {str(data)[:40]!r}, not {what}")
+    return data
+
+
 def recorded_config(run_dir: Path) -> tuple[dict, dict]:
     """The config group choices (.hydra/hydra.yaml) and the config (.hydra/config.yaml) that a
     run ran with; empty where it recorded none."""
     hydra_file, config_file = run_dir / ".hydra" / "hydra.yaml", run_dir / ".hydra" / "config.yaml"
-    hydra = yaml.safe_load(hydra_file.read_text()) if hydra_file.is_file() else None
-    runtime = ((hydra or {}).get("hydra") or {}).get("runtime") or {}
-    choices = runtime.get("choices") or {}
-    config = yaml.safe_load(config_file.read_text()) if config_file.is_file() else None
-    return choices, config or {}
+    hydra = load(hydra_file) if hydra_file.is_file() else {}
+    runtime = (hydra.get("hydra") or {}).get("runtime") or {}
+    config = load(config_file) if config_file.is_file() else {}
+    return runtime.get("choices") or {}, config
 
 
 def composed_value(choices: dict, config: dict, key: str) -> str:
@@ -111,23 +146,45 @@ def composed_value(choices: dict, config: dict, key: str) -> str:
 
 
 def read_job(path: Path) -> Job:
+    """The job in ``path``; "damaged", its error the one line, where a file of it is."""
+    try:
+        return _read_job(path)
+    except Damaged as err:
+        return Job(path, {}, "damaged", error=str(err), recorded=({}, {}))
+
+
+def _read_job(path: Path) -> Job:
     overrides_file = path / ".hydra" / "overrides.yaml"
     overrides = {}
     if overrides_file.is_file():
-        for item in yaml.safe_load(overrides_file.read_text()) or []:
+        for item in load(overrides_file, list):
+            if not isinstance(item, str):
+                raise Damaged(f"{overrides_file}: holds {item!r}, not an override (key=value)")
             key, _, value = item.partition("=")
             overrides[key.lstrip("+~")] = value
     failed, results = path / "failed.json", path / "results.json"
     # a resume may have finished it since; a refused resume of a finished run changed nothing
     if failed.is_file() and not _newer(results, failed):
-        failure = json.loads(failed.read_text())
+        failure = load(failed)
         if not (results.is_file() and failure.get("exit_code") == REFUSED):
             return Job(path, overrides, "failed", error=failure.get("error", "unknown error"))
     if (path / NOT_STARTED).is_file():
         return Job(path, overrides, "not started", error="the sweep was stopped first")
     if results.is_file():
-        results = json.loads((path / "results.json").read_text())
-        return Job(path, overrides, "finished", results=results, wins=episode_wins(path))
+        results = load(path / "results.json")
+        accuracy = results.get("accuracy_last100")
+        if not isinstance(accuracy, (int, float)) or isinstance(accuracy, bool):
+            raise Damaged(f"{path / 'results.json'}: no accuracy_last100 number")
+        evaluated = path / "eval_clean.json"
+        return Job(
+            path,
+            overrides,
+            "finished",
+            results=results,
+            wins=episode_wins(path),
+            evaluated=load(evaluated) if evaluated.is_file() else None,
+            recorded=recorded_config(path),  # read now: a damaged config is this job's fault
+        )
     started = any(path.glob("events.out.tfevents.*"))
     return Job(path, overrides, "unfinished" if started else "not started")
 
@@ -140,7 +197,10 @@ def episode_wins(run_dir: Path) -> list[bool]:
     """Per-episode success, from the cumulative win counter in the TensorBoard events."""
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
-    events = EventAccumulator(str(run_dir), size_guidance={"scalars": 0}).Reload()
+    try:
+        events = EventAccumulator(str(run_dir), size_guidance={"scalars": 0}).Reload()
+    except Exception as err:  # whatever tensorboard raises on a damaged file: this job's fault
+        raise Damaged(f"{run_dir}: events unreadable ({type(err).__name__}: {err})") from None
     if "episode/outcome_win" not in events.Tags()["scalars"]:
         return []
     counts = {e.step: e.value for e in events.Scalars("episode/outcome_win")}

@@ -201,9 +201,14 @@ def print_search(report: dict) -> None:
 
 
 def add_parser(sub) -> None:
+    from pixelreach.tools import args as a
+
     p = sub.add_parser("shortest", help="fewest actions to win each held-out placement")
     p.add_argument(
-        "--random", type=int, default=20, help="random-action episodes per placement (default 20)"
+        "--random",
+        type=a.count(1_000_000, low=0),
+        default=20,
+        help="random-action episodes per placement (default 20)",
     )
     p.add_argument(
         "--runs", nargs="+", default=[], help="trained runs to set beside it (evaluated heldout)"
@@ -224,8 +229,6 @@ def cmd_shortest(args) -> int:
         refuse(err)
     if (why := check(cfg)) is not None:
         refuse(Refused(f"bad config: {why}"))
-    if args.random < 0:
-        refuse(Refused(f"--random={args.random} must be >= 0"))
     try:
         runs = {run: heldout_episodes(run) for run in args.runs}
         report = search(cfg, args.random, runs)

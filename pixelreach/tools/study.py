@@ -28,10 +28,10 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import yaml
 
+from pixelreach.tools import args as a
 from pixelreach.tools import table_data
-from pixelreach.tools.jobs import Job, read_job
+from pixelreach.tools.jobs import Damaged, Job, load, read_job
 from pixelreach.tools.study_figures import write_figures
 from pixelreach.tools.study_heldout import heldout_columns, mean
 from pixelreach.training.files import write_csv, write_text
@@ -46,7 +46,7 @@ def expected_jobs(sweep_dir: Path) -> int | None:
     spec = sweep_dir / "multirun.yaml"
     if not spec.is_file():
         return None
-    hydra = (yaml.safe_load(spec.read_text()) or {}).get("hydra", {})
+    hydra = load(spec).get("hydra") or {}  # Damaged: the study names it and counts no grid
     if "optuna" in str(hydra.get("sweeper", {}).get("_target_", "")):
         return None
     axes = {}
@@ -99,7 +99,8 @@ def summarise(
     ``budget_minutes`` (``by_episode``), the held-out figures within that much training time
     (those training episodes) too."""
     dirs = sorted((p for p in sweep_dir.iterdir() if (p / ".hydra").is_dir()), key=_job_number)
-    jobs = [read_job(p) for p in dirs]
+    every = [read_job(p) for p in dirs]
+    jobs = [j for j in every if j.status != "damaged"]  # what it named is unknown: in no group
     skip = REPLICATE_KEYS + BOOKKEEPING_KEYS + tuple(ignore)
     keys = [k for k in swept_keys(jobs) if k not in skip]
     keys = [k for k in keys if k not in needless_keys(jobs, keys, skip)]
@@ -133,12 +134,18 @@ def summarise(
         row["failed"] = sum(j.status == "failed" for j in members)
         row["unfinished"] = sum(j.status in ("unfinished", "not started") for j in members)
         rows.append(row)
-    expected = expected_jobs(sweep_dir)
+    damaged = [j.error for j in every if j.status == "damaged"]
+    try:
+        expected = expected_jobs(sweep_dir)
+    except Damaged as err:
+        expected = None
+        damaged.append(str(err))
     return {
         "keys": keys,
         "rows": rows,
-        "jobs": jobs,
-        "missing": max(0, expected - len(jobs)) if expected else 0,
+        "jobs": every,
+        "missing": max(0, expected - len(every)) if expected else 0,
+        "damaged": damaged,  # one line each: the path and the fault
     }
 
 
@@ -156,13 +163,15 @@ def write_tables(summary: dict, sweep_dir: Path) -> tuple[Path, Path]:
     lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     lines += ["| " + " | ".join(_fmt(r[c]) for c in cols) + " |" for r in rows]
     problems = [j for j in summary["jobs"] if j.status != "finished"]
-    if problems or summary["missing"]:
+    others = [d for d in summary.get("damaged", []) if d not in {j.error for j in problems}]
+    if problems or summary["missing"] or others:
         lines += ["", "Jobs not in the table:"]
         lines += [
             f"- {j.path.name}: {j.status}" + (f" ({j.error})" if j.error else "") for j in problems
         ]
         if summary["missing"]:
             lines.append(f"- {summary['missing']} job(s) of the grid have no directory (missing)")
+        lines += [f"- damaged: {d}" for d in others]  # multirun.yaml: no grid to count
     write_text("\n".join(lines) + "\n", sweep_dir / "study.md")
     return sweep_dir / "study.md", sweep_dir / "study.csv"
 
@@ -209,7 +218,7 @@ def latest_sweep(root: Path = Path("outputs/multirun")) -> Path:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(
+    parser = a.Parser(
         prog="pixelreach-study",
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -225,23 +234,20 @@ def main(argv=None) -> int:
     parser.add_argument("--note", help="with --table: a note kept with the data (the command...)")
     parser.add_argument(
         "--budget-minutes",
-        type=float,
+        type=a.Positive(525_600),  # train.max_minutes' bound: a year
         metavar="M",
         help="also the held-out figures each run had within M minutes of training wall time",
     )
     parser.add_argument(
         "--by-episode",
-        type=int,
+        type=a.EPISODES,
         metavar="E",
         help="also the held-out figures each run had by training episode E",
     )
-    args = parser.parse_args(argv)
-    if args.budget_minutes is not None and not 0 < args.budget_minutes < math.inf:
-        print(f"error: --budget-minutes={args.budget_minutes} must be > 0", file=sys.stderr)
-        return 2
-    if args.by_episode is not None and args.by_episode < 1:
-        print(f"error: --by-episode={args.by_episode} must be >= 1", file=sys.stderr)
-        return 2
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as refused:  # main returns its exit code, as for the checks below
+        return refused.code
     try:
         sweep = latest_sweep() if args.sweep_dir == "latest" else Path(args.sweep_dir)
         if not sweep.is_dir():
@@ -250,6 +256,8 @@ def main(argv=None) -> int:
         print(f"error: {err}", file=sys.stderr)
         return 2
     summary = summarise(sweep, tuple(args.ignore), args.budget_minutes, args.by_episode)
+    for line in summary["damaged"]:  # each named; the rest is summarised all the same
+        print(f"error: damaged, left out: {line}", file=sys.stderr)
     if not summary["jobs"]:
         print(f"error: no Hydra job directories in {sweep}", file=sys.stderr)
         return 2

@@ -3,8 +3,6 @@ and evaluate.py's runs afterwards found, per group of jobs."""
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 
 from pixelreach.tools.jobs import Job
@@ -88,11 +86,7 @@ def played_later(jobs: list[Job]) -> dict:
     """What evaluate.py found afterwards, where it was run on a job (its eval_clean.json:
     seeded placements drawn as in training, none of them the held-out set's): the median reach
     rate over the jobs, the range, and how many jobs and episodes each."""
-    found = [
-        json.loads((j.path / "eval_clean.json").read_text())
-        for j in jobs
-        if (j.path / "eval_clean.json").is_file()
-    ]
+    found = [j.evaluated for j in jobs if j.evaluated is not None]  # read by jobs.read_job
     if not found:
         return {}
     rates = [f["reach_rate"] for f in found]
