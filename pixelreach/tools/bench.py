@@ -74,9 +74,17 @@ def cmd_env(args: argparse.Namespace) -> int:
 
 
 def cmd_learn(args: argparse.Namespace) -> int:
+    from pixelreach.cli.checks import Refused, config_of, refuse
     from pixelreach.tools.bench_learn import bench_learn, print_learn
 
     episodes = {"arm": args.episodes_arm, "gripper": args.episodes_gripper}
+    for objective in args.objectives:  # the overrides, as each run gets them, before any runs
+        try:
+            config_of(
+                [f"objective={objective}", f"train.episodes={episodes[objective]}", *args.overrides]
+            )
+        except Refused as err:
+            refuse(Refused(f"objective={objective}: {err}"))
     report = bench_learn(
         args.seeds,
         args.jobs,

@@ -29,6 +29,7 @@ import numpy as np
 import yaml
 from tqdm import tqdm
 
+from pixelreach.tools import args as a
 from pixelreach.tools.bench_env import cpu_name, now
 from pixelreach.tools.reproduce_report import Run, figures, write_report
 from pixelreach.training.files import write_json
@@ -78,6 +79,23 @@ def run_stage(name: str, out: Path, bar: tqdm, extra: list[str]) -> Path:
     if proc.returncode != 0:
         raise RuntimeError(f"stage {name} failed (exit {proc.returncode}); see {log}")
     return sweep
+
+
+def first_point(overrides: list[str]) -> list[str]:
+    """A sweep's first job's overrides (``seed=0,1`` -> ``seed=0``): what a check composes."""
+    return [o.split(",", 1)[0] for o in overrides]
+
+
+def check(stages: list[str], extra: list[str]) -> None:
+    """Each stage's first job composed and validated with ``extra``, as train would: Refused
+    before any stage starts (train refuses every job of a sweep alike)."""
+    from pixelreach.cli.checks import Refused, config_of
+
+    for name in stages:
+        try:
+            config_of([*first_point(STAGES[name]), *extra, "train.video_episodes=0"])
+        except Refused as err:
+            raise Refused(f"stage {name}: {err}") from None
 
 
 def read_runs(sweep: Path) -> list[Run]:
@@ -190,8 +208,8 @@ def students(runs: list[Run]) -> list[dict]:
     return rows
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(
+def build_parser() -> a.Parser:
+    parser = a.Parser(
         prog="pixelreach-reproduce",
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -208,18 +226,39 @@ def main(argv: list[str] | None = None) -> int:
         help="run only this stage (repeatable), keeping the others' runs in --out",
     )
     parser.add_argument("overrides", nargs="*", help="extra training overrides for every stage")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
     args = parser.parse_args(argv)
+    from pixelreach.cli.checks import Refused, refuse
+
     out = Path(args.out)
     started = time.perf_counter()
+    stages = args.stage or [n for n in STAGES if n != "students" or args.students]
+    try:  # every argument checked before a stage starts or a file is written
+        if args.reuse:
+            kept = [n for n in STAGES if n != "students" and not (out / n).is_dir()]
+            if kept:
+                raise Refused(f"--reuse: {out} holds no {', '.join(kept)} runs to read")
+        else:
+            check(stages, args.overrides)
+    except Refused as err:
+        refuse(err)
     if not args.reuse:
-        stages = args.stage or [n for n in STAGES if n != "students" or args.students]
         for name in stages:  # a stage's runs are replaced whole
             if (out / name).exists():
                 shutil.rmtree(out / name)
         with tqdm(total=sum(JOBS[n] for n in stages), unit="run", desc="reproduce") as bar:
             for name in stages:
                 bar.set_postfix(stage=name)
-                run_stage(name, out, bar, args.overrides)
+                try:
+                    run_stage(name, out, bar, args.overrides)
+                except RuntimeError as err:  # its log has the job's own lines
+                    bar.close()
+                    print(f"error: {err}", file=sys.stderr)
+                    return 1
     obj1, obj2 = read_runs(out / "objective1"), read_runs(out / "objective2")
     head = headline(obj1, obj2)
     rows = table3(read_runs(out / "lr_study"), read_runs(out / "lr_original"))

@@ -217,7 +217,7 @@ def latest_sweep(root: Path = Path("outputs/multirun")) -> Path:
     return sweeps[-1]
 
 
-def main(argv=None) -> int:
+def build_parser() -> a.Parser:
     parser = a.Parser(
         prog="pixelreach-study",
         description=__doc__,
@@ -244,6 +244,11 @@ def main(argv=None) -> int:
         metavar="E",
         help="also the held-out figures each run had by training episode E",
     )
+    return parser
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
     try:
         args = parser.parse_args(argv)
     except SystemExit as refused:  # main returns its exit code, as for the checks below
