@@ -14,7 +14,8 @@ preset some runs named and others spelled out, is dropped), and writes study.md,
 study.csv, accuracy_last100.png and success_ma50.png into the sweep directory, and
 eval_reach_rate.png with the eval columns when the runs evaluated on held-out targets
 (train.eval_every), and the median of evaluate.py's reach rates where it was run on the jobs
-(their eval_clean.json). Failed, unfinished and missing jobs are named, never fatal.
+(their eval_clean.json). Failed, unfinished, missing and damaged jobs (a file that cannot be
+read: one line naming it) are named, never fatal.
 ``--table PATH`` also writes the table as a results table's data (pixelreach.tools.table_data):
 in this repository ``--table docs/data/NAME.json``, from which ``python -m docsgen.tables``
 renders the pages that mark ``table:NAME``.
