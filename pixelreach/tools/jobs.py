@@ -119,7 +119,8 @@ def load(path: Path, kind: type = dict):
         data = kind()
     if not isinstance(data, kind):
         what = {dict: "an object (a mapping)", list: "a list"}.get(kind, kind.__name__)
-        raise Damaged(f"{path}: holds {type(data).__name__} {str(data)[:40]!r}, not {what}")
+        held = f"a {type(data).__name__}, {str(data)[:40]!r}"
+        raise Damaged(f"{path}: not {what} but {held}")
     return data
 
 
@@ -162,31 +163,37 @@ def _read_job(path: Path) -> Job:
                 raise Damaged(f"{overrides_file}: holds {item!r}, not an override (key=value)")
             key, _, value = item.partition("=")
             overrides[key.lstrip("+~")] = value
+    recorded = recorded_config(path)  # read now, for every job: a damaged one is its fault
     failed, results = path / "failed.json", path / "results.json"
     # a resume may have finished it since; a refused resume of a finished run changed nothing
     if failed.is_file() and not _newer(results, failed):
         failure = load(failed)
         if not (results.is_file() and failure.get("exit_code") == REFUSED):
-            return Job(path, overrides, "failed", error=failure.get("error", "unknown error"))
+            error = failure.get("error", "unknown error")
+            return Job(path, overrides, "failed", error=error, recorded=recorded)
     if (path / NOT_STARTED).is_file():
-        return Job(path, overrides, "not started", error="the sweep was stopped first")
+        stopped = "the sweep was stopped first"
+        return Job(path, overrides, "not started", error=stopped, recorded=recorded)
     if results.is_file():
         results = load(path / "results.json")
         accuracy = results.get("accuracy_last100")
         if not isinstance(accuracy, (int, float)) or isinstance(accuracy, bool):
             raise Damaged(f"{path / 'results.json'}: no accuracy_last100 number")
         evaluated = path / "eval_clean.json"
+        evaluated = load(evaluated) if evaluated.is_file() else None
+        if evaluated is not None and not {"reach_rate", "episodes"} <= set(evaluated):
+            raise Damaged(f"{path / 'eval_clean.json'}: no reach_rate and episodes")
         return Job(
             path,
             overrides,
             "finished",
             results=results,
             wins=episode_wins(path),
-            evaluated=load(evaluated) if evaluated.is_file() else None,
-            recorded=recorded_config(path),  # read now: a damaged config is this job's fault
+            evaluated=evaluated,
+            recorded=recorded,
         )
     started = any(path.glob("events.out.tfevents.*"))
-    return Job(path, overrides, "unfinished" if started else "not started")
+    return Job(path, overrides, "unfinished" if started else "not started", recorded=recorded)
 
 
 def _newer(a: Path, b: Path) -> bool:

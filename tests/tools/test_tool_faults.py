@@ -113,6 +113,8 @@ DAMAGES = {  # name: (file, its content, the fault the line names)
     "non-object results.json": ("1/results.json", "[1, 2]", "not an object"),
     "broken overrides.yaml": ("1/.hydra/overrides.yaml", "- lr=0.02\n  - : [\n", "not YAML"),
     "broken multirun.yaml": ("multirun.yaml", "hydra: {overrides: [\n", "not YAML"),
+    "broken config.yaml": ("1/.hydra/config.yaml", "agent: {gamma: [\n", "not YAML"),
+    "eval_clean.json of another kind": ("1/eval_clean.json", '{"rate": 1}', "no reach_rate"),
 }
 
 
