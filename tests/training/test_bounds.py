@@ -10,6 +10,7 @@ accepted one through the real command line.
 
 from __future__ import annotations
 
+import dataclasses
 import signal
 
 import pytest
@@ -32,11 +33,17 @@ SECONDS = 60  # an accepted case's two episodes, at most (a few seconds is typic
 
 
 def numeric_keys(kind: str) -> list[tuple[str, str]]:
-    """(dotted key, type name) of every int or float leaf of agent=``kind``'s config."""
-    top = [r for r in rows(Config, "") if not r[0].startswith("agent")]
+    """(dotted key, type name) of every int or float leaf of agent=``kind``'s config. An agent
+    whose config extends another agent's (dqn_original's, the DQN's) adds only its own keys:
+    the rest are that agent's cases already."""
+    schema = agents.config_class(kind)
+    parents = [agents.config_class(k) for k in AGENTS if k != kind]
+    parent = next((p for p in parents if issubclass(schema, p)), None)
+    inherited = {f"agent.{f.name}" for f in dataclasses.fields(parent)} if parent else set()
+    top = [] if parent else [r for r in rows(Config, "") if not r[0].startswith("agent")]
     out = []
-    for key, type_name, *_ in top + rows(agents.config_class(kind), "agent."):
-        if key == "agent.kind" or "bool" in type_name:
+    for key, type_name, *_ in top + rows(schema, "agent."):
+        if key == "agent.kind" or "bool" in type_name or key in inherited:
             continue
         if "int" in type_name or "float" in type_name:
             out.append((key, type_name))
@@ -118,7 +125,7 @@ def test_an_extreme_value_is_refused_in_one_line_or_runs(case, tmp_path_factory)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("kind", list(AGENTS))
+@pytest.mark.parametrize("kind", sorted({kind for kind, _, _ in CASES}))
 def test_every_extreme_value_of_every_key_is_refused_in_one_line_or_runs(kind, tmp_path):
     """All cases in process, then each accepted one through train.py, within SECONDS."""
     from tests.training.conftest import one_line_error, run_cli
