@@ -54,8 +54,9 @@ format:  ## apply ruff's fixes and formatting
 	$(BIN)/ruff check --fix .
 	$(BIN)/ruff format .
 
-bench:  ## env and render speed -> outputs/bench/env.json
+bench:  ## env and render speed, every robot side by side -> outputs/bench/{env,robots}.json
 	$(BIN)/pixelreach-bench env
+	$(BIN)/pixelreach-bench robots
 
 bench-learn:  ## 5 seeds x both objectives -> outputs/bench/learn.json
 	$(BIN)/pixelreach-bench learn

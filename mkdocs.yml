@@ -35,6 +35,7 @@ nav:
   - Home: index.md
   - Getting started: getting-started.md
   - Tasks and rewards: tasks-and-rewards.md
+  - Robots: robots.md
   - Agents: agents.md
   - Configuration:
       - Overrides and presets: configuration.md

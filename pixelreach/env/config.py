@@ -91,12 +91,13 @@ class EnvConfig:
     """Arm links whose touch wins; null = the objective's (every link, or the gripper base)."""
     wrong_contact: str = "loss"
     """For objective gripper: "loss" ends the episode on another link's touch; "ignore"."""
-    target_x: float = 1.15
-    """Tube centre along x (metres)."""
+    target_x: float | None = None
+    """Tube centre along x (metres); null = the robot's (udacity: 1.15)."""
     target_randomize: bool = False
     """Draw the tube's x per episode from target_x_range (the original's optional challenge)."""
-    target_x_range: list[float] = field(default_factory=lambda: [0.9, 1.3])
-    """Range of the randomized (and of the moving) tube's x (metres)."""
+    target_x_range: list[float] | None = None
+    """Range of the randomized (and of the moving) tube's x (metres); null = the robot's
+    (udacity: [0.9, 1.3])."""
     target_speed: float = 0.0
     """Speed of the moving tube (m/s; 0 = still): it slides along x within target_x_range,
     turning at the ends, from a start x and direction drawn per episode (target_randomize not
@@ -104,14 +105,15 @@ class EnvConfig:
     target_placement: str = "line"
     """"line" (on the x axis: target_x, target_randomize, target_speed) or "annulus" (drawn per
     episode anywhere in target_radius_range x target_angle_range around the base; dof=3)."""
-    target_radius_range: list[float] = field(default_factory=lambda: [0.9, 1.3])
-    """Annulus: tube centre's distance from the base's axis (metres), drawn uniform in area."""
+    target_radius_range: list[float] | None = None
+    """Annulus: tube centre's distance from the base's axis (metres), drawn uniform in area;
+    null = the robot's (udacity: [0.9, 1.3])."""
     target_angle_range: list[float] = field(default_factory=lambda: [-0.75, 0.75])
     """Annulus: tube centre's bearing about the base's z axis (rad, 0 = +x, + toward +y); must
     lie within ±base_limit."""
-    base_limit: float = 0.75
-    """The base joint's range, ±base_limit (rad; 0.75 = the URDF's, the original's): it bounds
-    position/velocity control and is the torque arm's end stop."""
+    base_limit: float | None = None
+    """The base joint's range, ±base_limit (rad); null = the robot's URDF's (udacity: 0.75, the
+    original's). It bounds position/velocity control and is the torque arm's end stop."""
     reward_k: float = 10.0
     """K (REWARD_WIN): win K(2 - t/t_max), ground and wrong contact -K, timeout -2K."""
     reward_alpha: float | None = None
@@ -138,12 +140,14 @@ class EnvConfig:
     """Point task: the tip within this distance of the goal reaches it (metres, > 0)."""
     goal_marker_radius: float | None = None
     """Point task: radius of the drawn goal sphere a camera sees (metres); None = goal_tolerance."""
-    goal_radius_range: list[float] = field(default_factory=lambda: [0.9, 1.45])
-    """Point task: goal distance from joint1's pivot at (x, z) = (0, 0.3) (metres), drawn
-    uniform in area; within the tip's reach, [0.816, 1.505] with the elbow bent forward."""
-    goal_angle_range: list[float] = field(default_factory=lambda: [0.3, 1.5])
-    """Point task: goal tilt about joint1's pivot from the vertical toward +x (rad, joint1's
-    sense: 0 = straight up, pi/2 = level); reachable at every radius and clear of the ground."""
+    goal_radius_range: list[float] | None = None
+    """Point task: goal distance from the shoulder's pivot (metres), drawn uniform in area;
+    null = the robot's (udacity: [0.9, 1.45] from joint1's pivot at (x, z) = (0, 0.3), within
+    the tip's reach of [0.816, 1.505] with the elbow bent forward)."""
+    goal_angle_range: list[float] | None = None
+    """Point task: goal tilt about the shoulder's pivot from the vertical toward +x (rad, the
+    shoulder's sense: 0 = straight up, pi/2 = level), reachable at every radius and clear of the
+    ground; null = the robot's (udacity: [0.3, 1.5])."""
     reach_ends_episode: bool = True
     """Point task: reaching the goal ends the episode (terminated); false lets it run on to
     max_steps (to watch overshoot: outcome "win" on each step within the tolerance)."""
@@ -185,6 +189,11 @@ class EnvConfig:
         p = prefix
         checks.choice(f"{p}robot", self.robot, ROBOTS.names())
         robot = ROBOTS[self.robot]
+        for key, value in robot.workspace.items():  # the robot's, written in as joint_delta is
+            if getattr(self, key) is None:
+                setattr(self, key, list(value) if isinstance(value, tuple) else value)
+        if self.base_limit is None:
+            self.base_limit = robot.base_limit
         if self.joint_delta is None:  # the robot's, written in (what results.json records)
             self.joint_delta = robot.increment
         if self.max_torque is None:

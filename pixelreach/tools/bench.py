@@ -1,6 +1,7 @@
 """Speed benchmarks: figures printed and written to a JSON file, never asserted in a test.
 
     pixelreach-bench env [--steps N] [--repeats R] [--out PATH]
+    pixelreach-bench robots [--steps N] [--repeats R] [--out PATH]   (bench_robots.py)
     pixelreach-bench learn [--seeds ...] [--jobs 2] [--table PATH] [-- train.py overrides]
     pixelreach-bench sac [--seeds ...] [--episodes 300] [--table PATH] [-- train.py overrides]
     pixelreach-bench sac-pixels [--seeds ...] [--steps 3000] [--table PATH]  (bench_sac_pixels)
@@ -165,8 +166,15 @@ def build_parser() -> argparse.ArgumentParser:
     sac.add_argument("overrides", nargs="*", help="train.py overrides after +experiment=reach_sac")
     sac.set_defaults(func=cmd_sac)
 
-    from pixelreach.tools import bench_backward, bench_learner, bench_sac_pixels, shortest
+    from pixelreach.tools import (
+        bench_backward,
+        bench_learner,
+        bench_robots,
+        bench_sac_pixels,
+        shortest,
+    )
 
+    bench_robots.add_parser(sub)
     bench_sac_pixels.add_parser(sub)
     bench_learner.add_parser(sub)
     bench_backward.add_parser(sub)

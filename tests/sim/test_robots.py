@@ -47,7 +47,8 @@ def test_the_straight_arm_tip_is_where_its_reach_says(sim, name):
     arm = Arm(sim, dof, robot=name)
     arm.set_angles(np.zeros(dof))
     reach = robot.reach
-    assert arm.tip() == pytest.approx([0.0, 0.0, reach.pivot_z + reach.link1 + reach.link2])
+    tip = [0.0, 0.0, reach.pivot_z + reach.link1 + reach.link2]
+    assert arm.tip() == pytest.approx(tip, abs=1e-6)  # pybullet's float32 link frames
 
 
 @pytest.mark.parametrize("name", ROBOTS.names())
@@ -92,7 +93,7 @@ def test_the_udacity_framing_is_the_camera_defaults_and_the_wrist_preset():
 
 
 def test_a_bad_name_is_refused_naming_the_key_and_the_choices():
-    with pytest.raises(KeyError, match="env.robot='nope' must be one of udacity"):
+    with pytest.raises(KeyError, match="env.robot='nope' must be one of iiwa, udacity, udacity4"):
         ROBOTS["nope"]
     from pixelreach.env import PixelReachEnv
 

@@ -330,7 +330,7 @@ BAD_VALUES = [
     ("env.camera.eye=[1.3,0,1.5] env.camera.target=[1.3,0,1.5]", "env.camera."),
     (
         "env.target_x=1e9",
-        "env.target_x=1000000000.0 is outside the arm's reach: must be in [0.5, 1.5] m",
+        "env.target_x=1000000000.0 is outside the arm's reach: must be in [0.65, 1.5] m",
     ),
     ("env.target_x=nan", "env.target_x=nan must be a finite number"),
     ("env.reward_k=inf", "env.reward_k=inf must be a finite number"),

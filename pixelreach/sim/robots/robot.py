@@ -54,6 +54,9 @@ class Robot:
     reach: ClassVar[Reach]
     tube_reach: ClassVar[tuple[float, float]]  # m: where a tube can stand and be touched
     ground_z_max: ClassVar[float]  # m: env.ground_z's bound, below the probe at rest
+    # The env's placement keys a config leaves null (env/config.py): target_x, target_x_range,
+    # target_radius_range, goal_radius_range, goal_angle_range, all within the reach above
+    workspace: ClassVar[dict]
     # The camera framing the workspace: CameraSpec fields a config leaves at their defaults take
     # these, the side view for a world mount and the wrist view (offsets) for a gripper mount.
     side_camera: ClassVar[dict]

@@ -51,10 +51,19 @@ class Udacity(Robot):
     probe_offset, probe_half, tip_offset = MIDDLE_OFFSET, MIDDLE_HALF, TIP_OFFSET
     sweep_radius = SWEEP_RADIUS
     reach = Reach(PIVOT_Z, LINK1, LINK2, JOINT_RANGE)
-    # The tube's height is swept from x ≈ 0.5 m out to x ≈ 1.5 m (joints within JOINT_RANGE);
+    # Some link can touch the tube with the probe above the ground from x = 0.65 m out to
+    # x = 1.5 m (joints within JOINT_RANGE; tests/sim/test_reachable.py searches for the poses);
     # turned by the base, that is the radius of the annulus.
-    tube_reach = (0.5, 1.5)
+    tube_reach = (0.65, 1.5)
     ground_z_max = 1.7  # the probe's lowest point at rest is 1.735 m
+    workspace = {
+        "target_x": 1.15,
+        "target_x_range": (0.9, 1.3),
+        "target_radius_range": (0.9, 1.3),
+        # the tip's reach with the elbow bent forward is [0.816, 1.505] m
+        "goal_radius_range": (0.9, 1.45),
+        "goal_angle_range": (0.3, 1.5),
+    }
     # 3 m from the arm's plane, looking along +y at its middle
     side_camera = {
         "eye": [0.5, -3.0, 0.85],
