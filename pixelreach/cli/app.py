@@ -97,12 +97,22 @@ def check_evaluate(argv: list[str]) -> None:
 
     if any(a.startswith("-") for a in argv):
         return  # --help, --cfg ...: Hydra's own options
+    from omegaconf import OmegaConf
+
+    from pixelreach.checks import ConfigError
+
     parse(argv)
     try:
         with initialize_config_module("pixelreach.conf", version_base="1.3"):
-            compose("evaluate", overrides=argv)
+            cfg = compose("evaluate", overrides=argv)
     except HydraException as err:
         raise Refused(f"bad config: {one_line(err)}") from None
+    if OmegaConf.is_missing(cfg, "checkpoint"):
+        return  # evaluate.cli says it is required
+    try:  # each argument within its bound, as train's keys (EvalConfig.validate)
+        OmegaConf.to_object(cfg).validate()
+    except ConfigError as err:
+        raise Refused(f"bad config: {err}") from None
 
 
 def run_job(cfg: DictConfig) -> float:

@@ -22,7 +22,13 @@ from pixelreach import checks
 from pixelreach.env import PixelReachEnv
 from pixelreach.training import agents, checkpoint
 from pixelreach.training.checkpoint import CheckpointError
-from pixelreach.training.config import Config, TrainConfig, env_kwargs, train_settings
+from pixelreach.training.config import (
+    Config,
+    TrainConfig,
+    env_kwargs,
+    register,
+    train_settings,
+)
 from pixelreach.training.files import write_text
 from pixelreach.training.progress import Progress
 
@@ -72,6 +78,7 @@ def run_config(run_dir: Path) -> Config | None:
     path = run_dir / ".hydra" / "config.yaml"
     if not path.is_file():
         return None
+    register()  # its interpolations (lr: ${agent_default:lr}) need the resolvers
     saved = OmegaConf.to_container(OmegaConf.load(path), resolve=False)
     saved.pop("hydra", None)
     return Config.from_dict(saved)

@@ -77,6 +77,7 @@ class PixelReachEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
         options = options or {}
+        self.task.check_placement(options)  # an unread key or a NaN is refused, not played
         self.task.place(self.np_random, options)
         if self.cfg.domain_randomization:
             self._set_gap(simgap.sample(self._gap_radius, self.np_random))

@@ -7,9 +7,17 @@ draws the keys its options leave out, so ``reset(options=placement)`` repeats on
 
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
+
+
+def is_number(value) -> bool:
+    """A finite real number (a placement's coordinate); a bool or a string is none."""
+    real = isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+    return real and math.isfinite(value)
 
 
 @dataclass(frozen=True)

@@ -69,6 +69,34 @@ class PointReach(Task):
         drawn = placement.draw(self.spans, rng, options, self.level)
         self._set_goal(drawn["goal_radius"], drawn["goal_angle"])
 
+    def placement_schema(self, options: dict[str, Any]) -> dict[str, Any]:
+        """A goal the arm can reach above the ground, as check_config holds the goal region
+        to: its radius, and its tilt at that radius (at every radius of goal_radius_range
+        where the radius is drawn)."""
+        reach, cfg = self.arm.robot.reach, self.cfg
+        low, high = workspace.radius_reach(reach)
+        given = options.get("goal_radius")
+        radii = [given, given] if placement.is_number(given) else list(cfg.goal_radius_range)
+
+        def radius(key: str, value) -> None:
+            checks.finite(key, value)
+            bound = f"is outside the arm's reach: must be in [{low:.3f}, {high:.3f}] m"
+            checks.require(key, value, low <= value <= high, bound)
+
+        def angle(key: str, value) -> None:
+            checks.finite(key, value)
+            a_low, a_high = workspace.angle_reach(reach, *radii)
+            at = f"[{a_low:.3f}, {a_high:.3f}] rad at goal radii {radii}"
+            checks.require(
+                key, value, a_low <= value <= a_high, f"is out of reach: must be in {at}"
+            )
+            floor = cfg.ground_z + cfg.goal_tolerance + workspace.PROBE_CLEARANCE
+            z = workspace.lowest_z(reach, radii, (value, value))
+            below = f"puts the goal as low as z={z:.3f} m, under the floor of {floor:.3f} m"
+            checks.require(key, value, z >= floor, below)
+
+        return {"goal_radius": radius, "goal_angle": angle}
+
     def _set_goal(self, radius: float, angle: float) -> None:
         self.polar = (float(radius), float(angle))
         x, z = workspace.to_xz(self.arm.robot.reach, *self.polar)

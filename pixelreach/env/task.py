@@ -71,6 +71,38 @@ class Task:
     def _grid(self, n: int, level: float) -> list[dict[str, Any]]:
         return placement.grid(self.spans, n, level)
 
+    def check_placement(self, options: dict[str, Any], p: str = "options.") -> None:
+        """Refuse (checks.ConfigError) reset options this task would not play as written: a key
+        it does not read (another task's, another placement's), or a value that is not a finite
+        number within the robot's reach; ``p`` prefixes keys. None leaves a coordinate drawn."""
+        schema = {**self.placement_schema(options), "angles": self._check_angles}
+        for key, value in options.items():
+            checks.require(
+                f"{p}{key}",
+                value,
+                key in schema,
+                f"is not a placement key of {self.describe()}: it takes {', '.join(schema)}",
+            )
+            if value is not None:
+                schema[key](f"{p}{key}", value)
+
+    def placement_schema(self, options: dict[str, Any]) -> dict[str, Any]:
+        """The option keys this task's ``place`` reads, each with its check(key, value) (a
+        check may read the other options: a tilt's reach depends on the radius)."""
+        return {}
+
+    def describe(self) -> str:
+        return f"env.task={self.cfg.task}"
+
+    def _check_angles(self, key: str, value) -> None:
+        lower, upper = self.arm.lower.tolist(), self.arm.upper.tolist()
+        ok = isinstance(value, (list, tuple, np.ndarray)) and len(value) == len(lower)
+        ok = ok and all(placement.is_number(v) for v in value)
+        ok = ok and all(lo <= v <= hi for v, lo, hi in zip(value, lower, upper, strict=True))
+        limits = ", ".join(f"[{lo:g}, {hi:g}]" for lo, hi in zip(lower, upper, strict=True))
+        shown = value.tolist() if isinstance(value, np.ndarray) else value
+        checks.require(key, shown, ok, f"must be {len(lower)} joint angles within {limits} rad")
+
     def advance(self) -> None:
         """Move the target through one agent step (before the arm moves); still by default."""
 
@@ -146,6 +178,38 @@ class TubeTouch(Task):
             given = options.get("target_direction")
             self.direction = (1 if rng.random() < 0.5 else -1) if given is None else int(given)
             self.bounds = self.spans[0].scaled(self.level)
+
+    def placement_schema(self, options: dict[str, Any]) -> dict[str, Any]:
+        low, high = self.arm.robot.tube_reach
+        reach = f"is outside the arm's reach: must be in [{low}, {high}] m"
+
+        def radius(key: str, value) -> None:
+            checks.finite(key, value)
+            checks.require(key, value, low <= value <= high, reach)
+
+        if self.annulus:
+            limit = self.cfg.base_limit
+
+            def angle(key: str, value) -> None:
+                checks.finite(key, value)
+                bound = f"is outside the base's turn: must be in [{-limit}, {limit}] rad"
+                checks.require(key, value, -limit <= value <= limit, bound)
+
+            return {"target_radius": radius, "target_angle": angle}
+        if self.travel > 0:
+
+            def direction(key: str, value) -> None:
+                whole = isinstance(value, int) and not isinstance(value, bool)
+                checks.require(key, value, whole and value in (1, -1), "must be 1 or -1")
+
+            return {"target_x": radius, "target_direction": direction}
+        return {"target_x": radius}
+
+    def describe(self) -> str:
+        if not self.spans:
+            return "env.task=tube with its fixed target_x (env.target_randomize=false)"
+        moving = ", target_speed > 0" if self.travel > 0 else ""
+        return f"env.task=tube with target_placement={self.cfg.target_placement}{moving}"
 
     def advance(self) -> None:
         if self.travel > 0:

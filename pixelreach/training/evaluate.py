@@ -21,12 +21,14 @@ import torch
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, OmegaConf
 
+from pixelreach import checks
+from pixelreach.cli import resume
 from pixelreach.env import PixelReachEnv, simgap
 from pixelreach.env.registry import CONTROLS
 from pixelreach.env.rewards import OUTCOMES
 from pixelreach.training import agents, startup
 from pixelreach.training import checkpoint as ckpt
-from pixelreach.training.config import Config, env_kwargs
+from pixelreach.training.config import SEED_MAX, Config, env_kwargs
 from pixelreach.training.episodes import play_greedy
 from pixelreach.training.eval_output import print_results, write_videos
 from pixelreach.training.files import write_json
@@ -62,8 +64,35 @@ class EvalConfig:
     device: str = "cpu"
     """"cpu", "cuda" or "auto"."""
 
+    def validate(self) -> EvalConfig:
+        """Every argument within its bound, as train's keys are (checks.ConfigError)."""
+        checks.require(
+            "checkpoint",
+            self.checkpoint,
+            isinstance(self.checkpoint, str) and self.checkpoint.strip() != "",
+            "must name a run directory or its checkpoint.pt",
+        )
+        if self.episodes is not None:
+            checks.integer("episodes", self.episodes, 1, MAX_EPISODES)
+        played = DEFAULT_EPISODES if self.episodes is None else self.episodes
+        checks.integer("seed", self.seed, 0, SEED_MAX - played + 1)  # episode k: seed + k
+        checks.require(
+            "placements",
+            self.placements,
+            isinstance(self.placements, str) and self.placements.strip() != "",
+            'must be "none", "heldout" or a JSON file of reset-options dicts',
+        )
+        gaps = (False, True, "false", "true", *simgap.PRESETS)
+        ok = isinstance(self.sim_gap, (bool, str)) and self.sim_gap in gaps
+        checks.require("sim_gap", self.sim_gap, ok, f"must be one of {', '.join(map(str, gaps))}")
+        checks.within("epsilon", self.epsilon, 0.0, 1.0)
+        checks.choice("render", self.render, RENDERS)
+        checks.choice("device", self.device, ("auto", "cpu", "cuda"))
+        return self
+
 
 DEFAULT_EPISODES = 100  # episodes=null without placements
+MAX_EPISODES = 1_000_000  # each a greedy episode, its figures kept in the JSON
 
 
 class EvalError(Exception):
@@ -91,18 +120,11 @@ def cli(cfg: DictConfig) -> dict:
 
 def check(args: EvalConfig) -> str | None:
     """The sim-gap preset (None = clean), after checking every argument."""
-    if args.episodes is not None and args.episodes < 1:
-        raise EvalError(f"episodes={args.episodes} must be >= 1")
-    if not 0.0 <= args.epsilon <= 1.0:
-        raise EvalError(f"epsilon={args.epsilon} must lie within [0, 1]")
-    if args.render not in RENDERS:
-        raise EvalError(f"render={args.render!r} is not one of {', '.join(RENDERS)}")
-    if args.device not in ("auto", "cpu", "cuda"):
-        raise EvalError(f"device={args.device!r} is not one of auto, cpu, cuda")
     try:
-        gap = simgap.resolve(args.sim_gap)
-    except ValueError as err:
-        raise EvalError(f"sim_gap={args.sim_gap}: {err}") from None
+        args.validate()
+    except checks.ConfigError as err:
+        raise EvalError(str(err)) from None
+    gap = simgap.resolve(args.sim_gap)
     return None if gap == "none" else gap
 
 
@@ -111,6 +133,11 @@ def load(location: str) -> tuple[Path, dict, Config]:
     try:
         path = ckpt.resolve(location)
         bundle = ckpt.load(path)
+        if resume.is_held_elsewhere(path.parent):  # its checkpoint.pt is replaced as it trains
+            raise ValueError(
+                "its run is still going (another process holds its run.lock): evaluate it "
+                "once it stops, or a copy of its checkpoint.pt"
+            )
         cfg = Config.from_dict(bundle["config"])
     except (FileNotFoundError, ValueError) as err:
         raise EvalError(f"checkpoint={location}: {err}") from None
@@ -119,6 +146,10 @@ def load(location: str) -> tuple[Path, dict, Config]:
     bad = agents.unsound(bundle)
     if bad:  # a run stopped on a NaN loss: its greedy policy would be argmax over NaN
         raise EvalError(f"checkpoint={location}: its agent state holds NaN or inf ({bad[0]})")
+    # Another run's file dropped into this dir: its scores would be written as this run's.
+    foreign = resume.not_this_runs(cfg, path)
+    if foreign:
+        raise EvalError(f"checkpoint={location}: {foreign}")
     return path.parent, bundle, cfg
 
 
@@ -208,6 +239,11 @@ def placements_of(args: EvalConfig, env: PixelReachEnv, cfg: Config) -> list[dic
         if not ok:
             why = "must hold a list of reset-options dicts"
             raise EvalError(f"placements={args.placements}: {why}")
+        for i, options in enumerate(chosen):  # every one before any is played
+            try:
+                env.task.check_placement(options, f"[{i}].")
+            except checks.ConfigError as err:
+                raise EvalError(f"placements={args.placements}: {err}") from None
     if args.episodes is not None and args.episodes > len(chosen):
         raise EvalError(
             f"episodes={args.episodes} exceeds the {len(chosen)} placements of "
