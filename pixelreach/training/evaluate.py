@@ -84,7 +84,8 @@ class EvalConfig:
         )
         gaps = (False, True, "false", "true", *simgap.PRESETS)
         ok = isinstance(self.sim_gap, (bool, str)) and self.sim_gap in gaps
-        checks.require("sim_gap", self.sim_gap, ok, f"must be one of {', '.join(map(str, gaps))}")
+        presets = ", ".join(simgap.PRESETS)
+        checks.require("sim_gap", self.sim_gap, ok, f"must be false, true or a preset: {presets}")
         checks.within("epsilon", self.epsilon, 0.0, 1.0)
         checks.choice("render", self.render, RENDERS)
         checks.choice("device", self.device, ("auto", "cpu", "cuda"))

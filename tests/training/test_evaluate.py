@@ -77,7 +77,8 @@ def test_bad_preset_is_one_line_and_nonzero(run_dir):
     proc = run("evaluate.py", f"checkpoint={run_dir}", "sim_gap=bogus")
     assert proc.returncode == 2
     assert proc.stderr.strip().count("\n") == 0
-    assert "sim_gap=bogus" in proc.stderr and "harsh" in proc.stderr
+    assert "sim_gap='bogus' must be false, true or a preset: " in proc.stderr
+    assert "harsh" in proc.stderr
     assert "Traceback" not in proc.stderr
     assert not (run_dir / "eval_bogus.json").exists()
 

@@ -123,7 +123,7 @@ def test_evaluate_with_epsilon_writes_its_own_file_and_refuses_a_probability_pas
     nudged = evaluate(EvalConfig(checkpoint=str(run), episodes=2, epsilon=0.05))
     assert nudged["epsilon"] == 0.05 and (run / "eval_clean_epsilon0.05.json").is_file()
     before = sorted(p.name for p in run.iterdir())
-    with pytest.raises(EvalError, match=r"^epsilon=1.5 must lie within \[0, 1\]$"):
+    with pytest.raises(EvalError, match=r"^epsilon=1.5 must be in \[0.0, 1.0\]$"):
         evaluate(EvalConfig(checkpoint=str(run), epsilon=1.5))
     assert sorted(p.name for p in run.iterdir()) == before
 
