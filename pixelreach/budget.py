@@ -3,10 +3,14 @@
 Each agent states its footprint (``Agent.footprint``): the bytes its replay, networks and update
 batches hold, and the floating-point operations one agent step's updates cost, each part named
 by the config key that sizes it. ``check`` refuses, in one line, a run whose memory exceeds what
-the machine has available, or whose agent step would take longer than ``MAX_STEP_SECONDS`` at
-the machine's measured matrix-multiply speed. Networks are built on PyTorch's meta device
-(shapes only, so a network of a terabyte costs nothing to size) and their operations counted
-from their layers' shapes, without running them.
+the machine has available, or whose agent step would take longer than ``MAX_STEP_SECONDS``:
+its floating-point operations at the machine's measured matrix-multiply speed, plus its network
+updates at the measured cost of one small network's update. The second is what a small network
+costs: an update of a 32-wide MLP spends a fraction of a millisecond in PyTorch's dispatch and
+the optimizer's bookkeeping, whatever few operations it holds, and counted as operations alone
+its estimate would be 10-100 times low. Networks are built on PyTorch's meta device (shapes
+only, so a network of a terabyte costs nothing to size) and their operations counted from their
+layers' shapes, without running them.
 """
 
 from __future__ import annotations
@@ -42,6 +46,9 @@ class Footprint:
     """Bytes held while training (replay, networks with their optimizer state, batches)."""
     flops: list[Part] = field(default_factory=list)
     """Floating-point operations of one agent step's updates."""
+    updates: list[Part] = field(default_factory=list)
+    """Network updates of one agent step (each a forward, a backward and an optimizer step of
+    one network): their fixed cost, which a small network's operations do not show."""
 
 
 def available_memory_bytes() -> int | None:
@@ -76,6 +83,41 @@ def machine_flops() -> float:
                 a @ a
                 n += 1
             best = max(best, n * 2 * 256**3 / (time.process_time() - cpu))
+    finally:
+        torch.set_num_threads(threads)
+    return best
+
+
+@functools.cache
+def update_seconds() -> float:
+    """CPU seconds of one small network's update, the fixed cost each network update carries:
+    the forward, backward and Adam step of an MLP of two 32-wide layers on a batch of 16, as a
+    run trains (one torch thread), measured once over about 20 ms, best of three rounds. An
+    agent's own update costs more than this (SAC's, of its critics and actor, about 2.5 times:
+    a replay sample, targets, losses), so an estimate of its updates from it is a lower bound."""
+    with torch.random.fork_rng(devices=[]):  # its initial weights leave a run's draws alone
+        net = nn.Sequential(
+            nn.Linear(8, 32), nn.ReLU(), nn.Linear(32, 32), nn.ReLU(), nn.Linear(32, 1)
+        )
+    optimizer = torch.optim.Adam(net.parameters(), lr=1e-3)
+    x, y = torch.ones(16, 8), torch.zeros(16, 1)
+
+    def update() -> None:
+        loss = ((net(x) - y) ** 2).mean()
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+
+    best, threads = float("inf"), torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        update()  # the first builds Adam's state
+        for _ in range(3):
+            start, cpu, n = time.perf_counter(), time.process_time(), 0
+            while time.perf_counter() - start < 0.007 or time.process_time() - cpu < 0.002:
+                update()
+                n += 1
+            best = min(best, (time.process_time() - cpu) / n)
     finally:
         torch.set_num_threads(threads)
     return best
@@ -140,16 +182,22 @@ def check(footprint: Footprint) -> None:
             f"{gib(have)} this machine has available",
         )
     flops = sum(p.amount for p in footprint.flops)
-    if not footprint.flops or flops < 1e9:  # under a GFLOP a step: no need to time the machine
+    updates = sum(p.amount for p in footprint.updates)
+    # Under a GFLOP and a thousand updates a step (a second even at a millisecond each): no need
+    # to time the machine.
+    if flops < 1e9 and updates < 1000:
         return
-    speed = machine_flops()
-    seconds = flops / speed
-    big = max(footprint.flops, key=lambda p: p.amount)
+    speed, each = machine_flops(), update_seconds()
+    costs = [(p.amount / speed, p) for p in footprint.flops]
+    costs += [(p.amount * each, p) for p in footprint.updates]
+    seconds = sum(c for c, _ in costs)
+    big = max(costs, key=lambda c: c[0])[1]
     checks.require(
         big.key,
         big.value,
         seconds <= MAX_STEP_SECONDS,
-        f"makes one agent step's updates cost an estimated {flops:.2g} floating-point "
-        f"operations: {seconds:,.0f} s a step at this machine's measured {speed / 1e9:.0f} "
-        f"GFLOP/s (the bound is {MAX_STEP_SECONDS:.0f} s a step)",
+        f"makes one agent step's updates cost an estimated {seconds:,.0f} s: {updates:,.0f} "
+        f"network updates at this machine's measured {each * 1e3:.2f} ms each, and "
+        f"{flops:.2g} floating-point operations at this machine's measured "
+        f"{speed / 1e9:.0f} GFLOP/s (the bound is {MAX_STEP_SECONDS:.0f} s a step)",
     )

@@ -28,9 +28,10 @@ def test_the_dqns_feature_size_comes_from_its_convolutions_without_running_them(
 
 @pytest.fixture
 def machine(monkeypatch):
-    """A machine of fixed figures: 8 GiB available, 100 GFLOP/s."""
+    """A machine of fixed figures: 8 GiB available, 100 GFLOP/s, 0.3 ms a network update."""
     monkeypatch.setattr(budget, "available_memory_bytes", lambda: 8 * 2**30)
     monkeypatch.setattr(budget, "machine_flops", lambda: 1e11)
+    monkeypatch.setattr(budget, "update_seconds", lambda: 3e-4)
 
 
 def test_the_reports_run_fits(machine):
@@ -91,3 +92,69 @@ def test_the_machines_speed_is_measured_and_positive():
     budget.machine_flops.cache_clear()
     assert budget.machine_flops() > 1e8  # any CPU of this century multiplies faster
     assert torch.get_num_threads() == threads  # timed on one thread, the caller's put back
+
+
+# The round-2 case a fast CPU accepted: a million updates of a 32-wide SAC a step, each of which
+# costs a fraction of a millisecond however few its operations (10 minutes a step on a Zen 5).
+PATHOLOGICAL = [
+    "+experiment=debug_sac",
+    "agent.updates_per_step=1000000",
+    "agent.learning_starts=0",
+    "train.episodes=1",
+]
+SMALLEST, LARGEST = "debug_sac", "reach_sac_pixels"  # by their estimate, of every preset
+
+
+def faster(monkeypatch, flops: float = 1.0, update: float = 1.0) -> None:
+    """This machine's own figures, measured, then scaled: ``flops`` times the matrix-multiply
+    speed, the network update's cost divided by ``update``."""
+    speed, each = budget.machine_flops(), budget.update_seconds()
+    monkeypatch.setattr(budget, "machine_flops", lambda: speed * flops)
+    monkeypatch.setattr(budget, "update_seconds", lambda: each / update)
+
+
+def refusal(overrides: list[str]) -> str | None:
+    from pixelreach.cli import checks
+
+    try:
+        checks.config_of(overrides)
+    except checks.Refused as err:
+        return str(err)
+    return None
+
+
+@pytest.mark.parametrize("flops", [1.0, 10.0], ids=["measured", "matmul 10x faster"])
+def test_a_million_small_updates_a_step_are_refused_for_their_fixed_cost(monkeypatch, flops):
+    faster(monkeypatch, flops=flops)
+    line = refusal(PATHOLOGICAL)
+    assert line is not None and "\n" not in line
+    assert line.startswith("bad config: agent.updates_per_step=1000000 makes one agent step's")
+    assert "2,000,000 network updates at this machine's measured" in line
+    # the operations alone are under the bound, even at the measured speed: the updates refuse
+    ops = float(line.split(" floating-point")[0].rsplit(" ", 1)[1])
+    assert ops / (budget.machine_flops()) < 60
+
+
+def test_a_cpu_much_faster_than_this_one_still_refuses_it(machine, monkeypatch):
+    """1 TFLOP/s and a tenth of a millisecond an update: four times the Zen 5's."""
+    monkeypatch.setattr(budget, "machine_flops", lambda: 1e12)
+    monkeypatch.setattr(budget, "update_seconds", lambda: 1e-4)
+    line = refusal(PATHOLOGICAL)
+    assert line is not None and "an estimated 201 s: 2,000,000 network updates" in line, line
+
+
+@pytest.mark.parametrize("preset", [SMALLEST, LARGEST])
+@pytest.mark.parametrize("speed", [1.0, 10.0, 0.1], ids=["measured", "10x faster", "10x slower"])
+def test_the_smallest_and_largest_presets_are_accepted_on_any_cpu(monkeypatch, preset, speed):
+    faster(monkeypatch, flops=speed, update=speed)
+    assert refusal([f"+experiment={preset}"]) is None
+
+
+def test_a_network_updates_cost_is_measured_on_one_thread_without_touching_the_seed():
+    import torch
+
+    threads, state = torch.get_num_threads(), torch.get_rng_state()
+    budget.update_seconds.cache_clear()
+    each = budget.update_seconds()
+    assert 1e-6 < each < 0.1  # microseconds to a few milliseconds on any CPU of this century
+    assert torch.get_num_threads() == threads and torch.equal(torch.get_rng_state(), state)

@@ -55,6 +55,7 @@ def footprint(cfg: DQNConfig, env: Any) -> Footprint:
             Part(*net_key, "networks", params * FLOAT * copies),
         ],
         flops=[_updates(cfg, batch_key, flops)],
+        updates=[_updates(cfg, batch_key, 1)],  # one network's step each
     )
 
 
@@ -78,6 +79,7 @@ def _state_footprint(cfg: DQNConfig, env: Any) -> Footprint:
             Part(*widths, "networks", params * FLOAT * copies),
         ],
         flops=[_updates(cfg, widths, flops)],
+        updates=[_updates(cfg, widths, 1)],
     )
 
 

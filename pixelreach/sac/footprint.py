@@ -46,6 +46,7 @@ def footprint(cfg: OffPolicyConfig, env: Any) -> Footprint:
     # online and target critics, the actor (about half a twin); Adam's two moments, gradients
     params = critic * (2 + 4 + 1) + critic // 2 * (1 + 4) + encoder * (2 + 4)
     hidden = sum(cfg.hidden_sizes)
+    delay = getattr(cfg, "policy_delay", 1)
     upd = ("agent.updates_per_step", cfg.updates_per_step)
     if cfg.updates_per_step == 1:
         upd = ("agent.batch_size", batch)
@@ -74,4 +75,6 @@ def footprint(cfg: OffPolicyConfig, env: Any) -> Footprint:
         ],
         # the actor's update runs through the critics again: about twice the critics' update
         flops=[Part(*upd, "updates", (2 * flops + encoder_flops) * cfg.updates_per_step)],
+        # the critics' step every update, the actor's every policy_delay (TD3's; SAC: each)
+        updates=[Part(*upd, "network updates", (1 + 1 / delay) * cfg.updates_per_step)],
     )
