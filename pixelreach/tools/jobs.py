@@ -7,7 +7,9 @@ line naming the path and the fault, and the study summarises the other jobs."""
 
 from __future__ import annotations
 
+import csv
 import functools
+import io
 import json
 import math
 from dataclasses import dataclass, field
@@ -179,6 +181,7 @@ def _read_job(path: Path) -> Job:
         accuracy = results.get("accuracy_last100")
         if not isinstance(accuracy, (int, float)) or isinstance(accuracy, bool):
             raise Damaged(f"{path / 'results.json'}: no accuracy_last100 number")
+        check_episodes(path / "episodes.csv", results.get("episodes"))
         evaluated = path / "eval_clean.json"
         evaluated = load(evaluated) if evaluated.is_file() else None
         if evaluated is not None and not {"reach_rate", "episodes"} <= set(evaluated):
@@ -194,6 +197,30 @@ def _read_job(path: Path) -> Job:
         )
     started = any(path.glob("events.out.tfevents.*"))
     return Job(path, overrides, "unfinished" if started else "not started", recorded=recorded)
+
+
+def check_episodes(path: Path, episodes) -> None:
+    """Damaged where a finished job's episodes.csv (if it has one) is not whole: a row cut
+    short, no newline at its end, or fewer rows than results.json's episodes."""
+    if not path.is_file():
+        return  # a job of a version before it, or one made by hand
+    try:
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as err:
+        raise Damaged(f"{path}: cannot be read ({err})") from None
+    rows = list(csv.reader(io.StringIO(text)))
+    if not rows or not text.endswith("\n"):
+        raise Damaged(f"{path}: truncated (it does not end in a whole row)")
+    width = len(rows[0])
+    short = next((i for i, row in enumerate(rows[1:], 1) if len(row) != width), None)
+    if short is not None:
+        held = len(rows[short])
+        raise Damaged(f"{path}: truncated (row {short} holds {held} of its {width} columns)")
+    if isinstance(episodes, int) and len(rows) - 1 < episodes:
+        raise Damaged(
+            f"{path}: truncated ({len(rows) - 1} rows where results.json counts {episodes} "
+            "episodes)"
+        )
 
 
 def _newer(a: Path, b: Path) -> bool:

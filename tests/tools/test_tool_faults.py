@@ -115,6 +115,8 @@ DAMAGES = {  # name: (file, its content, the fault the line names)
     "broken multirun.yaml": ("multirun.yaml", "hydra: {overrides: [\n", "not YAML"),
     "broken config.yaml": ("1/.hydra/config.yaml", "agent: {gamma: [\n", "not YAML"),
     "eval_clean.json of another kind": ("1/eval_clean.json", '{"rate": 1}', "no reach_rate"),
+    "truncated episodes.csv": ("1/episodes.csv", "episode,outcome\n1,win\n2", "truncated"),
+    "episodes.csv cut in a row": ("1/episodes.csv", "episode,outcome\n1\n", "truncated (row 1"),
 }
 
 
@@ -142,3 +144,17 @@ def test_every_damaged_job_is_named_not_only_the_first(tmp_path, capsys):
     assert study.main([str(sweep)]) == 0
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 2 and "0/results.json" in err[0] and "2/results.json" in err[1], err
+
+
+def test_an_episodes_csv_short_of_the_runs_episodes_is_damaged(tmp_path):
+    sweep = sweep_of_three(tmp_path / "sweep")
+    (sweep / "1" / "results.json").write_text(json.dumps({"accuracy_last100": 0.5, "episodes": 3}))
+    (sweep / "1" / "episodes.csv").write_text("episode,outcome\n1,win\n2,win\n")
+    job = read_job(sweep / "1")
+    assert job.status == "damaged", job
+    assert (
+        job.error
+        == f"{sweep}/1/episodes.csv: truncated (2 rows where results.json counts 3 episodes)"
+    )
+    (sweep / "1" / "episodes.csv").write_text("episode,outcome\n1,win\n2,win\n3,timeout\n")
+    assert read_job(sweep / "1").status == "finished"
