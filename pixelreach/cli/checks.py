@@ -51,6 +51,7 @@ def prepare(argv: list[str]) -> list[str]:
     parsed = parse(overrides)
     try:
         refuse_unknown_keys(parsed)
+        refuse_empty_resume(parsed)
     except checks.ConfigError as err:
         raise Refused(f"bad config: {err}") from None
     if len(overrides) < len(argv):
@@ -149,6 +150,22 @@ def refuse_unknown_keys(parsed) -> None:
         if not is_key(key, kinds):
             value = o.input_line.partition("=")[2] if o.is_sweep_override() else o.value()
             checks.require(key, value, False, unknown_key(key, kinds))
+
+
+def refuse_empty_resume(parsed) -> None:
+    """``train.resume=''`` (or each empty value of a sweep of it) names no run: it would start
+    a new one, which a resume never means."""
+    for o in parsed:
+        if o.key_or_group == "train.resume" and not o.is_delete():
+            values = list(o.sweep_iterator()) if o.is_sweep_override() else [o.value()]
+            for value in (getattr(v, "text", v) for v in values):  # a sweep's quoted strings
+                checks.require(
+                    "train.resume",
+                    value,
+                    not isinstance(value, str) or value.strip() != "",
+                    "names no run: give its directory or checkpoint.pt, or leave train.resume "
+                    "out for a new run",
+                )
 
 
 def check_run_dir(run_dir: Path, cfg: Config, named: frozenset[str]) -> Config | None:

@@ -43,15 +43,17 @@ class EvalConfig:
     checkpoint: str = MISSING
     """A run directory or its checkpoint.pt."""
     episodes: int | None = None
-    """Greedy episodes to run; unset: 100, or every placement of a placement set (with one, at
-    most that many: its first ones)."""
+    """Greedy episodes to run, at most 1,000,000; unset: 100, or every placement of a placement
+    set (with one, at most that many: its first ones)."""
     seed: int = 0
-    """Env seed of the first episode; episode k is reset with seed + k (placements=heldout:
+    """Env seed of the first episode; episode k is reset with seed + k, the last at most
+    SEED_MAX = 2^32 - 1 ("played": the episodes) (placements=heldout:
     the run's train.eval_seed, as its evaluations were)."""
     placements: str = "none"
     """"none" (episode k reset with seed + k), "heldout" (the run's held-out set, played as
     training played it: its train.eval_episodes placements, the seed ignored) or a JSON
-    file of reset-options dicts."""
+    file of reset-options dicts, each checked by the run's task: the keys it reads, finite
+    numbers within the arm's reach."""
     sim_gap: Any = False
     """false (clean arm) | true (the default preset) | a preset: none, mild, default, harsh."""
     epsilon: float = 0.0
@@ -75,7 +77,7 @@ class EvalConfig:
         if self.episodes is not None:
             checks.integer("episodes", self.episodes, 1, MAX_EPISODES)
         played = DEFAULT_EPISODES if self.episodes is None else self.episodes
-        checks.integer("seed", self.seed, 0, SEED_MAX - played + 1)  # episode k: seed + k
+        checks.integer("seed", self.seed, 0, SEED_MAX + 1 - played)  # episode k: seed + k
         checks.require(
             "placements",
             self.placements,
@@ -84,8 +86,12 @@ class EvalConfig:
         )
         gaps = (False, True, "false", "true", *simgap.PRESETS)
         ok = isinstance(self.sim_gap, (bool, str)) and self.sim_gap in gaps
-        presets = ", ".join(simgap.PRESETS)
-        checks.require("sim_gap", self.sim_gap, ok, f"must be false, true or a preset: {presets}")
+        checks.require(
+            "sim_gap",
+            self.sim_gap,
+            ok,
+            f"must be false, true or a preset: {', '.join(simgap.PRESETS)}",
+        )
         checks.within("epsilon", self.epsilon, 0.0, 1.0)
         checks.choice("render", self.render, RENDERS)
         checks.choice("device", self.device, ("auto", "cpu", "cuda"))
