@@ -186,9 +186,17 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
         return _fail(run_dir, str(err), in_sweep, code=sweep.REFUSED, keep=not new)
     except ConfigError as err:  # a resume's own train.* with those the command line named
         return _fail(run_dir, f"bad config: {err}", in_sweep, code=sweep.REFUSED, keep=not new)
-    except OSError as err:  # a full disk, a read-only directory: the last checkpoint stays
+    except OSError as err:  # a full disk, a file size limit: the last checkpoint stays
         where = f" {err.filename}" if err.filename else ""
-        return _fail(run_dir, f"cannot write{where}: {err.strerror or err}", in_sweep, code=1)
+        resumable = (run_dir / checkpoint.FILENAME).exists()
+        return _fail(  # a new run that failed before its first checkpoint: gone, as if stopped
+            run_dir,
+            f"cannot write{where}: {err.strerror or err}"
+            + (f"; resume with train.resume={run_dir}" if resumable else ""),
+            in_sweep,
+            code=1,
+            keep=resumable or not new,
+        )
     except Exception as err:  # a sweep job logs its own failure and lets the others run
         if not in_sweep:
             raise

@@ -97,6 +97,53 @@ def test_evaluate_checks_a_read_only_run_dir_before_playing(tmp_path):
         assert time.perf_counter() - t0 < 60  # refused before 100000 episodes
 
 
+def under_file_size_limit(limit: int, *args: str) -> subprocess.CompletedProcess:
+    """train.py under ``ulimit -f`` of ``limit`` bytes: a longer write fails with EFBIG (the
+    limit's SIGXFSZ ignored, as Python and most shells' children have it)."""
+    import resource
+
+    def limited():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(
+            resource.RLIMIT_FSIZE, (limit, resource.getrlimit(resource.RLIMIT_FSIZE)[1])
+        )
+
+    return subprocess.run(
+        [sys.executable, "train.py", *args], cwd=ROOT, capture_output=True, text=True,
+        timeout=300, preexec_fn=limited,
+    )  # fmt: skip
+
+
+# A first checkpoint of these runs takes ~0.5 MB, each episode after it ~0.13 MB more (replay).
+FIRST_CHECKPOINT_FAILS, SECOND_FAILS = 200_000, 580_000
+
+
+def test_a_write_error_before_the_first_checkpoint_leaves_no_run_dir(tmp_path):
+    run = tmp_path / "run"
+    proc = under_file_size_limit(FIRST_CHECKPOINT_FAILS, *TINY, f"hydra.run.dir={run}")
+    assert proc.returncode == 1, proc.stderr
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and "file size limit (ulimit -f)" in lines[0], proc.stderr
+    assert not run.exists()  # as a run stopped before its first checkpoint: free to use again
+
+
+@pytest.mark.slow  # the full disk above keeps the last checkpoint in the default suite
+def test_a_write_error_after_the_first_checkpoint_keeps_the_run_resumable(tmp_path):
+    from pixelreach.cli import resume
+    from pixelreach.training.config import register
+
+    run = tmp_path / "run"
+    args = [*TINY, "train.episodes=3", "train.checkpoint_every=1", f"hydra.run.dir={run}"]
+    proc = under_file_size_limit(SECOND_FAILS, *args)
+    assert proc.returncode == 1, proc.stderr
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].endswith(f"resume with train.resume={run}"), proc.stderr
+    assert checkpoint.load(run)["progress"]["episode"] == 1  # the last good one, whole
+    assert not list(run.glob(".*.part*"))
+    register()
+    resume.check(run)  # a resume of it is accepted
+
+
 # -------------------------------------------------- 13. Gymnasium's time limit
 
 
