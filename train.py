@@ -6,10 +6,15 @@ The same app as the installed `pixelreach-train`; its configs ship in pixelreach
 import signal
 
 if __name__ == "__main__":
-    # Ctrl-C and SIGTERM wait while the libraries load: one landing inside a compiled module's
-    # import can be swallowed or turn into an ImportError. The app takes them once it is up.
+    # The stop signals (pixelreach/training/startup.py) wait from here until the app's handlers
+    # are up: one landing while the libraries load would kill the command with no line, or be
+    # swallowed inside a compiled module's import. Which they are is known once the package is
+    # imported, so every signal waits until then; the others are given back at once.
     if hasattr(signal, "pthread_sigmask"):  # POSIX; Windows has no signal masks
-        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+        before = signal.pthread_sigmask(signal.SIG_BLOCK, signal.valid_signals())
+        from pixelreach.training import startup
+
+        signal.pthread_sigmask(signal.SIG_SETMASK, before | set(startup.SIGNALS))
     from pixelreach.cli.app import train
 
     train()

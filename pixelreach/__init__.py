@@ -2,13 +2,16 @@
 
 import signal as _signal
 
-# Ctrl-C and SIGTERM wait while gymnasium (and numpy under it) loads: one landing inside a
-# compiled module's import can be swallowed, or turn into an ImportError. The mask before comes
-# back after, and a signal that came meanwhile is delivered then. (train.py blocks them itself,
-# from its first line until the app is up.)
+from pixelreach.training.startup import SIGNALS as _STOP_SIGNALS
+
+# The stop signals (Ctrl-C, SIGTERM, SIGHUP, ...) wait while gymnasium (and numpy under it)
+# loads: one landing inside a compiled module's import can be swallowed, or turn into an
+# ImportError. The mask before comes back after, and a signal that came meanwhile is delivered
+# then. (train.py and evaluate.py hold them back themselves, from their first line until the
+# app's handlers are up.)
 _masked = None
 if hasattr(_signal, "pthread_sigmask"):  # POSIX; Windows has no signal masks
-    _masked = _signal.pthread_sigmask(_signal.SIG_BLOCK, {_signal.SIGINT, _signal.SIGTERM})
+    _masked = _signal.pthread_sigmask(_signal.SIG_BLOCK, _STOP_SIGNALS)
 try:
     import gymnasium as gym
     from gymnasium.envs.registration import WrapperSpec

@@ -57,6 +57,7 @@ NOT_RESULTS = (
     "| extension | base class | registry | chosen by |",  # extending.md
     "| preset | gain |",  # lesson-guide.md: the sim gap's presets (pixelreach/env/simgap.py)
     "| port | control | agent | rewards | reported |",  # original.md: other ports, as published
+    "| signal | who sends it | what the run does |",  # checkpoints.md: the stop signals
 )
 
 

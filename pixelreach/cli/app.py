@@ -33,8 +33,9 @@ log = logging.getLogger("pixelreach")
 
 def train() -> None:
     """``pixelreach-train [overrides]``: train (``-m`` sweeps), the report's values by default."""
-    # Ctrl-C and SIGTERM are recorded until the loop's own handler takes over, and acted on
-    # after the imports, after the checks, and before the run starts (training/startup.py).
+    # The stop signals (Ctrl-C, SIGTERM, SIGHUP, ...) are recorded until the loop's own handler
+    # takes over, and acted on after the imports, after the checks, and before the run starts
+    # (training/startup.py).
     startup.install()
     try:
         import hydra
@@ -122,10 +123,10 @@ def run_job(cfg: DictConfig) -> float:
     sweep_dir = Path(to_absolute_path(str(hydra_cfg.sweep.dir)))
     if sweep.JOB.sweep_dir is None:
         sweep.JOB.install(sweep_dir)
-    if sweep.stopped(sweep_dir):
-        return sweep.mark_not_started(run_dir)
-    sweep.JOB.start()
+    sweep.JOB.start()  # a signal from now on is recorded; one before wrote the stop flag
     try:
+        if sweep.stopped(sweep_dir):
+            return sweep.mark_not_started(run_dir)
         return _run(cfg, run_dir, sweep_dir)
     finally:
         sweep.JOB.end()

@@ -1,4 +1,10 @@
-"""Ctrl-C and SIGTERM while a run starts up: recorded, then acted on at safe points.
+"""The stop signals, and what they do while a run starts up: recorded, then acted on at safe
+points.
+
+SIGNALS are every signal that ends a process by default and that a terminal (Ctrl-C, Ctrl-\\, a
+closed terminal's SIGHUP), a scheduler (Slurm's SIGTERM and its early warning, USR1 or USR2 by
+``--signal``; the CPU limit's SIGXCPU) or a user sends: each one stops a command as Ctrl-C does.
+SIGKILL and SIGSTOP cannot be caught; SIGPIPE and SIGXFSZ Python ignores itself (a write fails).
 
 Raising KeyboardInterrupt from the signal handler at whatever instant the signal lands is not
 safe while the libraries load and Hydra composes the config: a library may swallow it (a bare
@@ -12,7 +18,8 @@ from __future__ import annotations
 
 import signal
 
-SIGNALS = (signal.SIGINT, signal.SIGTERM)
+_NAMES = ("SIGHUP", "SIGINT", "SIGQUIT", "SIGTERM", "SIGUSR1", "SIGUSR2", "SIGXCPU")
+SIGNALS = tuple(getattr(signal, name) for name in _NAMES if hasattr(signal, name))  # Windows: 2
 signalled: list[str] = []  # names of the signals received, in order
 
 
@@ -21,8 +28,8 @@ def record(signum, frame) -> None:
 
 
 def install() -> None:
-    """Record SIGINT and SIGTERM from now on (SIGTERM then stops like Ctrl-C), those that
-    train.py held back while the package loaded included."""
+    """Record the stop signals from now on (each then stops like Ctrl-C), those held back while
+    the package loaded included."""
     for sig in SIGNALS:
         signal.signal(sig, record)
     if hasattr(signal, "pthread_sigmask"):  # POSIX; Windows has no signal masks
@@ -40,7 +47,7 @@ def _raise(signum, frame) -> None:
 
 
 def raise_at_once() -> None:
-    """From now on SIGINT and SIGTERM raise KeyboardInterrupt where they land, one recorded
+    """From now on a stop signal raises KeyboardInterrupt where it lands, one recorded
     before first: for a phase that writes nothing until its end (an evaluation)."""
     check()
     for sig in SIGNALS:

@@ -1,4 +1,4 @@
-"""Ctrl-C and SIGTERM once the training loop runs: a flag the loop checks between steps, and the
+"""The stop signals once the training loop runs: a flag the loop checks between steps, and the
 exception that ends a run with a checkpoint written (training/startup.py covers the start-up)."""
 
 from __future__ import annotations
@@ -10,11 +10,11 @@ from pixelreach.training import startup
 
 
 class Interrupted(Exception):
-    """Ctrl-C or SIGTERM: the run stopped after writing a checkpoint."""
+    """A stop signal (Ctrl-C, SIGTERM, ...): the run stopped after writing a checkpoint."""
 
 
 class StopFlag:
-    """Turns SIGINT/SIGTERM into a flag the loop checks between steps, so a checkpoint is never
+    """Turns the stop signals into a flag the loop checks between steps, so a checkpoint is never
     taken halfway through an update. A signal recorded while the run was being set up
     (training/startup.py) is raised as KeyboardInterrupt on entry, once this handler is up."""
 

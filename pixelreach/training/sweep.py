@@ -1,7 +1,8 @@
 """Stopping a sweep as a whole, and its exit status.
 
-Ctrl-C reaches every process of the sweep; a SIGTERM reaches only the multirun parent, which
-passes it on to its job processes as SIGINT. Whoever sees the signal first writes the stop flag
+Ctrl-C (or a closed terminal's SIGHUP) reaches every process of the sweep; a stop signal sent
+to the multirun parent alone (SIGTERM, Slurm's USR1, ..., training/startup.py) is passed on to
+its job processes as SIGINT. Whoever sees the signal first writes the stop flag
 (<sweep dir>/stopped): a running job checkpoints and stops (failed.json, resumable), a job that
 has not started yet writes not_started.json instead of training, and the parent, once the
 launcher has gone through every job, ends with one line and a non-zero exit, as it does when
@@ -48,32 +49,34 @@ def mark_not_started(job_dir: Path) -> float:
 
 class JobSignals:
     """In a job process (reused for several jobs): a signal stops the sweep; during a job's
-    start-up it also interrupts it (once), between jobs it never kills the process, which would
-    break the launcher's pool. The training loop's own handler takes over while it runs."""
+    start-up it is also recorded, to stop that job where its start-up checks (as a single
+    run's, training/startup.py); between jobs it never kills the process, which would break the
+    launcher's pool. The training loop's own handler takes over while it runs. Never raised
+    where it lands: a second signal (a terminal's SIGHUP, then the parent's SIGINT) landing
+    while the job writes its failure would end the job process's task with it."""
 
     def __init__(self):
         self.sweep_dir: Path | None = None
         self.in_job = False
-        self.raised = False
 
     def install(self, sweep_dir: Path) -> None:
         self.sweep_dir = sweep_dir
         for sig in startup.SIGNALS:
             signal.signal(sig, self._on_signal)
-        # a job process starts with SIGINT blocked (SweepEnd): from its first job on it stops
+        # a job process starts with them blocked (SweepEnd): from its first job on it stops
         signal.pthread_sigmask(signal.SIG_UNBLOCK, startup.SIGNALS)
 
     def start(self) -> None:
-        self.in_job, self.raised = True, False
+        startup.signalled.clear()  # one before this job wrote the stop flag, which it reads
+        self.in_job = True
 
     def end(self) -> None:
         self.in_job = False
 
     def _on_signal(self, signum, frame):
         stop(self.sweep_dir, signum)
-        if self.in_job and not self.raised:
-            self.raised = True
-            raise KeyboardInterrupt(signal.Signals(signum).name)
+        if self.in_job:
+            startup.record(signum, frame)
 
 
 JOB = JobSignals()
@@ -125,23 +128,27 @@ class SweepEnd(Callback):
                 with contextlib.suppress(ProcessLookupError):
                     os.kill(pid, signal.SIGINT)
 
-        def wait_for_sigint():
+        def wait_for_a_signal():
             while True:
-                stop_all(signal.sigwait({signal.SIGINT}))
+                stop_all(signal.sigwait(startup.SIGNALS))
 
-        # SIGINT, sent to the group (Ctrl-C) or to this process alone, stops the sweep at any
-        # instant: a thread waits for it here. It is blocked in every other thread, and so in
-        # the job processes started from here (a blocked signal survives exec) until their
-        # first job takes it (JobSignals.install): an idle job process, which Ctrl-C would
-        # kill and so break the launcher's pool, never sees it; a job starting late finds the
-        # stop flag written. A handler, not SIG_IGN: an ignored signal is dropped unseen.
-        signal.signal(signal.SIGINT, stop_all)
-        signal.signal(signal.SIGTERM, stop_all)
-        # The standard library's resource tracker unblocks SIGINT after it starts (Python
-        # 3.11): started now, before the block, it never starts again to undo it.
+        # A stop signal, sent to the group (Ctrl-C, SIGHUP) or to this process alone, stops
+        # the sweep at any instant: a thread waits for it here. They are blocked in every other
+        # thread, and so in the job processes started from here (a blocked signal survives
+        # exec) until their first job takes them (JobSignals.install): an idle job process,
+        # which the signal would kill and so break the launcher's pool, never sees one; a job
+        # starting late finds the stop flag written. A handler, not SIG_IGN: an ignored signal
+        # is dropped unseen; and one landing in a thread started before the block runs it.
+        for sig in startup.SIGNALS:
+            signal.signal(sig, stop_all)
+        signal.pthread_sigmask(signal.SIG_BLOCK, startup.SIGNALS)
+        # The standard library's resource tracker, shared by the job processes, ignores SIGINT
+        # and SIGTERM, and takes the others blocked from here (a closed terminal's SIGHUP would
+        # kill it); started, it unblocks SIGINT and SIGTERM here (Python 3.11), so the block
+        # is made again. Running now, it never starts again to undo it.
         resource_tracker.ensure_running()
-        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-        threading.Thread(target=wait_for_sigint, name="sweep-sigint", daemon=True).start()
+        signal.pthread_sigmask(signal.SIG_BLOCK, startup.SIGNALS)
+        threading.Thread(target=wait_for_a_signal, name="sweep-signals", daemon=True).start()
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         sweep_dir = Path(str(config.hydra.sweep.dir))

@@ -1,14 +1,17 @@
 """A signal at any instant, swept over the delay from start: train, a sweep, evaluate.
 
 Whatever phase the signal lands in (the imports, composing, the preflight, a long update,
-training, the held-out evaluation, the videos, a sweep between jobs), the command ends with one
-line and a non-zero exit, or had already finished; and its directory can be resumed or used
-again. The default suite sends a few delays; the slow suite sweeps many.
+training, the held-out evaluation, the videos, a sweep between jobs), and whichever stop signal
+it is (training/startup.py: a terminal's HUP, INT and QUIT, a scheduler's TERM, USR1, USR2 and
+XCPU), the command ends with one line and a non-zero exit, or had already finished; its
+directory can be resumed or used again, and no process of it is left. The default suite sends
+a few delays and signals; the slow suite sweeps many of each.
 """
 
 from __future__ import annotations
 
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -30,9 +33,43 @@ SWEEP = ["-m", "+experiment=debug", "train.episodes=2", "env.max_steps=10",
          "train.video_episodes=0", "seed=0,1,2"]  # fmt: skip
 
 
-def signalled(delay: float, *args: str, group: bool = False) -> tuple[int, list[str]]:
-    """Run ``args`` (train.py or evaluate.py and its overrides), SIGINT it after ``delay`` s:
-    its exit status and the lines of its stderr that are not logging."""
+# What docs/checkpoints.md promises: every signal that ends a process by default and that a
+# terminal, a scheduler or a user sends. Those but SIGINT (these tests' own) and SIGTERM (round
+# 2's) are the others.
+PROMISED = ["SIGHUP", "SIGINT", "SIGQUIT", "SIGTERM", "SIGUSR1", "SIGUSR2", "SIGXCPU"]
+OTHERS = [name for name in PROMISED if name not in ("SIGINT", "SIGTERM")]
+
+
+def slow_but(cheap: str, names: list[str] = OTHERS) -> list:
+    """``names`` as parameters, all but ``cheap`` in the slow suite only."""
+    return [n if n == cheap else pytest.param(n, marks=pytest.mark.slow) for n in names]
+
+
+def left_in_group(pgid: int, grace: float = 10.0) -> list[str]:
+    """The processes of group ``pgid`` still there ``grace`` s after its leader ended (a job
+    process of a sweep left training, a writer's helper), as ``<pid> <name>``."""
+    deadline = time.time() + grace
+    while True:
+        found = []
+        for stat in Path("/proc").glob("[0-9]*/stat"):
+            try:
+                name, rest = stat.read_text().rsplit(")", 1)
+            except OSError:
+                continue
+            fields = rest.split()
+            if int(fields[2]) == pgid and fields[0] != "Z":  # a zombie is only a record
+                found.append(f"{stat.parent.name} {name.split('(', 1)[1]}")
+        if not found or time.time() > deadline:
+            return found
+        time.sleep(0.1)
+
+
+def signalled(
+    delay: float, *args: str, group: bool = False, sig: str = "SIGINT"
+) -> tuple[int, list[str]]:
+    """Run ``args`` (train.py or evaluate.py and its overrides), send it ``sig`` after
+    ``delay`` s (to its whole process group with ``group``): its exit status and the lines of
+    its stderr that are not logging, once no process of it is left."""
     proc = subprocess.Popen(
         [sys.executable, *args],
         cwd=ROOT,
@@ -43,13 +80,12 @@ def signalled(delay: float, *args: str, group: bool = False) -> tuple[int, list[
     )
     time.sleep(delay)
     if proc.poll() is None:
-        if group:  # Ctrl-C reaches the whole group
-            import os
-
-            os.killpg(proc.pid, signal.SIGINT)
+        if group:  # Ctrl-C (or a closed terminal) reaches the whole group
+            os.killpg(proc.pid, getattr(signal, sig))
         else:
-            proc.send_signal(signal.SIGINT)
+            proc.send_signal(getattr(signal, sig))
     _, err = proc.communicate(timeout=300)
+    assert left_in_group(proc.pid) == [], err
     lines = [line for line in err.splitlines() if line.strip() and "][pixelreach][" not in line]
     return proc.returncode, lines
 
@@ -70,16 +106,16 @@ def check_usable(run: Path) -> None:
         checks.prepare([*TRAIN, f"hydra.run.dir={run}"])
 
 
-def train_case(tmp_path: Path, delay: float, args=TRAIN) -> None:
+def train_case(tmp_path: Path, delay: float, args=TRAIN, sig: str = "SIGINT") -> None:
     run = tmp_path / f"run_{delay}"
-    code, lines = signalled(delay, "train.py", *args, f"hydra.run.dir={run}")
+    code, lines = signalled(delay, "train.py", *args, f"hydra.run.dir={run}", sig=sig)
     check_stopped_or_finished(code, lines, (run / "results.json").is_file())
     check_usable(run)
 
 
-def evaluate_case(run: Path, delay: float) -> None:
+def evaluate_case(run: Path, delay: float, sig: str = "SIGINT") -> None:
     before = sorted(p.name for p in run.iterdir())
-    code, lines = signalled(delay, "evaluate.py", f"checkpoint={run}", "episodes=30")
+    code, lines = signalled(delay, "evaluate.py", f"checkpoint={run}", "episodes=30", sig=sig)
     written = sorted(p.name for p in run.iterdir())
     check_stopped_or_finished(code, lines, "eval_clean.json" in written)
     if code != 0:
@@ -89,9 +125,11 @@ def evaluate_case(run: Path, delay: float) -> None:
         (run / "eval_clean.json").unlink()
 
 
-def sweep_case(tmp_path: Path, delay: float) -> None:
+def sweep_case(tmp_path: Path, delay: float, sig: str = "SIGINT", group: bool = True) -> None:
     sweep = tmp_path / f"sweep_{delay}"
-    code, lines = signalled(delay, "train.py", *SWEEP, f"hydra.sweep.dir={sweep}", group=True)
+    code, lines = signalled(
+        delay, "train.py", *SWEEP, f"hydra.sweep.dir={sweep}", group=group, sig=sig
+    )
     jobs = sorted(p for p in sweep.glob("*_*") if p.is_dir()) if sweep.is_dir() else []
     check_stopped_or_finished(
         code, lines, len(jobs) == 3 and all((j / "results.json").is_file() for j in jobs)
@@ -152,3 +190,42 @@ def test_every_delay_evaluate(trained, delay):
 @pytest.mark.parametrize("delay", [1.0, 3.0, 4.0, 6.0, 7.0, 8.0, 9.0, 11.0])
 def test_every_delay_sweep(tmp_path, delay):
     sweep_case(tmp_path, delay)
+
+
+# The other stop signals: each is honoured as SIGINT and SIGTERM are, in every command. The
+# default suite sends one of them to each command; the slow suite every one, at several delays.
+
+
+@pytest.mark.parametrize("sig", slow_but("SIGHUP"))
+def test_every_stop_signal_while_training_is_one_line_and_leaves_a_usable_dir(tmp_path, sig):
+    train_case(tmp_path, 4.5, sig=sig)
+
+
+@pytest.mark.parametrize("sig", slow_but("SIGUSR1"))
+def test_every_stop_signal_to_evaluate_is_one_line_and_writes_nothing(trained, sig):
+    evaluate_case(trained, 4.0, sig=sig)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", OTHERS)
+@pytest.mark.parametrize("delay", [0.3, 2.5, 6.5])
+def test_every_stop_signal_at_every_delay_train(tmp_path, sig, delay):
+    train_case(tmp_path, delay, sig=sig)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", OTHERS)
+@pytest.mark.parametrize("delay", [0.5, 3.0])
+def test_every_stop_signal_at_every_delay_evaluate(trained, sig, delay):
+    evaluate_case(trained, delay, sig=sig)
+
+
+# To the parent alone, as a scheduler or a user sends it; a terminal's HUP and QUIT to the group.
+SWEEP_CASES = [(sig, False) for sig in OTHERS] + [("SIGHUP", True), ("SIGQUIT", True)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig, group", SWEEP_CASES)
+@pytest.mark.parametrize("delay", [3.0, 8.0])
+def test_every_stop_signal_at_every_delay_sweep(tmp_path, sig, group, delay):
+    sweep_case(tmp_path, delay, sig=sig, group=group)

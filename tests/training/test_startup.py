@@ -1,6 +1,7 @@
 """Signals during start-up are recorded, not raised mid-library, and stop the run untrained."""
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -14,7 +15,7 @@ from pixelreach.training.loop import StopFlag
 
 @pytest.fixture
 def recording(monkeypatch):
-    old = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
+    old = {sig: signal.getsignal(sig) for sig in startup.SIGNALS}
     monkeypatch.setattr(startup, "signalled", [])
     startup.install()
     yield
@@ -85,3 +86,18 @@ def test_a_signal_while_the_package_imports_gymnasium_lands_after_that_import():
         [sys.executable, "-c", IMPORT_INTERRUPTED], capture_output=True, text=True, timeout=120
     )
     assert child.stdout.strip() == "after", child.stderr
+
+
+def test_every_signal_a_terminal_or_a_scheduler_sends_is_a_stop_signal():
+    from .test_signals import PROMISED
+
+    assert [signal.Signals(s).name for s in startup.SIGNALS] == PROMISED
+
+
+def test_the_docs_say_what_each_stop_signal_does():
+    from .conftest import ROOT
+
+    page = (ROOT / "docs" / "checkpoints.md").read_text()
+    rows = re.findall(r"(?m)^\| (SIG[A-Z0-9, ]+) \|", page)
+    named = {name.strip() for row in rows for name in row.split(",")}
+    assert {signal.Signals(s).name for s in startup.SIGNALS} | {"SIGKILL"} == named

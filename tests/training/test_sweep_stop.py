@@ -1,5 +1,6 @@
-"""A sweep stops as a whole: Ctrl-C to its process group or SIGTERM to the multirun parent
-checkpoints every running job, marks every job not started, and exits non-zero in one line."""
+"""A sweep stops as a whole: Ctrl-C (or a closed terminal's SIGHUP) to its process group, or any
+stop signal to the multirun parent alone, checkpoints every running job, marks every job not
+started, exits non-zero in one line, and leaves no job process behind."""
 
 from __future__ import annotations
 
@@ -15,6 +16,8 @@ import pytest
 
 from pixelreach.tools.study import summarise
 from pixelreach.training import sweep as sweeps
+
+from .test_signals import OTHERS, left_in_group
 
 ROOT = Path(__file__).resolve().parents[2]
 # Four jobs two at a time, each long enough to be running when the signal comes.
@@ -33,11 +36,17 @@ def start_sweep(sweep: Path) -> subprocess.Popen:
     )
 
 
+# A signal sent to the group, or to the parent alone (which passes it on to its jobs).
+HOW = [("SIGINT", "group"), ("SIGHUP", "parent"), ("SIGTERM", "parent"), ("SIGHUP", "group")]
+HOW += [(sig, "parent") for sig in OTHERS if sig != "SIGHUP"]
+CHEAP = {("SIGINT", "group"), ("SIGHUP", "parent")}
+
+
 @pytest.mark.parametrize(
-    "how",
-    ["ctrl-c to the group", pytest.param("sigterm to the parent", marks=pytest.mark.slow)],
+    "sig, to",
+    [how if how in CHEAP else pytest.param(*how, marks=pytest.mark.slow) for how in HOW],
 )
-def test_a_signal_stops_the_whole_sweep(how, tmp_path):
+def test_a_signal_stops_the_whole_sweep(sig, to, tmp_path):
     sweep = tmp_path / "sweep"
     proc = start_sweep(sweep)
     deadline = time.time() + 180
@@ -45,11 +54,12 @@ def test_a_signal_stops_the_whole_sweep(how, tmp_path):
         assert proc.poll() is None, proc.communicate()
         assert time.time() < deadline
         time.sleep(0.05)
-    if how == "ctrl-c to the group":
-        os.killpg(proc.pid, signal.SIGINT)
+    if to == "group":
+        os.killpg(proc.pid, getattr(signal, sig))
     else:
-        proc.send_signal(signal.SIGTERM)
+        proc.send_signal(getattr(signal, sig))
     _, err = proc.communicate(timeout=180)
+    assert left_in_group(proc.pid) == []  # no job process left training
     assert proc.returncode == 130, err
     lines = [line for line in err.splitlines() if line.startswith("error: ")]
     assert lines == [lines[0]] and "jobs failed" not in lines[0], err
