@@ -10,6 +10,7 @@ a few delays and signals; the slow suite sweeps many of each.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -47,7 +48,8 @@ def slow_but(cheap: str, names: list[str] = OTHERS) -> list:
 
 def left_in_group(pgid: int, grace: float = 10.0) -> list[str]:
     """The processes of group ``pgid`` still there ``grace`` s after its leader ended (a job
-    process of a sweep left training, a writer's helper), as ``<pid> <name>``."""
+    process of a sweep left training, a writer's helper), as ``<pid> <name>``; then killed, so
+    that a failing test leaves none behind either."""
     deadline = time.time() + grace
     while True:
         found = []
@@ -59,6 +61,9 @@ def left_in_group(pgid: int, grace: float = 10.0) -> list[str]:
             fields = rest.split()
             if int(fields[2]) == pgid and fields[0] != "Z":  # a zombie is only a record
                 found.append(f"{stat.parent.name} {name.split('(', 1)[1]}")
+        if found and time.time() > deadline:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(pgid, signal.SIGKILL)
         if not found or time.time() > deadline:
             return found
         time.sleep(0.1)
