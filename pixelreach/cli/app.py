@@ -33,8 +33,9 @@ log = logging.getLogger("pixelreach")
 
 def train() -> None:
     """``pixelreach-train [overrides]``: train (``-m`` sweeps), the report's values by default."""
-    # Ctrl-C and SIGTERM are recorded until the loop's own handler takes over, and acted on
-    # after the imports, after the checks, and before the run starts (training/startup.py).
+    # The stop signals (Ctrl-C, SIGTERM, SIGHUP, ...) are recorded until the loop's own handler
+    # takes over, and acted on after the imports, after the checks, and before the run starts
+    # (training/startup.py).
     startup.install()
     try:
         import hydra
@@ -132,10 +133,10 @@ def run_job(cfg: DictConfig) -> float:
     sweep_dir = Path(to_absolute_path(str(hydra_cfg.sweep.dir)))
     if sweep.JOB.sweep_dir is None:
         sweep.JOB.install(sweep_dir)
-    if sweep.stopped(sweep_dir):
-        return sweep.mark_not_started(run_dir)
-    sweep.JOB.start()
+    sweep.JOB.start()  # a signal from now on is recorded; one before wrote the stop flag
     try:
+        if sweep.stopped(sweep_dir):
+            return sweep.mark_not_started(run_dir)
         return _run(cfg, run_dir, sweep_dir)
     finally:
         sweep.JOB.end()
@@ -196,9 +197,17 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
         return _fail(run_dir, str(err), in_sweep, code=sweep.REFUSED, keep=not new)
     except ConfigError as err:  # a resume's own train.* with those the command line named
         return _fail(run_dir, f"bad config: {err}", in_sweep, code=sweep.REFUSED, keep=not new)
-    except OSError as err:  # a full disk, a read-only directory: the last checkpoint stays
+    except OSError as err:  # a full disk, a file size limit: the last checkpoint stays
         where = f" {err.filename}" if err.filename else ""
-        return _fail(run_dir, f"cannot write{where}: {err.strerror or err}", in_sweep, code=1)
+        resumable = (run_dir / checkpoint.FILENAME).exists()
+        return _fail(  # a new run that failed before its first checkpoint: gone, as if stopped
+            run_dir,
+            f"cannot write{where}: {err.strerror or err}"
+            + (f"; resume with train.resume={run_dir}" if resumable else ""),
+            in_sweep,
+            code=1,
+            keep=resumable or not new,
+        )
     except Exception as err:  # a sweep job logs its own failure and lets the others run
         if not in_sweep:
             raise
