@@ -46,11 +46,13 @@ nav:
   - Checkpoints, resume and bad input: checkpoints.md
   - Extending: extending.md
   - Results:
-      - The report reproduced: results-report.md
+      - The report's claims, and each fix's worth: results-report.md
       - The reproduction, generated: reproduction.md
       - The learning-rate study: lr_study.md
       - Harder tasks, held-out: results-heldout.md
       - The 2-D field: task2d.md
+      - The 2-D field, the report's cameras and components: task2d-components.md
+      - SAC and TD3 from pixels: results-sac-pixels.md
       - The lesson: lesson-guide.md
       - The lesson, measured: lesson.md
       - Reward modes: reward_modes.md
@@ -60,4 +62,7 @@ nav:
       - Architecture: architecture.md
       - The port, in detail: how-it-is-built.md
   - Contributing: contributing.md
+  - History:
+      - SAC from pixels, how the presets got here: history-sac-pixels.md
+      - The 2-D field's first pixel runs: history-2d.md
   - API: api.md
