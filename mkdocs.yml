@@ -65,4 +65,5 @@ nav:
   - History:
       - SAC from pixels, how the presets got here: history-sac-pixels.md
       - The 2-D field's first pixel runs: history-2d.md
+      - Earlier measurements: history.md
   - API: api.md
