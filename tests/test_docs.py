@@ -119,3 +119,181 @@ def test_a_marked_table_without_data_is_an_error(tmp_path, monkeypatch):
     monkeypatch.setattr(tables, "pages", lambda: [page])
     with pytest.raises(FileNotFoundError, match="no-such-table"):
         tables.refresh(check=True)
+
+
+# --- The site's shape: short pages, one title each, links to sections that are there. ---
+
+PAGE_LINES = 300
+
+
+def doc_pages() -> list[Path]:
+    return sorted((ROOT / "docs").glob("*.md"))
+
+
+def title(text: str) -> str | None:
+    return (found := re.search(r"(?m)^# (.+)$", text)) and found.group(1).strip()
+
+
+def slug(heading: str) -> str:
+    """The anchor Python-Markdown's toc gives a heading (its slugify, on the text unmarked)."""
+    text = re.sub(r"\[([^\]]*)\]\([^)]*\)", r"\1", heading)  # a link keeps its text
+    text = re.sub(r"[`*]", "", text)
+    text = text.encode("ascii", "ignore").decode()
+    text = re.sub(r"[^\w\s-]", "", text).strip().lower()
+    return re.sub(r"[-\s]+", "-", text)
+
+
+def anchors(text: str) -> set[str]:
+    text = re.sub(r"(?ms)^```.*?^```", "", text)  # a '#' in a code block is no heading
+    return {slug(h) for h in re.findall(r"(?m)^#{1,6} (.+?)\s*#*$", text)}
+
+
+def broken_section_links(pages: list[Path]) -> list[str]:
+    """Every relative link to `page.md#anchor` or `#anchor` whose heading is not on that page."""
+    broken = []
+    for page in pages:
+        text = page.read_text()
+        prose = re.sub(r"(?ms)^```.*?^```", "", text)
+        for target, anchor in re.findall(r"\]\(([^)#\s:]*)#([^)\s]+)\)", prose):
+            linked = (page.parent / target).resolve() if target else page
+            if not linked.exists() or anchor not in anchors(linked.read_text()):
+                broken.append(f"{page.name}: {target}#{anchor}")
+    return broken
+
+
+def test_no_page_is_over_the_limit():
+    assert [p.name for p in doc_pages() if len(p.read_text().splitlines()) > PAGE_LINES] == []
+
+
+def test_every_page_has_one_title_of_its_own():
+    titles = [title(p.read_text()) for p in doc_pages()]
+    assert None not in titles and sorted({t for t in titles if titles.count(t) > 1}) == []
+
+
+def test_every_link_to_a_section_finds_its_heading():
+    assert broken_section_links([*doc_pages(), ROOT / "README.md"]) == []
+
+
+def test_a_link_to_a_missing_section_and_a_repeated_title_are_caught(tmp_path):
+    (tmp_path / "a.md").write_text(
+        "# A\n\n## The `reach_sac` preset (5 seeds)\n\nSee [b](b.md#gone).\n"
+    )
+    (tmp_path / "b.md").write_text("# A\n\n[a](a.md#the-reach_sac-preset-5-seeds), [here](#gone)\n")
+    pages = sorted(tmp_path.glob("*.md"))
+    assert broken_section_links(pages) == ["a.md: b.md#gone", "b.md: #gone"]
+    assert [title(p.read_text()) for p in pages] == ["A", "A"]
+
+
+# --- Verdicts against their tables: a difference claimed where the seeds' ranges overlap, none
+# claimed where ranges can only leave it unsettled, or a minute bound that a run exceeds. ---
+
+DIFFERENCE = re.compile(r"\b(helps|helped|buys)\b", re.I)
+NONE = re.compile(
+    r"\b(makes?|made) no difference|\bchange[sd]? nothing|\b(buys|helps) nothing|\bno difference",
+    re.I,
+)
+HEDGED = re.compile(r"overlap|not settled|do not (establish|settle)|cannot be told", re.I)
+BOUND = re.compile(r"(\d+)-minute (bound|target|limit)", re.I)
+RANGE = re.compile(r"^(?:-?[\d.]+ \()?(-?[\d.]+) ?[–-] ?(-?[\d.]+)\)?$")
+BLOCK = re.compile(
+    r"<!-- table:([\w-]+) -->\n(.*?)<!-- /table:\1 -->\n(.*?)(?=^#|<!-- table:|\Z)", re.S | re.M
+)
+
+
+def table_rows(block: str) -> tuple[list[str], list[list[str]]]:
+    lines = [line for line in block.splitlines() if line.startswith("|")]
+    cells = [[c.strip() for c in line.strip("|").split("|")] for line in lines]
+    return (cells[0], cells[2:]) if len(cells) > 2 else ([], [])
+
+
+def span(cell: str) -> tuple[float, float] | None:
+    found = RANGE.match(cell.replace("*", ""))
+    return found and (float(found.group(1)), float(found.group(2)))
+
+
+def top(cell: str) -> float:
+    """A cell's largest figure: a range's top, a plain number itself, else 0."""
+    found = span(cell)
+    return found[1] if found else float(cell) if re.fullmatch(r"[\d.]+", cell) else 0.0
+
+
+def label(row: list[str]) -> str:
+    return re.sub(r"\(.*?\)|`", "", row[0]).strip().lower()
+
+
+def compared_rows(sentence: str, rows: list[list[str]]) -> list[list[str]]:
+    """The rows a sentence names by their first cell; a two-row table's two rows otherwise."""
+    named = [r for r in rows if len(label(r)) >= 3 and label(r) in sentence.lower()]
+    ranged = [r for r in rows if any(span(c) for c in r[1:])]
+    return named if len(named) >= 2 else ranged if len(ranged) == 2 else []
+
+
+def overlaps(a: list[str], b: list[str]) -> list[bool]:
+    pairs = [(span(x), span(y)) for x, y in zip(a[1:], b[1:], strict=False)]
+    return [x[0] <= y[1] and y[0] <= x[1] for x, y in pairs if x and y]
+
+
+def verdict_faults(text: str) -> list[str]:
+    faults = []
+    for name, block, prose in BLOCK.findall(text):
+        header, rows = table_rows(block)
+        if not rows:
+            continue
+        prose = re.sub(r"\s+", " ", re.sub(r"(?ms)^```.*?^```", "", prose))
+        for sentence in re.split(r"(?<=[.;:])\s+(?=[A-Z*(`])", prose):
+            bound = BOUND.search(sentence)
+            if bound and re.search(r"\bholds\b", sentence):
+                minutes = [i for i, h in enumerate(header) if "minute" in h]
+                worst = max((top(r[i]) for r in rows for i in minutes), default=0.0)
+                if worst > float(bound.group(1)):
+                    faults.append(f"{name}: {sentence[:90]}")
+                continue
+            pair = compared_rows(sentence, rows)
+            if len(pair) < 2:
+                continue
+            apart = overlaps(pair[0], pair[1])
+            # "no difference": overlapping ranges leave it unsettled, parted ones refute it
+            if NONE.search(sentence):
+                if apart and "not settled" not in sentence:
+                    faults.append(f"{name}: {sentence[:90]}")
+            elif (
+                DIFFERENCE.search(sentence) and apart and all(apart) and not HEDGED.search(sentence)
+            ):
+                faults.append(f"{name}: {sentence[:90]}")
+    return faults
+
+
+def test_no_verdict_beside_a_table_says_more_than_its_ranges():
+    faults = [f"{p.name}: {f}" for p in doc_pages() for f in verdict_faults(p.read_text())]
+    assert faults == []
+
+
+TWO_ROWS = """<!-- table:t -->
+| cameras | held-out reach, median (range) | minutes a run |
+|---|---|---|
+| side only | 0.28 (0.20–0.40) | 12–31 |
+| side + top | 0.56 (0.20–0.60) | 16–42 |
+<!-- /table:t -->
+"""
+
+
+@pytest.mark.parametrize(
+    ("prose", "faulty"),
+    [
+        ("The top camera helps training.", True),
+        ("The top camera helps, but the ranges overlap.", False),
+        ("The ranges overlap, so the top camera makes no difference.", True),
+        ("Whether the top camera makes no difference is not settled.", False),
+        ("So the 20-minute bound holds at this budget.", True),
+        ("So the 45-minute bound holds at this budget.", False),
+    ],
+)
+def test_a_verdict_its_table_contradicts_is_caught(prose, faulty):
+    assert bool(verdict_faults(TWO_ROWS + "\n" + prose + "\n")) is faulty
+
+
+def test_no_difference_where_the_ranges_part_is_caught():
+    parted = TWO_ROWS.replace("0.56 (0.20–0.60)", "0.70 (0.60–0.80)")
+    assert verdict_faults(parted + "\nThe top camera makes no difference, not settled.\n") == []
+    assert verdict_faults(parted + "\nThe top camera makes no difference.\n")
+    assert verdict_faults(parted + "\nThe top camera helps.\n") == []
