@@ -88,21 +88,38 @@ def evaluate_main() -> None:
 
 
 def check_evaluate(argv: list[str]) -> None:
-    """evaluate.py's overrides compose (a type, an unknown key), or Refused in one line where
-    Hydra's own message spans several. Its schema must be registered first."""
+    """evaluate.py's overrides compose (a type, an unknown key), under any of Hydra's flags, or
+    Refused in one line where Hydra's own message spans several. Its schema must be registered
+    first."""
+    import difflib
+
     from hydra import compose, initialize_config_module
     from hydra.errors import HydraException
+    from omegaconf import OmegaConf
 
-    from pixelreach.cli.checks import Refused, one_line, parse
+    from pixelreach.cli import refusal
+    from pixelreach.training.evaluate import EvalConfig
 
-    if any(a.startswith("-") for a in argv):
-        return  # --help, --cfg ...: Hydra's own options
-    parse(argv)
+    args = refusal.hydra_args(argv)
+    if any(getattr(args, flag) for flag in refusal.HYDRA_ONLY):
+        return  # another config, a completion query: Hydra's own
+    keys = list(OmegaConf.structured(EvalConfig))
+    parsed = refusal.parse(args.overrides)
+    for o in parsed:
+        key = o.key_or_group
+        if key not in keys and key.split(".")[0].split("/")[0] != "hydra":
+            near = difflib.get_close_matches(key, keys, n=1, cutoff=0.8)
+            hint = f"; did you mean {near[0]}?" if near else ""
+            raise refusal.Refused(
+                f"bad config: {o.input_line} is not a key of evaluate{hint} "
+                f"({refusal.called_as()} --help lists them)"
+            )
+    refusal.refuse_deletions(parsed, lambda key: None, lambda key: False)
     try:
         with initialize_config_module("pixelreach.conf", version_base="1.3"):
-            compose("evaluate", overrides=argv)
+            compose("evaluate", overrides=list(args.overrides))
     except HydraException as err:
-        raise Refused(f"bad config: {one_line(err)}") from None
+        raise refusal.Refused(f"bad config: {refusal.one_line(err)}") from None
 
 
 def run_job(cfg: DictConfig) -> float:

@@ -14,7 +14,6 @@ import math
 import os
 import re
 import shutil
-import sys
 from importlib import resources
 from pathlib import Path
 
@@ -26,34 +25,48 @@ from omegaconf import DictConfig, OmegaConf, open_dict
 from pixelreach import checks
 from pixelreach.agent import AGENTS
 from pixelreach.cli import resume
+from pixelreach.cli.refusal import (  # noqa: F401  (Refused, refuse, parse: this module's API)
+    HYDRA_ONLY,
+    Refused,
+    hydra_args,
+    one_line,
+    parse,
+    refuse,
+    refuse_deletions,
+    shows_only,
+    with_overrides,
+)
 from pixelreach.training import agents
 from pixelreach.training.checkpoint import CheckpointError
 from pixelreach.training.config import (
-    UNKNOWN,
     Config,
     is_key,
+    is_node,
     register,
     structured,
     unknown_key,
     validate,
 )
 
-MULTIRUN = ("-m", "--multirun")
+ROOT = resources.files("pixelreach.conf")  # the config groups are its folders
 
 
 def prepare(argv: list[str]) -> list[str]:
-    """``argv`` to hand to Hydra (with the run directory pinned), or Refused."""
-    if any(a.startswith("-") and a not in MULTIRUN for a in argv):
-        return argv  # --cfg, --help, --config-name ...: Hydra's own options, its own checks
-    overrides = [a for a in argv if a not in MULTIRUN]
+    """``argv`` to hand to Hydra (with the run directory pinned), or Refused. Under every flag
+    (``--cfg``, ``--info``, ``--help``, ``-m``) the overrides are checked as a run's are; the
+    flags that print run nothing, so they get no run directory."""
     if os.environ.get("HYDRA_FULL_ERROR") == "1":
         return argv  # the way to Hydra's own messages, each with its full trace
+    args = hydra_args(argv)
+    if any(getattr(args, flag) for flag in HYDRA_ONLY):
+        return argv  # another config, a completion query: Hydra's own checks
+    overrides = list(args.overrides)
     parsed = parse(overrides)
     try:
         refuse_unknown_keys(parsed)
     except checks.ConfigError as err:
         raise Refused(f"bad config: {err}") from None
-    if len(overrides) < len(argv):
+    if args.multirun:
         check_sweep(overrides, parsed)
         return argv  # each job validates itself and the sweep reports the failures
     # A resume takes only train.*, device and hydra.* from its command line: its other keys
@@ -64,14 +77,18 @@ def prepare(argv: list[str]) -> list[str]:
         cfg = composed(overrides)  # a new run (train.resume=null is one)
     run_dir = Path(str(cfg.hydra.run.dir)).expanduser()
     typed = validated(cfg)
+    if shows_only(args):
+        return argv
     try:
         saved = check_run_dir(run_dir, typed, resume.named_train_keys(overrides))
     except OSError as err:  # a name too long, a folder that cannot be read
         raise Refused(cannot_use("hydra.run.dir", run_dir, err)) from None
-    if saved is not None:
-        argv = resumed_overrides(overrides, parsed, saved)
+    if saved is not None:  # a resume: the run's own config, but for what it takes from here
+        kept = resumed_overrides(overrides, parsed, saved)
+        argv, overrides = with_overrides(argv, overrides, kept), kept
     claim(run_dir)
-    return [*argv, f"hydra.run.dir={quote(str(run_dir.resolve()))}"]
+    pin = f"hydra.run.dir={quote(str(run_dir.resolve()))}"
+    return with_overrides(argv, overrides, [*overrides, pin])
 
 
 def resumed_overrides(overrides: list[str], parsed: list, saved: Config) -> list[str]:
@@ -132,7 +149,7 @@ def validated(cfg: DictConfig) -> Config:
 
 def refuse_unknown_keys(parsed) -> None:
     """A key the schema lacks, however it is spelled (``agent.gama=``, ``+agent.gama=``)."""
-    groups = {p.name for p in resources.files("pixelreach.conf").iterdir() if p.is_dir()}
+    groups = {p.name for p in ROOT.iterdir() if p.is_dir()}
     groups.add("agent")  # its choices are the agent registry's, stored by config.register
     # Without agent=, a preset (+experiment=reach_sac) may choose any agent: a key of none is
     # refused here, and the composed config checks the rest against the agent it has.
@@ -149,6 +166,18 @@ def refuse_unknown_keys(parsed) -> None:
         if not is_key(key, kinds):
             value = o.input_line.partition("=")[2] if o.is_sweep_override() else o.value()
             checks.require(key, value, False, unknown_key(key, kinds))
+    refuse_deletions(
+        parsed, lambda key: group_options(key, groups), lambda key: is_node(key, kinds)
+    )
+
+
+def group_options(key: str, groups: set[str]) -> list[str] | None:
+    """The options of config group ``key`` (the agents, or its YAML files); None for a key."""
+    if key == "agent":
+        return list(agents.kinds())
+    if key not in groups:
+        return None
+    return sorted(p.name[:-5] for p in (ROOT / key).iterdir() if p.name.endswith(".yaml"))
 
 
 def check_run_dir(run_dir: Path, cfg: Config, named: frozenset[str]) -> Config | None:
@@ -206,35 +235,6 @@ def quote(path: str) -> str:
     return "'" + path.replace("\\", "\\\\").replace("'", "\\'") + "'"
 
 
-def refuse(err: Refused) -> None:
-    print(f"error: {err}", file=sys.stderr)
-    sys.exit(2)
-
-
-class Refused(Exception):
-    """The command cannot run; the message is the one line to print."""
-
-
-def parse(overrides: list[str]) -> list:
-    """Hydra's parse of the overrides, or Refused naming the one it cannot read."""
-    parser = OverridesParser.create()
-    for override in overrides:
-        try:
-            parser.parse_overrides([override])
-        except HydraException as err:
-            reason = str(err).splitlines()[0].strip() if str(err).strip() else "unreadable"
-            fix = "key=value; quote a value with spaces or brackets, 'like this'"
-            key, _, value = override.partition("=")
-            if any(c in value for c in "=,+ []{}()") and not value.startswith(("'", '"')):
-                # a Hydra job folder's name holds = , and +: quoted, it is one value
-                fix = f"key=value; quote a value holding = , + spaces or brackets: {key}='{value}'"
-            if "=" not in override:
-                key = override.lstrip("+~")
-                fix = f"key=value, e.g. {key}=<value> (python train.py --cfg job shows them)"
-            raise Refused(f"bad override {override!r}: {reason}; an override is {fix}") from None
-    return parser.parse_overrides(overrides)
-
-
 def check_sweep(overrides: list[str], parsed: list) -> None:
     """Each value a sweep lists composes (its type, its group option), with the other sweeps
     at their first value: one Hydra cannot merge is refused before any job starts, naming the
@@ -246,6 +246,8 @@ def check_sweep(overrides: list[str], parsed: list) -> None:
             lists[o.input_line] = [f"{o.get_key_element()}={v}" for v in o.sweep_string_iterator()]
     first = [lists[o][0] if o in lists else o for o in overrides]
     total = math.prod(len(c) for c in lists.values())
+    if not lists:  # -m with one job: its overrides compose as a run's
+        check_job_dir(composed(first), first, total)
     for line, choices in lists.items():
         at = overrides.index(line)
         for choice in choices:
@@ -295,7 +297,15 @@ def composed(overrides: list[str]) -> DictConfig:
             given = (o.partition("=")[2] for o in overrides if o.lstrip("+").startswith(f"{key}="))
             value = next(given, None)
             if value is not None:  # else a preset names it: Hydra's own message says which
-                raise Refused(f"bad config: {key}={value} {UNKNOWN}") from None
+                raise Refused(f"bad config: {key}={value} {unknown_key(key)}") from None
+        unlisted = re.search(r"Could not override '([^']+)'\. No match in the defaults", str(err))
+        if unlisted and (ROOT / unlisted.group(1)).is_dir():  # experiment=debug, no +
+            group = unlisted.group(1)
+            line = next((o for o in overrides if o.startswith(f"{group}=")), f"{group}=<option>")
+            raise Refused(
+                f"bad override {line}: {group} is not in the defaults list, so it is added, "
+                f"not overridden: +{line}"
+            ) from None
         raise Refused(f"bad config: {one_line(err)}") from None
     except AssertionError:  # OmegaConf's, for a key set under a node that is null
         raise Refused(f"bad config: {under_null(overrides)}") from None
@@ -315,18 +325,6 @@ def under_null(overrides: list[str]) -> str:
                     f"{parent}={{}} (its defaults) or a preset that sets it, then its keys"
                 )
     return "an override sets a key under a node that is null"
-
-
-def one_line(err: BaseException) -> str:
-    """Hydra's message and its cause, without the search path and the indented details."""
-    lines = []
-    for part in (err, err.__cause__):
-        for line in str(part or "").splitlines():
-            if line.startswith("Config search path"):
-                break
-            if line.strip() and not line.startswith("    ") and "To append" not in line:
-                lines.append(line.strip())
-    return " ".join(lines)
 
 
 def bad_agent_choice(argv: list[str]) -> str | None:

@@ -11,6 +11,7 @@ group (training/agents.py): each parameter is declared once, there, the agent's 
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import functools
 import os
 from dataclasses import asdict, dataclass, field, replace
@@ -243,7 +244,17 @@ def unknown_key(key: str, kinds: tuple[str, ...] | None = None) -> str:
             if rest in renamed:
                 new, _, note = renamed[rest]
                 return f"was renamed agent.{new}{note}"
-    return UNKNOWN
+    near = difflib.get_close_matches(key, schema_keys(kinds or (agents.DEFAULT,)), n=1, cutoff=0.8)
+    return UNKNOWN.replace(" (", f"; did you mean {near[0]}? (", 1) if near else UNKNOWN
+
+
+def schema_keys(kinds: tuple[str, ...]) -> list[str]:
+    """Every dotted key of the Config, with agent.<key> for each of the agent ``kinds``."""
+    keys = [k for k in leaf_keys(structured(Config)) if k != "agent"]
+    for kind in kinds:
+        if kind in agents.kinds():
+            keys += [f"agent.{k}" for k in leaf_keys(structured(agents.config_class(kind)))]
+    return keys
 
 
 MOVED = "is agent=dqn_original's agent.original_accuracy now; start the run again with it"
@@ -271,15 +282,30 @@ def structured(schema: type) -> DictConfig:
 
 
 def known_key(schema: DictConfig, key: str) -> bool:
+    return node_at(schema, key) is not None
+
+
+def node_at(schema: DictConfig, key: str) -> Any:
+    """The schema's node at dotted ``key`` (through optional nodes left unset), or None."""
     node = schema
     for part in key.split("."):
         if isinstance(node, DictConfig) and node._is_none():  # an optional node, unset
             ref = node._metadata.ref_type
             node = structured(ref) if is_structured(ref) else None
         if not isinstance(node, DictConfig) or part not in node:
-            return False
+            return None
         node = node._get_node(part)
-    return True
+    return node
+
+
+def is_node(key: str, kinds: tuple[str, ...] | None = None) -> bool:
+    """Whether ``key`` names a node of keys (env, train, env.camera2), not one value."""
+    head, _, rest = key.partition(".")
+    if head == "agent":
+        kinds = (agents.DEFAULT,) if kinds is None else kinds
+        schemas = [structured(agents.config_class(k)) for k in kinds if k in agents.kinds()]
+        return not rest or any(isinstance(node_at(s, rest), DictConfig) for s in schemas)
+    return isinstance(node_at(structured(Config), key), DictConfig)
 
 
 def is_structured(ref) -> bool:
