@@ -18,6 +18,15 @@ finally:
 
 __version__ = "0.1.0"
 
+
+def load(run, device: str = "cpu"):
+    """A trained run's policy in one line: ``policy = pixelreach.load("outputs/runs/<run>")``,
+    then ``env = policy.make_env()``, ``policy.reset()`` at each reset, ``policy.act(obs)``.
+    Any agent (dqn, dqn_original, sac, td3); see pixelreach.training.policy.Policy."""
+    from pixelreach.training.policy import load as load_run  # torch loads on first use only
+
+    return load_run(run, device)
+
 if "PixelReach-v0" not in gym.registry:
     gym.register(
         id="PixelReach-v0",

@@ -150,10 +150,26 @@ class Agent(abc.ABC):
         cfg: Any = None,
         device: str | torch.device = "cpu",
     ) -> Agent:
-        """Rebuild an agent from save(); ``cfg`` None uses the saved config."""
+        """Rebuild an agent from save(), or from a run's checkpoint.pt (its agent part); ``cfg``
+        None uses the saved config. ``pixelreach.load(<run dir>)`` does the rest for a run: the
+        agent for the env it trained on, whatever its kind."""
         # On the CPU: load_state_dict moves the network state to the device, and the replay
         # stays in host memory rather than passing through the accelerator's.
         state = torch.load(Path(path), map_location="cpu", weights_only=True)
+        if isinstance(state, dict) and "agent" in state and "config" in state:  # a run's
+            kind = (state["config"].get("agent") or {}).get("kind", "dqn")
+            if kind != cls.name:
+                raise ValueError(
+                    f"{path} holds an agent={kind} run, not {cls.name}: "
+                    f"{AGENTS[kind].__name__ if kind in AGENTS else 'its agent'}.load, or "
+                    "pixelreach.load(<run dir>) for any kind"
+                )
+            state = state["agent"]
+        if not isinstance(state, dict) or "cfg" not in state:
+            raise ValueError(
+                f"{path} is neither an agent's save() nor a run's checkpoint: "
+                "pixelreach.load(<run dir>) reads a run"
+            )
         cfg = cfg or cls.config_cls(**cls.saved_config(state["cfg"]))
         agent = cls(obs_space, action_space, cfg, device=device, seed=state["seed"])
         agent.load_state_dict(state)
