@@ -27,6 +27,7 @@ def load(run, device: str = "cpu"):
 
     return load_run(run, device)
 
+
 if "PixelReach-v0" not in gym.registry:
     gym.register(
         id="PixelReach-v0",
