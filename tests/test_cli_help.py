@@ -81,3 +81,45 @@ def test_tab_completion_offers_the_agents_for_both_spellings():
         pytest.skip(f"no installed {app.name} beside {sys.executable}")
     assert agents <= complete(str(app), line="pixelreach-train agent=")
     assert agents <= complete(str(app), line=".venv/bin/pixelreach-train agent=")
+
+
+def test_train_help_says_what_it_does_with_examples_and_every_preset():
+    proc = run("train.py", "--help")
+    assert proc.returncode == 0, proc.stderr
+    text = proc.stdout
+    assert text.startswith("python train.py trains an agent") and "powered by Hydra" not in text
+    examples = text.split("== Examples ==", 1)[1].split("==", 1)[0]
+    assert examples.count("python train.py ") >= 3
+    presets = text.split("== Presets (+experiment=<name>) ==", 1)[1].split("==", 1)[0]
+    listed = {line.split()[0] for line in presets.splitlines() if line.strip()}
+    assert listed == {p.stem for p in (ROOT / "pixelreach" / "conf" / "experiment").glob("*.yaml")}
+    assert "docs/config-reference.md" in text and len(text.splitlines()) < 60  # not the config
+
+
+def test_each_command_names_itself_as_it_was_called():
+    proc = run("-m", "pixelreach", "evaluate", "--help")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith("python -m pixelreach evaluate plays a trained run's policy")
+    assert "python evaluate.py" not in proc.stdout
+    app = Path(sys.executable).with_name("pixelreach-evaluate")
+    if not app.is_file():
+        pytest.skip(f"no installed {app.name} beside {sys.executable}")
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.run([str(app), "--help"], capture_output=True, text=True, env=env)
+    assert proc.stdout.startswith("pixelreach-evaluate plays") and "evaluate.py" not in proc.stdout
+
+
+def test_a_near_miss_key_and_a_missing_plus_are_told_their_fix():
+    cases = {
+        "train.episode=3": "is not a key of the config; did you mean train.episodes?",
+        "experiment=debug": "not overridden: +experiment=debug",
+    }
+    procs = {
+        arg: subprocess.Popen(
+            [sys.executable, "train.py", arg], cwd=ROOT, stderr=subprocess.PIPE, text=True
+        )
+        for arg in cases
+    }
+    for arg, proc in procs.items():
+        err = proc.communicate(timeout=120)[1]
+        assert proc.returncode == 2 and err.count("\n") == 1 and cases[arg] in err, err

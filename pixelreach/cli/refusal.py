@@ -12,6 +12,8 @@ from hydra._internal.utils import get_args_parser
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException
 
+from pixelreach.training.config import called_as
+
 
 class Refused(Exception):
     """The command cannot run; the message is the one line to print."""
@@ -20,15 +22,6 @@ class Refused(Exception):
 def refuse(err: Refused) -> None:
     print(f"error: {err}", file=sys.stderr)
     sys.exit(2)
-
-
-def called_as() -> str:
-    """How the user called the command, for the messages that name it: ``python train.py``, or
-    the console script's name (``pixelreach-train``; python -m pixelreach sets that)."""
-    from pathlib import Path
-
-    name = Path(sys.argv[0]).name
-    return f"python {name}" if name.endswith(".py") else name
 
 
 def hydra_args(argv: list[str]) -> Namespace:

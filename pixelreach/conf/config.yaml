@@ -9,6 +9,7 @@ defaults:
   - reward: report
   - cameras: side  # side | side_top (conf/cameras)
   - override hydra/launcher: cores  # joblib, one job per core; or submitit_slurm, ray, ...
+  - override hydra/help: train  # what the app does, examples, the presets (conf/hydra/help)
 
 lr: ${agent_default:lr}  # the chosen agent's own default (its config dataclass), unless set
 

@@ -15,9 +15,15 @@ hydra:
     chdir: false
   help:  # evaluate's own keys: train's groups do not apply here
     template: |-
-      evaluate: play a trained run's policy and write eval_<tag>.json beside its checkpoint.
+      ${called_as:} plays a trained run's policy greedily (no exploration, nothing
+      learned) on the arm it trained on, or on a perturbed one (sim_gap=true), and writes
+      eval_<tag>.json, and with video=true an mp4, beside the run's checkpoint.
 
-      python evaluate.py checkpoint=<run dir> [key=value ...]
+      == Examples ==
+        ${called_as:} checkpoint=<run dir>                      100 episodes, clean arm
+        ${called_as:} checkpoint=<run dir> episodes=10 video=true   shortened, an mp4
+        ${called_as:} checkpoint=<run dir> sim_gap=harsh        the sim-to-real stand-in
+        ${called_as:} checkpoint=<run dir> placements=heldout   the run's held-out set
 
       == Keys (docs/config-reference.md explains each) ==
 

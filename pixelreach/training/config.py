@@ -14,6 +14,7 @@ import dataclasses
 import difflib
 import functools
 import os
+import sys
 from dataclasses import asdict, dataclass, field, replace
 from datetime import datetime
 from pathlib import Path
@@ -197,6 +198,18 @@ def agent_default(key: str, *, _root_: DictConfig) -> Any:
     return agents.default_of(OmegaConf.get_type(_root_, "agent"), key)
 
 
+def called_as() -> str:
+    """How the user called the command, for the help and the messages that name it: ``python
+    train.py``, ``python -m pixelreach train``, or the console script (``pixelreach-train``)."""
+    name = Path(sys.argv[0]).name
+    if name.endswith(".py"):
+        return f"python {name}"
+    main = getattr(sys.modules.get("__main__"), "__spec__", None)
+    if main is not None and main.name == "pixelreach.__main__" and name.startswith("pixelreach-"):
+        return f"python -m pixelreach {name.removeprefix('pixelreach-')}"  # it renames argv[0]
+    return name
+
+
 def stamp() -> str:
     """A run or sweep directory name: the time to the microsecond and the process id, so two
     runs started in the same second never share a directory."""
@@ -215,6 +228,7 @@ def register() -> None:
         ("run_dir", run_dir_of),
         ("output_subdir", output_subdir_of),
         ("agent_default", agent_default),
+        ("called_as", called_as),
     )
     for name, fn in resolvers:
         if not OmegaConf.has_resolver(name):

@@ -26,7 +26,7 @@ from pixelreach.env.registry import CONTROLS
 from pixelreach.env.rewards import OUTCOMES
 from pixelreach.training import agents, startup
 from pixelreach.training import checkpoint as ckpt
-from pixelreach.training.config import Config, env_kwargs
+from pixelreach.training.config import Config, called_as, env_kwargs
 from pixelreach.training.episodes import play_greedy
 from pixelreach.training.eval_output import print_results, write_videos
 from pixelreach.training.files import write_json
@@ -72,6 +72,8 @@ class EvalError(Exception):
 
 def register() -> None:
     ConfigStore.instance().store(name="evaluate_schema", node=EvalConfig)
+    if not OmegaConf.has_resolver("called_as"):  # its --help names the command as called
+        OmegaConf.register_new_resolver("called_as", called_as)
 
 
 def cli(cfg: DictConfig) -> dict:
