@@ -70,3 +70,4 @@ def test_the_wheel_and_sdist_hold_the_user_tools_and_no_page_generator(tmp_path)
         assert "pixelreach/tools/table_data.py" in names and "pixelreach/tools/study.py" in names
         assert [n for n in names if n.startswith("docsgen/")] == []
         assert "pixelreach/tools/tables.py" not in names
+        assert "pixelreach/py.typed" in names and "pixelreach/conf/hydra/help/train.yaml" in names
