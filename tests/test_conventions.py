@@ -51,3 +51,26 @@ def test_the_package_is_typed_and_every_config_file_ships():
     )
     configs = list((ROOT / "pixelreach" / "conf").rglob("*.yaml"))
     assert configs and [p for p in configs if not shipped(p)] == []
+
+
+def test_a_default_episode_count_on_a_page_is_the_defaults():
+    from pixelreach.training.config import TrainConfig
+
+    pages = [ROOT / "README.md", *(ROOT / "docs").glob("*.md")]
+    said = {
+        (p.name, m.group(1))
+        for p in pages
+        for m in re.finditer(r"default (\d[\d,]*)-episode", p.read_text())
+    }
+    assert {
+        (name, n) for name, n in said if int(n.replace(",", "")) != TrainConfig.episodes
+    } == set()
+
+
+def test_the_readme_says_how_to_shorten_a_command_and_how_to_get_a_video():
+    readme = (ROOT / "README.md").read_text()
+    assert "`train.episodes=20`" in readme and "shortened" in readme
+    commands = [
+        line for line in readme.splitlines() if line.startswith(".venv/bin/python evaluate.py")
+    ]
+    assert any("video=true" in line for line in commands)
