@@ -125,11 +125,7 @@ class Run:
             self.saved_at = self.prog.episode
         prog = self.prog
         self.clock = Clock(prog.wall_seconds)
-        self.log = RunLog(
-            run_dir,
-            purge_step=prog.episode + 1 if bundle else None,
-            purge_agent_step=prog.steps + 1 if bundle else None,
-        )
+        self.log = RunLog(run_dir, resumed_at=(prog.episode, prog.steps) if bundle else None)
         self.log.hyperparameters(flat_config(cfg))
         shown = cfg.train.progress and not quiet
         self.lines = shown and not sys.stderr.isatty()  # a log file: a line per checkpoint

@@ -2,32 +2,39 @@
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import numpy as np
+from tensorboard.backend.event_processing.event_file_loader import RawEventFileLoader
+from tensorboard.compat.proto import event_pb2
 from tensorboard.plugins.hparams.api_pb2 import DataType
 from tensorboard.plugins.hparams.plugin_data_pb2 import HParamsPluginData
+from tensorboard.summary.writer.record_writer import RecordWriter
 from torch.utils.tensorboard import SummaryWriter
 from torch.utils.tensorboard.summary import hparams
 
 from pixelreach.env.rewards import OUTCOMES
+from pixelreach.training.files import write_bytes
 
 METRICS = ("accuracy/last100", "accuracy/cumulative", "accuracy/ma50")
 # Every curve is logged against the episode (its own tag) and against the global agent step
 # (the same tag under by_step/), the x axis of step-based libraries such as Stable-Baselines3.
-# The step curves have their own event file (<run dir>/by_step/): a resume purges what a killed
-# run wrote after its checkpoint by step number, and episodes and agent steps count apart.
+# Both go to one event file, so one run directory is one TensorBoard run. TensorBoard's own
+# purge (a step past which a resume drops what a killed run wrote) counts one step for a whole
+# run, and episodes and agent steps count apart: prune drops each curve's orphans on its axis.
 BY_STEP = "by_step/"
+LEGACY_BY_STEP = "by_step"  # where runs of earlier versions wrote the step curves
 
 
 class RunLog:
-    def __init__(
-        self, run_dir: Path, purge_step: int | None = None, purge_agent_step: int | None = None
-    ):
-        # The purge steps (episode, agent step) drop events a killed run wrote after its last
-        # checkpoint.
-        self.writer = SummaryWriter(str(run_dir), purge_step=purge_step)
-        self.steps = SummaryWriter(str(run_dir / "by_step"), purge_step=purge_agent_step)
+    def __init__(self, run_dir: Path, resumed_at: tuple[int, int] | None = None):
+        # A resume at (episode, agent step) first drops the events a killed run wrote after
+        # its last checkpoint.
+        if resumed_at is not None:
+            prune(run_dir, *resumed_at)
+            prune(run_dir / LEGACY_BY_STEP, *resumed_at)
+        self.writer = SummaryWriter(str(run_dir))
 
     def hyperparameters(self, flat: dict) -> None:
         """Through the hparams plugin, attached to this run's own scalars (no extra sub-run).
@@ -49,7 +56,7 @@ class RunLog:
 
         def scalar(tag: str, value) -> None:
             self.writer.add_scalar(tag, value, n)
-            self.steps.add_scalar(BY_STEP + tag, value, step)
+            self.writer.add_scalar(BY_STEP + tag, value, step)
 
         scalar("accuracy/last100", summary["accuracy_last100"])
         scalar("accuracy/cumulative", summary["accuracy_cumulative"])
@@ -77,15 +84,35 @@ class RunLog:
         eval/level, ..."""
         for key, value in figures.items():
             self.writer.add_scalar(f"eval/{key}", value, n)
-            self.steps.add_scalar(f"{BY_STEP}eval/{key}", value, step)
+            self.writer.add_scalar(f"{BY_STEP}eval/{key}", value, step)
 
     def frames(self, tag: str, strip: np.ndarray, step: int) -> None:
         self.writer.add_image(tag, strip, step, dataformats="HWC")
 
     def close(self) -> None:
-        for writer in (self.writer, self.steps):
-            writer.flush()
-            writer.close()
+        self.writer.flush()
+        self.writer.close()
+
+
+def prune(run_dir: Path, episode: int, agent_step: int) -> None:
+    """Drop from ``run_dir``'s event files what a run wrote past episode ``episode`` (a by_step/
+    curve: past agent step ``agent_step``), each file rewritten atomically where it changes."""
+    for path in sorted(run_dir.glob("events.out.tfevents.*")):
+        kept, dropped = [], False
+        for raw in RawEventFileLoader(str(path)).Load():
+            event = event_pb2.Event.FromString(raw)
+            tags = [value.tag for value in event.summary.value]
+            steps = bool(tags) and all(tag.startswith(BY_STEP) for tag in tags)
+            if event.HasField("summary") and event.step > (agent_step if steps else episode):
+                dropped = True
+            else:
+                kept.append(raw)
+        if dropped:
+            out = io.BytesIO()
+            records = RecordWriter(out)
+            for raw in kept:
+                records.write(raw)
+            write_bytes(out.getvalue(), path)
 
 
 def _booleans_as_booleans(experiment, start, values: dict) -> None:

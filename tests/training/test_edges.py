@@ -448,7 +448,8 @@ def test_results_and_episodes_get_the_umask(tmp_path, cli):
 
 def test_curves_by_episode_and_by_agent_step_stable_image_tags_typed_hparams(finished):
     by_episode = EventAccumulator(str(finished), size_guidance={"scalars": 0}).Reload()
-    by_step = EventAccumulator(str(finished / "by_step"), size_guidance={"scalars": 0}).Reload()
+    by_step = by_episode  # one run directory, one TensorBoard run: the step curves' own tags
+    assert not (finished / "by_step").exists()
     steps = [e.step for e in by_step.Scalars("by_step/accuracy/last100")]
     assert [e.step for e in by_episode.Scalars("accuracy/last100")] == [1, 2]
     assert steps[-1] == json.loads((finished / "results.json").read_text())["steps"]
