@@ -53,6 +53,9 @@ def train() -> None:
             sys.argv[1:] = checks.prepare(sys.argv[1:])
         except checks.Refused as err:
             checks.refuse(err)
+        except checks.Done as done:
+            print(done)
+            sys.exit(0)
         startup.check()
         hydra.main(version_base="1.3", config_path=CONFIGS, config_name="config")(run_job)()
     except KeyboardInterrupt as err:  # while starting up: nothing to resume
@@ -129,13 +132,17 @@ def run_job(cfg: DictConfig) -> float:
     from hydra.types import RunMode
     from hydra.utils import to_absolute_path
 
+    from pixelreach.cli import resume
     from pixelreach.training import sweep
 
     hydra_cfg = HydraConfig.get()
     in_sweep = hydra_cfg.mode == RunMode.MULTIRUN
     run_dir = Path(hydra_cfg.runtime.output_dir)
     if not in_sweep:
-        return _run(cfg, run_dir, None)
+        try:
+            return _run(cfg, run_dir, None)
+        finally:  # however it ended (an exit included): no run.lock stays behind
+            resume.release(run_dir)
     sweep_dir = Path(to_absolute_path(str(hydra_cfg.sweep.dir)))
     if sweep.JOB.sweep_dir is None:
         sweep.JOB.install(sweep_dir)
@@ -145,6 +152,7 @@ def run_job(cfg: DictConfig) -> float:
     try:
         return _run(cfg, run_dir, sweep_dir)
     finally:
+        resume.release(run_dir)
         sweep.JOB.end()
 
 
@@ -159,6 +167,7 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
     from pixelreach.training.checkpoint import CheckpointError
     from pixelreach.training.config import validate
     from pixelreach.training.loop import Interrupted, NonFiniteError
+    from pixelreach.training.metrics import window_name
 
     in_sweep = sweep_dir is not None
     # A refused new run leaves no directory behind; a resumed one's directory is the user's.
@@ -214,7 +223,8 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
         )
     (run_dir / "failed.json").unlink(missing_ok=True)  # an earlier failure, resumed since
     key = agents.agent_class(typed.agent).headline(typed.agent)
-    log.info("%s %.3f after %d episodes (%s)", key, results[key], results["episodes"], run_dir)
+    shown = window_name(key, results["episodes"])  # accuracy_last6 after 6 episodes
+    log.info("%s %.3f after %d episodes (%s)", shown, results[key], results["episodes"], run_dir)
     return float(results[key])
 
 

@@ -10,6 +10,7 @@ locked and pinned on the command line so that Hydra uses exactly that one.
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import re
@@ -27,6 +28,7 @@ from pixelreach.agent import AGENTS
 from pixelreach.cli import resume
 from pixelreach.cli.refusal import (  # noqa: F401  (Refused, refuse, parse: this module's API)
     HYDRA_ONLY,
+    Done,
     Refused,
     hydra_args,
     one_line,
@@ -84,11 +86,28 @@ def prepare(argv: list[str]) -> list[str]:
     except OSError as err:  # a name too long, a folder that cannot be read
         raise Refused(cannot_use("hydra.run.dir", run_dir, err)) from None
     if saved is not None:  # a resume: the run's own config, but for what it takes from here
+        named = resume.named_train_keys(overrides)
+        check_work_left(run_dir, typed.train.episodes if "episodes" in named else None, saved)
         kept = resumed_overrides(overrides, parsed, saved)
         argv, overrides = with_overrides(argv, overrides, kept), kept
     claim(run_dir)
     pin = f"hydra.run.dir={quote(str(run_dir.resolve()))}"
     return with_overrides(argv, overrides, [*overrides, pin])
+
+
+def check_work_left(run_dir: Path, episodes: int | None, saved: Config) -> None:
+    """Done, in one line, when a resume would train nothing: the run finished (its
+    results.json) at or past the episodes it would now train to (``episodes``, else its own)."""
+    target = saved.train.episodes if episodes is None else episodes
+    try:
+        done = json.loads((run_dir / "results.json").read_text()).get("episodes")
+    except (OSError, ValueError, AttributeError):
+        return  # not finished (or unreadable): the resume itself finds out
+    if isinstance(done, int) and done >= target:
+        raise Done(
+            f"nothing to do: the run {run_dir} already has {done} episodes "
+            f"(train.episodes={target}); raise train.episodes to train it further"
+        )
 
 
 def resumed_overrides(overrides: list[str], parsed: list, saved: Config) -> list[str]:

@@ -19,6 +19,10 @@ class Refused(Exception):
     """The command cannot run; the message is the one line to print."""
 
 
+class Done(Exception):
+    """The command has nothing to do (a resume of a finished run): one line, exit 0."""
+
+
 def refuse(err: Refused) -> None:
     print(f"error: {err}", file=sys.stderr)
     sys.exit(2)

@@ -42,13 +42,39 @@ def hold(run_dir: str | Path) -> None:
     if run_dir in _held:
         return
     path = run_dir / LOCK
-    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
-    try:
-        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-        os.close(fd)
-        raise LockedError(f"{run_dir} is in use by another pixelreach process") from None
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            raise LockedError(f"{run_dir} is in use by another pixelreach process") from None
+        if _same_file(fd, path):
+            break
+        os.close(fd)  # released (unlinked) between our open and our lock: take the new one
     _held[run_dir] = fd
+
+
+def release(run_dir: str | Path) -> None:
+    """Unlock ``run_dir`` at the end of this process's run, removing run.lock: a finished run
+    keeps no lock file. Unlinked while still held, so a process that opened it meanwhile finds
+    it gone once it has the lock, and opens the path anew (hold)."""
+    fd = _held.pop(Path(run_dir).resolve(), None)
+    if fd is None:
+        return
+    path = Path(run_dir).resolve() / LOCK
+    if _same_file(fd, path):
+        path.unlink(missing_ok=True)
+    os.close(fd)
+
+
+def _same_file(fd: int, path: Path) -> bool:
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        return False
+    own = os.fstat(fd)
+    return (own.st_dev, own.st_ino) == (st.st_dev, st.st_ino)
 
 
 def is_held_elsewhere(run_dir: str | Path) -> bool:

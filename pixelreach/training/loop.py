@@ -22,7 +22,7 @@ from pixelreach.training.config import Config, env_kwargs, train_settings
 from pixelreach.training.files import remove_orphans
 from pixelreach.training.finish import finish
 from pixelreach.training.heldout import HeldOut
-from pixelreach.training.metrics import Tally
+from pixelreach.training.metrics import Tally, window_name
 from pixelreach.training.progress import Episode, Progress
 from pixelreach.training.runlog import RunLog
 from pixelreach.training.stop import Interrupted, StopFlag
@@ -179,7 +179,8 @@ class Run:
             if self.lines:
                 accuracy = prog.tally.summary()["accuracy_last100"]
                 print(
-                    f"episode {prog.episode}/{self.cfg.train.episodes}: accuracy_last100 "
+                    f"episode {prog.episode}/{self.cfg.train.episodes}: "
+                    f"{window_name('accuracy_last100', prog.episode)} "
                     f"{accuracy:.2f}, exploration {stats['exploration']:.3f}, steps {prog.steps}",
                     flush=True,
                 )

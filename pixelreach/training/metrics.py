@@ -14,6 +14,14 @@ def window_accuracy(wins: list[bool], window: int) -> float:
     return sum(recent) / len(recent) if recent else 0.0
 
 
+def window_name(key: str, episodes: int) -> str:
+    """A results figure's name as a log line should say it: accuracy_last100 over fewer than
+    100 episodes is the accuracy over those, and is named for them (accuracy_last6)."""
+    if key.endswith("_last100") and episodes < 100:
+        return f"{key.removesuffix('_last100')}_last{episodes}"
+    return key
+
+
 def rolling_accuracy(wins: list[bool], window: int) -> np.ndarray:
     """Accuracy over the last ``window`` episodes after each episode (fewer at the start)."""
     w = np.asarray(wins, float)
