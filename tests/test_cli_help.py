@@ -123,3 +123,20 @@ def test_a_near_miss_key_and_a_missing_plus_are_told_their_fix():
     for arg, proc in procs.items():
         err = proc.communicate(timeout=120)[1]
         assert proc.returncode == 2 and err.count("\n") == 1 and cases[arg] in err, err
+
+
+@pytest.mark.parametrize(
+    "argv0, app, expected",
+    [
+        ("/repo/train.py", "train", "python train.py"),
+        ("/venv/bin/pixelreach-train", "train", "pixelreach-train"),
+        ("/venv/bin/pixelreach-evaluate", "evaluate", "pixelreach-evaluate"),
+        ("/x/loky/backend/popen_loky_posix.py", "train", "python train.py"),  # a sweep's worker
+        ("/x/loky/backend/popen_loky_posix.py", "evaluate", "python evaluate.py"),
+    ],
+)
+def test_the_name_a_command_gives_itself(argv0, app, expected, monkeypatch):
+    from pixelreach.training.config import called_as
+
+    monkeypatch.setattr(sys, "argv", [argv0])
+    assert called_as(app) == expected

@@ -103,11 +103,11 @@ def check_evaluate(argv: list[str]) -> None:
     from pixelreach.cli import refusal
     from pixelreach.training.evaluate import EvalConfig
 
-    args = refusal.hydra_args(argv)
+    args = refusal.hydra_args(argv, "evaluate")
     if any(getattr(args, flag) for flag in refusal.HYDRA_ONLY):
         return  # another config, a completion query: Hydra's own
     keys = list(OmegaConf.structured(EvalConfig))
-    parsed = refusal.parse(args.overrides)
+    parsed = refusal.parse(args.overrides, "evaluate")
     for o in parsed:
         key = o.key_or_group
         if key not in keys and key.split(".")[0].split("/")[0] != "hydra":
@@ -115,7 +115,7 @@ def check_evaluate(argv: list[str]) -> None:
             hint = f"; did you mean {near[0]}?" if near else ""
             raise refusal.Refused(
                 f"bad config: {o.input_line} is not a key of evaluate{hint} "
-                f"({refusal.called_as()} --help lists them)"
+                f"({refusal.called_as('evaluate')} --help lists them)"
             )
     refusal.refuse_deletions(parsed, lambda key: None, lambda key: False)
     try:

@@ -13,23 +13,22 @@ from __future__ import annotations
 import json
 import math
 import os
-import re
 import shutil
-from importlib import resources
 from pathlib import Path
 
-from hydra import compose, initialize_config_module
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException
 from omegaconf import DictConfig, OmegaConf, open_dict
 
 from pixelreach import checks
-from pixelreach.agent import AGENTS
 from pixelreach.cli import resume
 from pixelreach.cli.refusal import (  # noqa: F401  (Refused, refuse, parse: this module's API)
     HYDRA_ONLY,
+    ROOT,
     Done,
     Refused,
+    bad_agent_choice,
+    composed,
     hydra_args,
     one_line,
     parse,
@@ -45,12 +44,9 @@ from pixelreach.training.config import (
     is_key,
     is_node,
     register,
-    structured,
     unknown_key,
     validate,
 )
-
-ROOT = resources.files("pixelreach.conf")  # the config groups are its folders
 
 
 def prepare(argv: list[str]) -> list[str]:
@@ -303,55 +299,3 @@ def check_job_dir(cfg: DictConfig, job: list[str], jobs: int) -> None:
             f"{len(name.encode())} bytes, over the filesystem's {limit}: shorten the swept "
             "values, or name the jobs by number (hydra.sweep.subdir=${hydra.job.num})"
         )
-
-
-def composed(overrides: list[str]) -> DictConfig:
-    try:
-        with initialize_config_module("pixelreach.conf", version_base="1.3"):
-            return compose("config", overrides=overrides, return_hydra_config=True)
-    except HydraException as err:
-        unknown = re.search(r"Could not override '([^']+)'\. Key '[^']+' not in", one_line(err))
-        if unknown:  # a key the chosen agent lacks (another agent's, or a typo)
-            key = unknown.group(1)
-            given = (o.partition("=")[2] for o in overrides if o.lstrip("+").startswith(f"{key}="))
-            value = next(given, None)
-            if value is not None:  # else a preset names it: Hydra's own message says which
-                raise Refused(f"bad config: {key}={value} {unknown_key(key)}") from None
-        unlisted = re.search(r"Could not override '([^']+)'\. No match in the defaults", str(err))
-        if unlisted and (ROOT / unlisted.group(1)).is_dir():  # experiment=debug, no +
-            group = unlisted.group(1)
-            line = next((o for o in overrides if o.startswith(f"{group}=")), f"{group}=<option>")
-            raise Refused(
-                f"bad override {line}: {group} is not in the defaults list, so it is added, "
-                f"not overridden: +{line}"
-            ) from None
-        raise Refused(f"bad config: {one_line(err)}") from None
-    except AssertionError:  # OmegaConf's, for a key set under a node that is null
-        raise Refused(f"bad config: {under_null(overrides)}") from None
-
-
-def under_null(overrides: list[str]) -> str:
-    """The override that sets a key of an optional node left null (env.camera2.fov= without
-    env.camera2), as ``key=value <why>``."""
-    for override in overrides:
-        key, _, value = override.lstrip("+~").partition("=")
-        parts = key.split(".")
-        for i in range(1, len(parts)):
-            parent = ".".join(parts[:i])
-            if OmegaConf.select(structured(Config), parent, default=0) is None:
-                return (
-                    f"{key}={value} is a key of {parent}, which is null here: set "
-                    f"{parent}={{}} (its defaults) or a preset that sets it, then its keys"
-                )
-    return "an override sets a key under a node that is null"
-
-
-def bad_agent_choice(argv: list[str]) -> str | None:
-    """One line for an ``agent=<name>`` override naming no agent (Hydra's own is several)."""
-    for arg in argv:
-        key, sep, value = arg.partition("=")
-        if sep and key.lstrip("+~") == "agent":
-            for name in value.split(","):  # a -m sweep lists several
-                if name not in AGENTS:
-                    return f"agent={name!r} must be one of {', '.join(agents.kinds())}"
-    return None

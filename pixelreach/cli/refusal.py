@@ -1,18 +1,27 @@
 """The one-line refusal of a command line, shared by train and evaluate: Hydra's flags read by
 Hydra's own parser (so a bad flag is one line, not its usage), the overrides' grammar, the
-deletions no run can take, and Hydra's messages cut to their first sentences."""
+deletions no run can take, train's composition, and Hydra's messages cut to their first
+sentences."""
 
 from __future__ import annotations
 
+import re
 import sys
 from argparse import Namespace
 from collections.abc import Callable, Iterable
+from importlib import resources
 
+from hydra import compose, initialize_config_module
 from hydra._internal.utils import get_args_parser
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException
+from omegaconf import DictConfig, OmegaConf
 
-from pixelreach.training.config import called_as
+from pixelreach.agent import AGENTS
+from pixelreach.training import agents
+from pixelreach.training.config import Config, called_as, structured, unknown_key
+
+ROOT = resources.files("pixelreach.conf")  # the config groups are its folders
 
 
 class Refused(Exception):
@@ -28,13 +37,13 @@ def refuse(err: Refused) -> None:
     sys.exit(2)
 
 
-def hydra_args(argv: list[str]) -> Namespace:
+def hydra_args(argv: list[str], app: str = "train") -> Namespace:
     """``argv`` as Hydra will read it (its flags, and ``.overrides``), or Refused in one line
     where Hydra's parser would print its usage and the error."""
     parser = get_args_parser()
 
     def error(message: str) -> None:
-        raise Refused(f"{message} ({called_as()} --help explains the command)")
+        raise Refused(f"{message} ({called_as(app)} --help explains the command)")
 
     parser.error = error  # argparse's own prints the whole usage, then exits
     return parser.parse_args(argv)
@@ -63,7 +72,7 @@ def with_overrides(argv: list[str], overrides: list[str], new: list[str]) -> lis
     return [*argv[:at], *new, *argv[at + n :]]
 
 
-def parse(overrides: list[str]) -> list:
+def parse(overrides: list[str], app: str = "train") -> list:
     """Hydra's parse of the overrides, or Refused naming the one it cannot read."""
     parser = OverridesParser.create()
     for override in overrides:
@@ -78,7 +87,7 @@ def parse(overrides: list[str]) -> list:
                 fix = f"key=value; quote a value holding = , + spaces or brackets: {key}='{value}'"
             if "=" not in override:
                 key = override.lstrip("+~")
-                fix = f"key=value, e.g. {key}=<value> ({called_as()} --cfg job shows them)"
+                fix = f"key=value, e.g. {key}=<value> ({called_as(app)} --cfg job shows them)"
             raise Refused(f"bad override {override!r}: {reason}; an override is {fix}") from None
     return parser.parse_overrides(overrides)
 
@@ -114,3 +123,55 @@ def one_line(err: BaseException) -> str:
             if line.strip() and not line.startswith("    ") and "To append" not in line:
                 lines.append(line.strip())
     return " ".join(lines)
+
+
+def composed(overrides: list[str]) -> DictConfig:
+    try:
+        with initialize_config_module("pixelreach.conf", version_base="1.3"):
+            return compose("config", overrides=overrides, return_hydra_config=True)
+    except HydraException as err:
+        unknown = re.search(r"Could not override '([^']+)'\. Key '[^']+' not in", one_line(err))
+        if unknown:  # a key the chosen agent lacks (another agent's, or a typo)
+            key = unknown.group(1)
+            given = (o.partition("=")[2] for o in overrides if o.lstrip("+").startswith(f"{key}="))
+            value = next(given, None)
+            if value is not None:  # else a preset names it: Hydra's own message says which
+                raise Refused(f"bad config: {key}={value} {unknown_key(key)}") from None
+        unlisted = re.search(r"Could not override '([^']+)'\. No match in the defaults", str(err))
+        if unlisted and (ROOT / unlisted.group(1)).is_dir():  # experiment=debug, no +
+            group = unlisted.group(1)
+            line = next((o for o in overrides if o.startswith(f"{group}=")), f"{group}=<option>")
+            raise Refused(
+                f"bad override {line}: {group} is not in the defaults list, so it is added, "
+                f"not overridden: +{line}"
+            ) from None
+        raise Refused(f"bad config: {one_line(err)}") from None
+    except AssertionError:  # OmegaConf's, for a key set under a node that is null
+        raise Refused(f"bad config: {under_null(overrides)}") from None
+
+
+def under_null(overrides: list[str]) -> str:
+    """The override that sets a key of an optional node left null (env.camera2.fov= without
+    env.camera2), as ``key=value <why>``."""
+    for override in overrides:
+        key, _, value = override.lstrip("+~").partition("=")
+        parts = key.split(".")
+        for i in range(1, len(parts)):
+            parent = ".".join(parts[:i])
+            if OmegaConf.select(structured(Config), parent, default=0) is None:
+                return (
+                    f"{key}={value} is a key of {parent}, which is null here: set "
+                    f"{parent}={{}} (its defaults) or a preset that sets it, then its keys"
+                )
+    return "an override sets a key under a node that is null"
+
+
+def bad_agent_choice(argv: list[str]) -> str | None:
+    """One line for an ``agent=<name>`` override naming no agent (Hydra's own is several)."""
+    for arg in argv:
+        key, sep, value = arg.partition("=")
+        if sep and key.lstrip("+~") == "agent":
+            for name in value.split(","):  # a -m sweep lists several
+                if name not in AGENTS:
+                    return f"agent={name!r} must be one of {', '.join(agents.kinds())}"
+    return None

@@ -15,15 +15,15 @@ hydra:
     chdir: false
   help:  # evaluate's own keys: train's groups do not apply here
     template: |-
-      ${called_as:} plays a trained run's policy greedily (no exploration, nothing
+      ${called_as:evaluate} plays a trained run's policy greedily (no exploration, nothing
       learned) on the arm it trained on, or on a perturbed one (sim_gap=true), and writes
       eval_<tag>.json, and with video=true an mp4, beside the run's checkpoint.
 
       == Examples ==
-        ${called_as:} checkpoint=<run dir>                      100 episodes, clean arm
-        ${called_as:} checkpoint=<run dir> episodes=10 video=true   shortened, an mp4
-        ${called_as:} checkpoint=<run dir> sim_gap=harsh        the sim-to-real stand-in
-        ${called_as:} checkpoint=<run dir> placements=heldout   the run's held-out set
+        ${called_as:evaluate} checkpoint=<run dir>                      100 episodes, clean arm
+        ${called_as:evaluate} checkpoint=<run dir> episodes=10 video=true   shortened, an mp4
+        ${called_as:evaluate} checkpoint=<run dir> sim_gap=harsh        the sim-to-real stand-in
+        ${called_as:evaluate} checkpoint=<run dir> placements=heldout   the run's held-out set
 
       == Keys (docs/config-reference.md explains each) ==
 

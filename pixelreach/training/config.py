@@ -198,16 +198,19 @@ def agent_default(key: str, *, _root_: DictConfig) -> Any:
     return agents.default_of(OmegaConf.get_type(_root_, "agent"), key)
 
 
-def called_as() -> str:
-    """How the user called the command, for the help and the messages that name it: ``python
-    train.py``, ``python -m pixelreach train``, or the console script (``pixelreach-train``)."""
+def called_as(app: str = "train") -> str:
+    """How the user called ``app``, for its help and the messages that name it: ``python
+    train.py``, ``python -m pixelreach train`` or the console script (``pixelreach-train``);
+    ``python <app>.py`` where the process was started otherwise (a sweep's job worker)."""
     name = Path(sys.argv[0]).name
-    if name.endswith(".py"):
-        return f"python {name}"
     main = getattr(sys.modules.get("__main__"), "__spec__", None)
-    if main is not None and main.name == "pixelreach.__main__" and name.startswith("pixelreach-"):
-        return f"python -m pixelreach {name.removeprefix('pixelreach-')}"  # it renames argv[0]
-    return name
+    if name.startswith("pixelreach-"):
+        if main is not None and main.name == "pixelreach.__main__":  # it renames argv[0]
+            return f"python -m pixelreach {name.removeprefix('pixelreach-')}"
+        return name
+    return (
+        f"python {name}" if name in (f"{app}.py", "train.py", "evaluate.py") else f"python {app}.py"
+    )
 
 
 def stamp() -> str:
@@ -250,7 +253,7 @@ def validate(cfg: DictConfig) -> Config:
 
 def unknown_key(key: str, kinds: tuple[str, ...] | None = None) -> str:
     """What a key no schema has is told: the new name where an agent of ``kinds`` renamed it
-    (its config's ``renamed``), else UNKNOWN."""
+    (its config's ``renamed``), else that it is none, with its nearest key."""
     head, _, rest = key.partition(".")
     for kind in (kinds or (agents.DEFAULT,)) if head == "agent" else ():
         if kind in agents.kinds():
@@ -259,7 +262,8 @@ def unknown_key(key: str, kinds: tuple[str, ...] | None = None) -> str:
                 new, _, note = renamed[rest]
                 return f"was renamed agent.{new}{note}"
     near = difflib.get_close_matches(key, schema_keys(kinds or (agents.DEFAULT,)), n=1, cutoff=0.8)
-    return UNKNOWN.replace(" (", f"; did you mean {near[0]}? (", 1) if near else UNKNOWN
+    hint = f"; did you mean {near[0]}?" if near else ""
+    return f"is not a key of the config{hint} ({called_as()} --cfg job lists them)"
 
 
 def schema_keys(kinds: tuple[str, ...]) -> list[str]:
@@ -272,7 +276,6 @@ def schema_keys(kinds: tuple[str, ...]) -> list[str]:
 
 
 MOVED = "is agent=dqn_original's agent.original_accuracy now; start the run again with it"
-UNKNOWN = "is not a key of the config (python train.py --cfg job lists them)"
 
 
 def is_key(key: str, kinds: tuple[str, ...] | None = None) -> bool:
