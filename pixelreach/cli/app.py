@@ -100,29 +100,29 @@ def check_evaluate(argv: list[str]) -> None:
     from hydra.errors import HydraException
     from omegaconf import OmegaConf
 
-    from pixelreach.cli import refusal
+    from pixelreach.cli import checks
     from pixelreach.training.evaluate import EvalConfig
 
-    args = refusal.hydra_args(argv, "evaluate")
-    if any(getattr(args, flag) for flag in refusal.HYDRA_ONLY):
+    args = checks.hydra_args(argv, "evaluate")
+    if any(getattr(args, flag) for flag in checks.HYDRA_ONLY):
         return  # another config, a completion query: Hydra's own
     keys = list(OmegaConf.structured(EvalConfig))
-    parsed = refusal.parse(args.overrides, "evaluate")
+    parsed = checks.parse(args.overrides, "evaluate")
     for o in parsed:
         key = o.key_or_group
         if key not in keys and key.split(".")[0].split("/")[0] != "hydra":
             near = difflib.get_close_matches(key, keys, n=1, cutoff=0.8)
             hint = f"; did you mean {near[0]}?" if near else ""
-            raise refusal.Refused(
-                f"bad config: {o.input_line} is not a key of evaluate{hint} "
-                f"({refusal.called_as('evaluate')} --help lists them)"
+            raise checks.Refused(
+                f"bad config: {o.input_line}: {key!r} is not a key of evaluate{hint} "
+                f"({checks.called_as('evaluate')} --help lists them)"
             )
-    refusal.refuse_deletions(parsed, lambda key: None, lambda key: False)
+    checks.refuse_deletions(parsed, lambda key: None, lambda key: False)
     try:
         with initialize_config_module("pixelreach.conf", version_base="1.3"):
             compose("evaluate", overrides=list(args.overrides))
     except HydraException as err:
-        raise refusal.Refused(f"bad config: {refusal.one_line(err)}") from None
+        raise checks.Refused(f"bad config: {checks.one_line(err)}") from None
 
 
 def run_job(cfg: DictConfig) -> float:

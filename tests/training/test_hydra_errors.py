@@ -75,7 +75,7 @@ def test_the_run_dir_pin_goes_with_the_overrides_before_a_trailing_flag(tmp_path
 
 EVAL_BAD = [
     ("episodes=abc", "could not be converted to Integer"),
-    ("episode=3", "episode=3 is not a key of evaluate; did you mean episodes?"),
+    ("episode=3", "episode=3: 'episode' is not a key of evaluate; did you mean episodes?"),
     ("~episodes", "~episodes: a config key cannot be deleted; set it, episodes=<value>"),
 ]
 
