@@ -54,6 +54,9 @@ def train() -> None:
             sys.argv[1:] = checks.prepare(sys.argv[1:])
         except checks.Refused as err:
             checks.refuse(err)
+        except checks.Done as done:
+            print(done)
+            sys.exit(0)
         startup.check()
         hydra.main(version_base="1.3", config_path=CONFIGS, config_name="config")(run_job)()
     except KeyboardInterrupt as err:  # while starting up: nothing to resume
@@ -89,31 +92,45 @@ def evaluate_main() -> None:
 
 
 def check_evaluate(argv: list[str]) -> None:
-    """evaluate.py's overrides compose (a type, an unknown key), or Refused in one line where
-    Hydra's own message spans several. Its schema must be registered first."""
+    """evaluate.py's overrides compose (a type, an unknown key), under any of Hydra's flags, or
+    Refused in one line where Hydra's own message spans several. Its schema must be registered
+    first."""
+    import difflib
+
     from hydra import compose, initialize_config_module
     from hydra.errors import HydraException
-
-    from pixelreach.cli.checks import Refused, one_line, parse
-
-    if any(a.startswith("-") for a in argv):
-        return  # --help, --cfg ...: Hydra's own options
     from omegaconf import OmegaConf
 
     from pixelreach.checks import ConfigError
+    from pixelreach.cli import checks
+    from pixelreach.training.evaluate import EvalConfig
 
-    parse(argv)
+    args = checks.hydra_args(argv, "evaluate")
+    if any(getattr(args, flag) for flag in checks.HYDRA_ONLY):
+        return  # another config, a completion query: Hydra's own
+    keys = list(OmegaConf.structured(EvalConfig))
+    parsed = checks.parse(args.overrides, "evaluate")
+    for o in parsed:
+        key = o.key_or_group
+        if key not in keys and key.split(".")[0].split("/")[0] != "hydra":
+            near = difflib.get_close_matches(key, keys, n=1, cutoff=0.8)
+            hint = f"; did you mean {near[0]}?" if near else ""
+            raise checks.Refused(
+                f"bad config: {o.input_line}: {key!r} is not a key of evaluate{hint} "
+                f"({checks.called_as('evaluate')} --help lists them)"
+            )
+    checks.refuse_deletions(parsed, lambda key: None, lambda key: False)
     try:
         with initialize_config_module("pixelreach.conf", version_base="1.3"):
-            cfg = compose("evaluate", overrides=argv)
+            cfg = compose("evaluate", overrides=list(args.overrides))
     except HydraException as err:
-        raise Refused(f"bad config: {one_line(err)}") from None
+        raise checks.Refused(f"bad config: {checks.one_line(err)}") from None
     if OmegaConf.is_missing(cfg, "checkpoint"):
         return  # evaluate.cli says it is required
     try:  # each argument within its bound, as train's keys (EvalConfig.validate)
         OmegaConf.to_object(cfg).validate()
     except ConfigError as err:
-        raise Refused(f"bad config: {err}") from None
+        raise checks.Refused(f"bad config: {err}") from None
 
 
 def run_job(cfg: DictConfig) -> float:
@@ -123,13 +140,17 @@ def run_job(cfg: DictConfig) -> float:
     from hydra.types import RunMode
     from hydra.utils import to_absolute_path
 
+    from pixelreach.cli import resume
     from pixelreach.training import sweep
 
     hydra_cfg = HydraConfig.get()
     in_sweep = hydra_cfg.mode == RunMode.MULTIRUN
     run_dir = Path(hydra_cfg.runtime.output_dir)
     if not in_sweep:
-        return _run(cfg, run_dir, None)
+        try:
+            return _run(cfg, run_dir, None)
+        finally:  # however it ended (an exit included): no run.lock stays behind
+            resume.release(run_dir)
     sweep_dir = Path(to_absolute_path(str(hydra_cfg.sweep.dir)))
     if sweep.JOB.sweep_dir is None:
         sweep.JOB.install(sweep_dir)
@@ -139,6 +160,7 @@ def run_job(cfg: DictConfig) -> float:
             return sweep.mark_not_started(run_dir)
         return _run(cfg, run_dir, sweep_dir)
     finally:
+        resume.release(run_dir)
         sweep.JOB.end()
 
 
@@ -153,6 +175,7 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
     from pixelreach.training.checkpoint import CheckpointError
     from pixelreach.training.config import validate
     from pixelreach.training.loop import Interrupted, NonFiniteError
+    from pixelreach.training.metrics import window_name
 
     in_sweep = sweep_dir is not None
     # A refused new run leaves no directory behind; a resumed one's directory is the user's.
@@ -216,7 +239,8 @@ def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
         )
     (run_dir / "failed.json").unlink(missing_ok=True)  # an earlier failure, resumed since
     key = agents.agent_class(typed.agent).headline(typed.agent)
-    log.info("%s %.3f after %d episodes (%s)", key, results[key], results["episodes"], run_dir)
+    shown = window_name(key, results["episodes"])  # accuracy_last6 after 6 episodes
+    log.info("%s %.3f after %d episodes (%s)", shown, results[key], results["episodes"], run_dir)
     return float(results[key])
 
 

@@ -5,20 +5,26 @@ refusal is one line and exit 2 where Hydra's own spans several (``HYDRA_FULL_ERR
 them to Hydra): the overrides' grammar, the config they compose (a type, a group option, a key
 under a null node), a sweep's every value and job folder; for one run (no ``-m``) the validated
 config, the run directory and any ``train.resume`` target, then the directory is created,
-locked and pinned on the command line so that Hydra uses exactly that one.
+locked and pinned on the command line so that Hydra uses exactly that one. Hydra's flags are
+read by Hydra's own parser: under --cfg, --info, --help and -m the overrides are checked the
+same way (the printing flags make no directory), and evaluate.py's check shares the parts.
 """
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import re
 import shutil
 import sys
+from argparse import Namespace
+from collections.abc import Callable, Iterable
 from importlib import resources
 from pathlib import Path
 
 from hydra import compose, initialize_config_module
+from hydra._internal.utils import get_args_parser
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException
 from omegaconf import DictConfig, OmegaConf, open_dict
@@ -29,32 +35,189 @@ from pixelreach.cli import resume
 from pixelreach.training import agents
 from pixelreach.training.checkpoint import CheckpointError
 from pixelreach.training.config import (
-    UNKNOWN,
     Config,
+    called_as,
     is_key,
+    is_node,
     register,
     structured,
     unknown_key,
     validate,
 )
 
-MULTIRUN = ("-m", "--multirun")
+ROOT = resources.files("pixelreach.conf")  # the config groups are its folders
+
+
+class Refused(Exception):
+    """The command cannot run; the message is the one line to print."""
+
+
+class Done(Exception):
+    """The command has nothing to do (a resume of a finished run): one line, exit 0."""
+
+
+def refuse(err: Refused) -> None:
+    print(f"error: {err}", file=sys.stderr)
+    sys.exit(2)
+
+
+def hydra_args(argv: list[str], app: str = "train") -> Namespace:
+    """``argv`` as Hydra will read it (its flags, and ``.overrides``), or Refused in one line
+    where Hydra's parser would print its usage and the error."""
+    parser = get_args_parser()
+
+    def error(message: str) -> None:
+        raise Refused(f"{message} ({called_as(app)} --help explains the command)")
+
+    parser.error = error  # argparse's own prints the whole usage, then exits
+    return parser.parse_args(argv)
+
+
+# Flags under which Hydra reads another config or answers a query of its own: left to Hydra.
+HYDRA_ONLY = (
+    "shell_completion",
+    "config_path",
+    "config_name",
+    "config_dir",
+    "experimental_rerun",
+)
+
+
+def shows_only(args: Namespace) -> bool:
+    """Hydra prints (help, the config, info) and runs nothing: no run directory is made."""
+    return bool(args.help or args.hydra_help or args.cfg or args.info is not None)
+
+
+def with_overrides(argv: list[str], overrides: list[str], new: list[str]) -> list[str]:
+    """``argv`` with its ``overrides`` (one run of words to argparse) replaced by ``new``, the
+    flags before and after them kept (``lr=0.1 --run``)."""
+    n = len(overrides)
+    at = next((i for i in range(len(argv) + 1) if argv[i : i + n] == overrides), len(argv))
+    return [*argv[:at], *new, *argv[at + n :]]
+
+
+def parse(overrides: list[str], app: str = "train") -> list:
+    """Hydra's parse of the overrides, or Refused naming the one it cannot read."""
+    parser = OverridesParser.create()
+    for override in overrides:
+        try:
+            parser.parse_overrides([override])
+        except HydraException as err:
+            reason = str(err).splitlines()[0].strip() if str(err).strip() else "unreadable"
+            fix = "key=value; quote a value with spaces or brackets, 'like this'"
+            key, _, value = override.partition("=")
+            if any(c in value for c in "=,+ []{}()") and not value.startswith(("'", '"')):
+                # a Hydra job folder's name holds = , and +: quoted, it is one value
+                fix = f"key=value; quote a value holding = , + spaces or brackets: {key}='{value}'"
+            if "=" not in override:
+                key = override.lstrip("+~")
+                fix = f"key=value, e.g. {key}=<value> ({called_as(app)} --cfg job shows them)"
+            raise Refused(f"bad override {override!r}: {reason}; an override is {fix}") from None
+    return parser.parse_overrides(overrides)
+
+
+def refuse_deletions(
+    parsed: Iterable, options: Callable[[str], list[str] | None], is_node: Callable[[str], bool]
+) -> None:
+    """A ``~key`` override that deletes part of the config, refused: every key has a default
+    and every node is read by the run (``~env`` would run on nothing the user chose, ``~agent``
+    breaks the interpolations that follow it). ``options(key)`` lists a group's choices (None
+    for a key), ``is_node(key)`` tells a node from a value. Hydra's own keys stay deletable."""
+    for o in parsed:
+        key = o.key_or_group
+        if not o.is_delete() or key.split(".")[0].split("/")[0] == "hydra":
+            continue
+        choices = options(key)
+        if choices is not None:
+            hint = f"choose another option, {key}={'|'.join(choices)}"
+        elif is_node(key):
+            hint = f"set its keys, {key}.<key>=<value>"
+        else:
+            hint = f"set it, {key}=<value>"
+        raise Refused(f"bad override {o.input_line}: a config key cannot be deleted; {hint}")
+
+
+def one_line(err: BaseException) -> str:
+    """Hydra's message and its cause, without the search path and the indented details."""
+    lines = []
+    for part in (err, err.__cause__):
+        for line in str(part or "").splitlines():
+            if line.startswith("Config search path"):
+                break
+            if line.strip() and not line.startswith("    ") and "To append" not in line:
+                lines.append(line.strip())
+    return " ".join(lines)
+
+
+def composed(overrides: list[str]) -> DictConfig:
+    try:
+        with initialize_config_module("pixelreach.conf", version_base="1.3"):
+            return compose("config", overrides=overrides, return_hydra_config=True)
+    except HydraException as err:
+        unknown = re.search(r"Could not override '([^']+)'\. Key '[^']+' not in", one_line(err))
+        if unknown:  # a key the chosen agent lacks (another agent's, or a typo)
+            key = unknown.group(1)
+            given = (o.partition("=")[2] for o in overrides if o.lstrip("+").startswith(f"{key}="))
+            value = next(given, None)
+            if value is not None:  # else a preset names it: Hydra's own message says which
+                raise Refused(f"bad config: {key}={value} {unknown_key(key)}") from None
+        unlisted = re.search(r"Could not override '([^']+)'\. No match in the defaults", str(err))
+        if unlisted and (ROOT / unlisted.group(1)).is_dir():  # experiment=debug, no +
+            group = unlisted.group(1)
+            line = next((o for o in overrides if o.startswith(f"{group}=")), f"{group}=<option>")
+            raise Refused(
+                f"bad override {line}: {group} is not in the defaults list, so it is added, "
+                f"not overridden: +{line}"
+            ) from None
+        raise Refused(f"bad config: {one_line(err)}") from None
+    except AssertionError:  # OmegaConf's, for a key set under a node that is null
+        raise Refused(f"bad config: {under_null(overrides)}") from None
+
+
+def under_null(overrides: list[str]) -> str:
+    """The override that sets a key of an optional node left null (env.camera2.fov= without
+    env.camera2), as ``key=value <why>``."""
+    for override in overrides:
+        key, _, value = override.lstrip("+~").partition("=")
+        parts = key.split(".")
+        for i in range(1, len(parts)):
+            parent = ".".join(parts[:i])
+            if OmegaConf.select(structured(Config), parent, default=0) is None:
+                return (
+                    f"{key}={value} is a key of {parent}, which is null here: set "
+                    f"{parent}={{}} (its defaults) or a preset that sets it, then its keys"
+                )
+    return "an override sets a key under a node that is null"
+
+
+def bad_agent_choice(argv: list[str]) -> str | None:
+    """One line for an ``agent=<name>`` override naming no agent (Hydra's own is several)."""
+    for arg in argv:
+        key, sep, value = arg.partition("=")
+        if sep and key.lstrip("+~") == "agent":
+            for name in value.split(","):  # a -m sweep lists several
+                if name not in AGENTS:
+                    return f"agent={name!r} must be one of {', '.join(agents.kinds())}"
+    return None
 
 
 def prepare(argv: list[str]) -> list[str]:
-    """``argv`` to hand to Hydra (with the run directory pinned), or Refused."""
-    if any(a.startswith("-") and a not in MULTIRUN for a in argv):
-        return argv  # --cfg, --help, --config-name ...: Hydra's own options, its own checks
-    overrides = [a for a in argv if a not in MULTIRUN]
+    """``argv`` to hand to Hydra (with the run directory pinned), or Refused. Under every flag
+    (``--cfg``, ``--info``, ``--help``, ``-m``) the overrides are checked as a run's are; the
+    flags that print run nothing, so they get no run directory."""
     if os.environ.get("HYDRA_FULL_ERROR") == "1":
         return argv  # the way to Hydra's own messages, each with its full trace
+    args = hydra_args(argv)
+    if any(getattr(args, flag) for flag in HYDRA_ONLY):
+        return argv  # another config, a completion query: Hydra's own checks
+    overrides = list(args.overrides)
     parsed = parse(overrides)
     try:
         refuse_unknown_keys(parsed)
         refuse_empty_resume(parsed)
     except checks.ConfigError as err:
         raise Refused(f"bad config: {err}") from None
-    if len(overrides) < len(argv):
+    if args.multirun:
         check_sweep(overrides, parsed)
         return argv  # each job validates itself and the sweep reports the failures
     # A resume takes only train.*, device and hydra.* from its command line: its other keys
@@ -65,14 +228,35 @@ def prepare(argv: list[str]) -> list[str]:
         cfg = composed(overrides)  # a new run (train.resume=null is one)
     run_dir = Path(str(cfg.hydra.run.dir)).expanduser()
     typed = validated(cfg)
+    if shows_only(args):
+        return argv
     try:
         saved = check_run_dir(run_dir, typed, resume.named_train_keys(overrides))
     except OSError as err:  # a name too long, a folder that cannot be read
         raise Refused(cannot_use("hydra.run.dir", run_dir, err)) from None
-    if saved is not None:
-        argv = resumed_overrides(overrides, parsed, saved)
+    if saved is not None:  # a resume: the run's own config, but for what it takes from here
+        kept = resumed_overrides(overrides, parsed, saved)  # a key it would not take: refused
+        named = resume.named_train_keys(overrides)
+        check_work_left(run_dir, typed.train.episodes if "episodes" in named else None, saved)
+        argv, overrides = with_overrides(argv, overrides, kept), kept
     claim(run_dir)
-    return [*argv, f"hydra.run.dir={quote(str(run_dir.resolve()))}"]
+    pin = f"hydra.run.dir={quote(str(run_dir.resolve()))}"
+    return with_overrides(argv, overrides, [*overrides, pin])
+
+
+def check_work_left(run_dir: Path, episodes: int | None, saved: Config) -> None:
+    """Done, in one line, when a resume would train nothing: the run finished (its
+    results.json) at or past the episodes it would now train to (``episodes``, else its own)."""
+    target = saved.train.episodes if episodes is None else episodes
+    try:
+        done = json.loads((run_dir / "results.json").read_text()).get("episodes")
+    except (OSError, ValueError, AttributeError):
+        return  # not finished (or unreadable): the resume itself finds out
+    if isinstance(done, int) and done >= target:
+        raise Done(
+            f"nothing to do: the run {run_dir} already has {done} episodes "
+            f"(train.episodes={target}); raise train.episodes to train it further"
+        )
 
 
 def resumed_overrides(overrides: list[str], parsed: list, saved: Config) -> list[str]:
@@ -133,7 +317,7 @@ def validated(cfg: DictConfig) -> Config:
 
 def refuse_unknown_keys(parsed) -> None:
     """A key the schema lacks, however it is spelled (``agent.gama=``, ``+agent.gama=``)."""
-    groups = {p.name for p in resources.files("pixelreach.conf").iterdir() if p.is_dir()}
+    groups = {p.name for p in ROOT.iterdir() if p.is_dir()}
     groups.add("agent")  # its choices are the agent registry's, stored by config.register
     # Without agent=, a preset (+experiment=reach_sac) may choose any agent: a key of none is
     # refused here, and the composed config checks the rest against the agent it has.
@@ -150,6 +334,18 @@ def refuse_unknown_keys(parsed) -> None:
         if not is_key(key, kinds):
             value = o.input_line.partition("=")[2] if o.is_sweep_override() else o.value()
             checks.require(key, value, False, unknown_key(key, kinds))
+    refuse_deletions(
+        parsed, lambda key: group_options(key, groups), lambda key: is_node(key, kinds)
+    )
+
+
+def group_options(key: str, groups: set[str]) -> list[str] | None:
+    """The options of config group ``key`` (the agents, or its YAML files); None for a key."""
+    if key == "agent":
+        return list(agents.kinds())
+    if key not in groups:
+        return None
+    return sorted(p.name[:-5] for p in (ROOT / key).iterdir() if p.name.endswith(".yaml"))
 
 
 def refuse_empty_resume(parsed) -> None:
@@ -223,35 +419,6 @@ def quote(path: str) -> str:
     return "'" + path.replace("\\", "\\\\").replace("'", "\\'") + "'"
 
 
-def refuse(err: Refused) -> None:
-    print(f"error: {err}", file=sys.stderr)
-    sys.exit(2)
-
-
-class Refused(Exception):
-    """The command cannot run; the message is the one line to print."""
-
-
-def parse(overrides: list[str]) -> list:
-    """Hydra's parse of the overrides, or Refused naming the one it cannot read."""
-    parser = OverridesParser.create()
-    for override in overrides:
-        try:
-            parser.parse_overrides([override])
-        except HydraException as err:
-            reason = str(err).splitlines()[0].strip() if str(err).strip() else "unreadable"
-            fix = "key=value; quote a value with spaces or brackets, 'like this'"
-            key, _, value = override.partition("=")
-            if any(c in value for c in "=,+ []{}()") and not value.startswith(("'", '"')):
-                # a Hydra job folder's name holds = , and +: quoted, it is one value
-                fix = f"key=value; quote a value holding = , + spaces or brackets: {key}='{value}'"
-            if "=" not in override:
-                key = override.lstrip("+~")
-                fix = f"key=value, e.g. {key}=<value> (python train.py --cfg job shows them)"
-            raise Refused(f"bad override {override!r}: {reason}; an override is {fix}") from None
-    return parser.parse_overrides(overrides)
-
-
 def check_sweep(overrides: list[str], parsed: list) -> None:
     """Each value a sweep lists composes (its type, its group option), with the other sweeps
     at their first value: one Hydra cannot merge is refused before any job starts, naming the
@@ -263,6 +430,8 @@ def check_sweep(overrides: list[str], parsed: list) -> None:
             lists[o.input_line] = [f"{o.get_key_element()}={v}" for v in o.sweep_string_iterator()]
     first = [lists[o][0] if o in lists else o for o in overrides]
     total = math.prod(len(c) for c in lists.values())
+    if not lists:  # -m with one job: its overrides compose as a run's
+        check_job_dir(composed(first), first, total)
     for line, choices in lists.items():
         at = overrides.index(line)
         for choice in choices:
@@ -299,59 +468,3 @@ def check_job_dir(cfg: DictConfig, job: list[str], jobs: int) -> None:
             f"{len(name.encode())} bytes, over the filesystem's {limit}: shorten the swept "
             "values, or name the jobs by number (hydra.sweep.subdir=${hydra.job.num})"
         )
-
-
-def composed(overrides: list[str]) -> DictConfig:
-    try:
-        with initialize_config_module("pixelreach.conf", version_base="1.3"):
-            return compose("config", overrides=overrides, return_hydra_config=True)
-    except HydraException as err:
-        unknown = re.search(r"Could not override '([^']+)'\. Key '[^']+' not in", one_line(err))
-        if unknown:  # a key the chosen agent lacks (another agent's, or a typo)
-            key = unknown.group(1)
-            given = (o.partition("=")[2] for o in overrides if o.lstrip("+").startswith(f"{key}="))
-            value = next(given, None)
-            if value is not None:  # else a preset names it: Hydra's own message says which
-                raise Refused(f"bad config: {key}={value} {UNKNOWN}") from None
-        raise Refused(f"bad config: {one_line(err)}") from None
-    except AssertionError:  # OmegaConf's, for a key set under a node that is null
-        raise Refused(f"bad config: {under_null(overrides)}") from None
-
-
-def under_null(overrides: list[str]) -> str:
-    """The override that sets a key of an optional node left null (env.camera2.fov= without
-    env.camera2), as ``key=value <why>``."""
-    for override in overrides:
-        key, _, value = override.lstrip("+~").partition("=")
-        parts = key.split(".")
-        for i in range(1, len(parts)):
-            parent = ".".join(parts[:i])
-            if OmegaConf.select(structured(Config), parent, default=0) is None:
-                return (
-                    f"{key}={value} is a key of {parent}, which is null here: set "
-                    f"{parent}={{}} (its defaults) or a preset that sets it, then its keys"
-                )
-    return "an override sets a key under a node that is null"
-
-
-def one_line(err: BaseException) -> str:
-    """Hydra's message and its cause, without the search path and the indented details."""
-    lines = []
-    for part in (err, err.__cause__):
-        for line in str(part or "").splitlines():
-            if line.startswith("Config search path"):
-                break
-            if line.strip() and not line.startswith("    ") and "To append" not in line:
-                lines.append(line.strip())
-    return " ".join(lines)
-
-
-def bad_agent_choice(argv: list[str]) -> str | None:
-    """One line for an ``agent=<name>`` override naming no agent (Hydra's own is several)."""
-    for arg in argv:
-        key, sep, value = arg.partition("=")
-        if sep and key.lstrip("+~") == "agent":
-            for name in value.split(","):  # a -m sweep lists several
-                if name not in AGENTS:
-                    return f"agent={name!r} must be one of {', '.join(agents.kinds())}"
-    return None

@@ -11,8 +11,10 @@ group (training/agents.py): each parameter is declared once, there, the agent's 
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import functools
 import os
+import sys
 from dataclasses import asdict, dataclass, field, replace
 from datetime import datetime
 from pathlib import Path
@@ -196,6 +198,21 @@ def agent_default(key: str, *, _root_: DictConfig) -> Any:
     return agents.default_of(OmegaConf.get_type(_root_, "agent"), key)
 
 
+def called_as(app: str = "train") -> str:
+    """How the user called ``app``, for its help and the messages that name it: ``python
+    train.py``, ``python -m pixelreach train`` or the console script (``pixelreach-train``);
+    ``python <app>.py`` where the process was started otherwise (a sweep's job worker)."""
+    name = Path(sys.argv[0]).name
+    main = getattr(sys.modules.get("__main__"), "__spec__", None)
+    if name.startswith("pixelreach-"):
+        if main is not None and main.name == "pixelreach.__main__":  # it renames argv[0]
+            return f"python -m pixelreach {name.removeprefix('pixelreach-')}"
+        return name
+    return (
+        f"python {name}" if name in (f"{app}.py", "train.py", "evaluate.py") else f"python {app}.py"
+    )
+
+
 def stamp() -> str:
     """A run or sweep directory name: the time to the microsecond and the process id, so two
     runs started in the same second never share a directory."""
@@ -214,6 +231,7 @@ def register() -> None:
         ("run_dir", run_dir_of),
         ("output_subdir", output_subdir_of),
         ("agent_default", agent_default),
+        ("called_as", called_as),
     )
     for name, fn in resolvers:
         if not OmegaConf.has_resolver(name):
@@ -235,7 +253,7 @@ def validate(cfg: DictConfig) -> Config:
 
 def unknown_key(key: str, kinds: tuple[str, ...] | None = None) -> str:
     """What a key no schema has is told: the new name where an agent of ``kinds`` renamed it
-    (its config's ``renamed``), else UNKNOWN."""
+    (its config's ``renamed``), else that it is none, with its nearest key."""
     head, _, rest = key.partition(".")
     for kind in (kinds or (agents.DEFAULT,)) if head == "agent" else ():
         if kind in agents.kinds():
@@ -243,11 +261,21 @@ def unknown_key(key: str, kinds: tuple[str, ...] | None = None) -> str:
             if rest in renamed:
                 new, _, note = renamed[rest]
                 return f"was renamed agent.{new}{note}"
-    return UNKNOWN
+    near = difflib.get_close_matches(key, schema_keys(kinds or (agents.DEFAULT,)), n=1, cutoff=0.8)
+    hint = f"; did you mean {near[0]}?" if near else ""
+    return f"is not a key of the config{hint} ({called_as()} --cfg job lists them)"
+
+
+def schema_keys(kinds: tuple[str, ...]) -> list[str]:
+    """Every dotted key of the Config, with agent.<key> for each of the agent ``kinds``."""
+    keys = [k for k in leaf_keys(structured(Config)) if k != "agent"]
+    for kind in kinds:
+        if kind in agents.kinds():
+            keys += [f"agent.{k}" for k in leaf_keys(structured(agents.config_class(kind)))]
+    return keys
 
 
 MOVED = "is agent=dqn_original's agent.original_accuracy now; start the run again with it"
-UNKNOWN = "is not a key of the config (python train.py --cfg job lists them)"
 
 
 def is_key(key: str, kinds: tuple[str, ...] | None = None) -> bool:
@@ -271,15 +299,30 @@ def structured(schema: type) -> DictConfig:
 
 
 def known_key(schema: DictConfig, key: str) -> bool:
+    return node_at(schema, key) is not None
+
+
+def node_at(schema: DictConfig, key: str) -> Any:
+    """The schema's node at dotted ``key`` (through optional nodes left unset), or None."""
     node = schema
     for part in key.split("."):
         if isinstance(node, DictConfig) and node._is_none():  # an optional node, unset
             ref = node._metadata.ref_type
             node = structured(ref) if is_structured(ref) else None
         if not isinstance(node, DictConfig) or part not in node:
-            return False
+            return None
         node = node._get_node(part)
-    return True
+    return node
+
+
+def is_node(key: str, kinds: tuple[str, ...] | None = None) -> bool:
+    """Whether ``key`` names a node of keys (env, train, env.camera2), not one value."""
+    head, _, rest = key.partition(".")
+    if head == "agent":
+        kinds = (agents.DEFAULT,) if kinds is None else kinds
+        schemas = [structured(agents.config_class(k)) for k in kinds if k in agents.kinds()]
+        return not rest or any(isinstance(node_at(s, rest), DictConfig) for s in schemas)
+    return isinstance(node_at(structured(Config), key), DictConfig)
 
 
 def is_structured(ref) -> bool:
