@@ -8,11 +8,11 @@ if __name__ == "__main__":
     # are up: one landing while the libraries load would kill the command with no line, or be
     # swallowed inside a compiled module's import. Which they are is known once the package is
     # imported, so every signal waits until then; the others are given back at once.
-    if hasattr(signal, "pthread_sigmask"):  # POSIX; Windows has no signal masks
+    masks = hasattr(signal, "pthread_sigmask")  # POSIX; Windows has no signal masks
+    if masks:
         before = signal.pthread_sigmask(signal.SIG_BLOCK, signal.valid_signals())
-        from pixelreach.training import startup
+    from pixelreach.cli.app import evaluate_main, hold_stop_signals
 
-        signal.pthread_sigmask(signal.SIG_SETMASK, before | set(startup.SIGNALS))
-    from pixelreach.cli.app import evaluate_main
-
+    if masks:
+        hold_stop_signals(before)
     evaluate_main()

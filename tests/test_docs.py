@@ -58,6 +58,9 @@ NOT_RESULTS = (
     "| preset | gain |",  # lesson-guide.md: the sim gap's presets (pixelreach/env/simgap.py)
     "| port | control | agent | rewards | reported |",  # original.md: other ports, as published
     "| signal | who sends it | what the run does |",  # checkpoints.md: the stop signals
+    "| robot | DoF (`env.dof`) |",  # robots.md: the registry's robots
+    "| key | udacity, udacity4 | iiwa |",  # robots.md: each robot's default places
+    "| preset | agent, observation | task | target",  # robots.md: the presets' targets
 )
 
 
@@ -156,6 +159,8 @@ def broken_section_links(pages: list[Path]) -> list[str]:
         text = page.read_text()
         prose = re.sub(r"(?ms)^```.*?^```", "", text)
         for target, anchor in re.findall(r"\]\(([^)#\s:]*)#([^)\s]+)\)", prose):
+            if anchor.startswith("pixelreach."):
+                continue  # an object mkdocstrings renders: mkdocs build --strict checks those
             linked = (page.parent / target).resolve() if target else page
             if not linked.exists() or anchor not in anchors(linked.read_text()):
                 broken.append(f"{page.name}: {target}#{anchor}")

@@ -31,6 +31,12 @@ CONFIGS = "pkg://pixelreach.conf"
 log = logging.getLogger("pixelreach")
 
 
+def hold_stop_signals(before) -> None:
+    """Give back the signals train.py and evaluate.py blocked at their first line (the mask
+    ``before`` it), but the stop signals, which wait for the app's handlers (startup.install)."""
+    signal.pthread_sigmask(signal.SIG_SETMASK, set(before) | set(startup.SIGNALS))
+
+
 def train() -> None:
     """``pixelreach-train [overrides]``: train (``-m`` sweeps), the report's values by default."""
     # The stop signals (Ctrl-C, SIGTERM, SIGHUP, ...) are recorded until the loop's own handler

@@ -3,8 +3,8 @@
 # gripper stand-in from the side camera's frames alone; the target is 90 % within 1,500
 # episodes and 20 minutes:
 #   python train.py +experiment=iiwa_touch
-# The learner is +learner=adam_ddqn's, chosen on seed 0 against the DQN's defaults (last-100
-# 0.08 after 150 episodes with them); docs/robots.md has the runs.
+# The learner is +learner=adam_ddqn's, chosen against the DQN's defaults
+# (docs/preset-choices.md).
 defaults:
   - /learner: adam_ddqn
   - override /objective: gripper

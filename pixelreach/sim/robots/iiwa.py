@@ -24,10 +24,9 @@ class Iiwa(Robot):
     rest_pose = {**dict.fromkeys(JOINTS, 0.0), JOINTS[3]: -0.25}
     increment = 0.15  # rad, the Udacity arm's
     base_joint, base_limit = JOINTS[0], 2.96705972839
-    # N·m a joint. The real links' inertias make 40 (the real arm's smallest rating) whip it
-    # into the ground in under a second of random torques; SAC from the state, seed 0, reached
-    # 0.15 last-100 in 300 episodes at 10 and 0.00 at 40 (docs/robots.md). The model's
-    # <limit effort> is 300.
+    # N·m a joint: at 40, the real arm's smallest rating, the real links' inertias let random
+    # torques throw it to the ground within a second (docs/preset-choices.md has the runs).
+    # The model's <limit effort> is 300.
     max_torque, torque_limit, friction = 10.0, 300.0, 0.0
     ground_link = LINKS[0]
     links = (*LINKS, "gripperbase", "gripper_middle")

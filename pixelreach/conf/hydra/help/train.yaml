@@ -38,6 +38,11 @@ template: |-
     reach_td3          TD3 beside reach_sac (same env, nets and replay)
     reach_sac_pixels   SAC reaching from the camera alone, DrQ-style
     touch_sac_pixels   SAC touching the tube with the gripper, from the camera
+    arm4_task_1d       the 4-DoF arm (a wrist) on task_1d's randomized tube
+    iiwa_touch         the 7-DoF KUKA iiwa touching the tube, 14 discrete moves
+    iiwa_touch_oracle  iiwa_touch's DQN reading the state, not frames
+    iiwa_moving        the iiwa and a tube sliding along x, 3 frames stacked
+    iiwa_reach_sac_pixels  SAC on the iiwa's point task from the camera, 7 torques
 
   == Configuration groups ==
   $APP_CONFIG_GROUPS
