@@ -5,7 +5,8 @@
 
 A row gives the robot, its DoF, the task, the agent and its observation, the held-out reach
 rate at the run's last evaluation and its best one (each over train.eval_episodes placements),
-the training episodes and minutes the run had, and what stopped it. With ``--docs`` the table
+the training last-100 accuracy at the end and the first episode it reached 90 %, the training
+episodes and minutes the run had, and what stopped it. With ``--docs`` the table
 goes to docs/data/robots-results.json; ``--figure`` draws each run's learning curve (last-100
 accuracy over training episodes) with its held-out evaluations on it, one panel per run.
 """
@@ -18,6 +19,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from pixelreach.tools.bench_env import cpu_name
 from pixelreach.tools.table_data import dumps, rows_table
@@ -29,6 +31,8 @@ COLUMNS = [
     "task",
     "agent, observation",
     "held-out reach: last (best) evaluation",
+    "training last-100 at the end",
+    "episodes to last-100 ≥ 90 %",
     "training episodes",
     "minutes",
     "stopped by",
@@ -50,8 +54,11 @@ def task_of(env: dict) -> str:
 def row(run: Path) -> list:
     results = json.loads((run / "results.json").read_text())
     cfg, history = results["config"], results.get("eval_history") or []
-    overrides = (run / ".hydra" / "overrides.yaml").read_text().split("\n")
-    preset = next((o.split("=", 1)[1] for o in overrides if "experiment=" in o), "defaults")
+    overrides = yaml.safe_load((run / ".hydra" / "overrides.yaml").read_text())
+    preset = next((o.split("=", 1)[1] for o in overrides if "experiment=" in o), None)
+    if preset is None:  # no preset: the keys it set, but the run's own bookkeeping
+        keep = ("seed=", "hydra.", "train.")
+        preset = " ".join(o for o in overrides if not o.startswith(keep))
     rates = [rate for _, rate, _ in history]  # (episode, reach rate, curriculum level)
     heldout = f"{rates[-1]:.2f} ({max(rates):.2f})" if rates else "—"
     kind = cfg["agent"].get("kind", "dqn")
@@ -62,6 +69,8 @@ def row(run: Path) -> list:
         task_of(cfg["env"]),
         f"{kind}, {cfg['env']['obs']}",
         heldout,
+        f"{results['accuracy_last100']:.2f}",
+        results["episodes_to_90"] or "—",
         results["episodes"],
         f"{results['wall_seconds'] / 60:.1f}",
         results["stopped_by"],
@@ -102,6 +111,7 @@ def main() -> None:
     parser.add_argument("--docs", action="store_true")
     parser.add_argument("--figure", type=Path, help="the learning curves' PNG")
     parser.add_argument("--machine", default=f"{cpu_name()}, 2 cores")
+    parser.add_argument("--note", default="", help="how the runs were made, for the table")
     args = parser.parse_args()
     rows = [row(run) for run in args.runs]
     for r in rows:
@@ -115,6 +125,7 @@ def main() -> None:
             "hydra.run.dir=runs/<preset>_s<seed> for each row, then "
             f"python -m docsgen.robots {names} --docs",
             machine=args.machine,
+            note=args.note,
         )
         out = Path(__file__).resolve().parents[1] / "docs" / "data" / "robots-results.json"
         out.write_text(dumps(table))

@@ -1,6 +1,6 @@
 """The KUKA LBR iiwa, 7 DoF: pybullet_data's kuka_iiwa/model.urdf with its kinematics and
-inertials as they are, drawn in cylinders, with a gripper stand-in on the flange (the asset and
-how it is made: iiwa_urdf.py)."""
+inertials as they are, colliding as cylinders and drawn as octagonal prisms, with a gripper
+stand-in on the flange (the asset and how it is made: iiwa_urdf.py)."""
 
 from __future__ import annotations
 
@@ -50,12 +50,15 @@ class Iiwa(Robot):
         "goal_radius_range": (0.65, 1.0),
         "goal_angle_range": (0.3, 1.5),
     }
+    # 1.7 m from the arm's plane, level, looking along +y at the middle of its reach
     side_camera = {
         "eye": [0.35, -1.7, 0.7],
         "target": [0.35, 0.0, 0.7],
         "up": [0.0, 0.0, 1.0],
         "fov": 60.0,
     }
+    # 0.5 m above the gripper's centre (the Udacity arm's 0.7, scaled to the shorter arm),
+    # looking straight down, image up along the arm
     wrist_camera = {
         "eye": [0.0, 0.0, 0.5],
         "target": [0.0, 0.0, -1.0],
