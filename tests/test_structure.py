@@ -78,6 +78,8 @@ def entry_points() -> set[str]:
         named |= set(re.findall(r'"(?:pkg://)?(pixelreach(?:\.\w+)+)(?::\w+)?"', text))
     for shim in ROOT.glob("*.py"):  # train.py, evaluate.py
         named |= imports_of("__shim__", shim, modules())
+    for config in (ROOT / "pixelreach" / "conf").rglob("*.yaml"):  # a class Hydra instantiates
+        named |= set(re.findall(r"_target_: (pixelreach(?:\.\w+)+)\.\w+", config.read_text()))
     return named
 
 

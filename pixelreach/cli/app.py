@@ -105,8 +105,10 @@ def check_evaluate(argv: list[str]) -> None:
         raise Refused(f"bad config: {one_line(err)}") from None
 
 
-def run_job(cfg: DictConfig) -> float:
-    """Accuracy over the last 100 episodes (what a sweeper maximises); NaN for a failed job."""
+def run_job(cfg: DictConfig) -> float | None:
+    """Accuracy over the last 100 episodes (what a sweeper maximises); None for a job that failed
+    or did not start: no score, which Optuna's sweeper records as a failed trial (a NaN would
+    make it raise and end the search)."""
     # Imported here, as in train(): a console script imports this module with no signal held.
     from hydra.core.hydra_config import HydraConfig
     from hydra.types import RunMode
@@ -131,7 +133,7 @@ def run_job(cfg: DictConfig) -> float:
         sweep.JOB.end()
 
 
-def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float:
+def _run(cfg: DictConfig, run_dir: Path, sweep_dir: Path | None) -> float | None:
     from hydra.core.hydra_config import HydraConfig
     from hydra.utils import to_absolute_path
     from omegaconf import OmegaConf
@@ -254,7 +256,7 @@ def _finished(run_dir: Path, episodes: int) -> dict | None:
 
 def _fail(
     run_dir: Path, message: str, in_sweep: bool, code: int, keep: bool = True, detail: str = ""
-) -> float:
+) -> None:
     from pixelreach.training.files import write_json
 
     if in_sweep:  # recorded for the study; the sweep goes on
@@ -262,7 +264,7 @@ def _fail(
         write_json(
             {"error": message, "exit_code": code, "traceback": detail}, run_dir / "failed.json"
         )
-        return float("nan")
+        return None
     if not keep and _nothing_kept(run_dir):
         shutil.rmtree(run_dir, ignore_errors=True)  # nothing half-written is left behind
     print(f"error: {message}", file=sys.stderr)

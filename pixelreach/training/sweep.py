@@ -41,9 +41,9 @@ def stopped(sweep_dir: Path) -> bool:
     return (sweep_dir / FLAG).exists()
 
 
-def mark_not_started(job_dir: Path) -> float:
+def mark_not_started(job_dir: Path) -> None:
+    """No score: the job never ran (run_job returns None for it)."""
     write_json({"reason": "the sweep was stopped before this job started"}, job_dir / NOT_STARTED)
-    return float("nan")
 
 
 class JobSignals:

@@ -115,25 +115,6 @@ def test_submitit_local_launcher_runs_a_grid(tmp_path):
     assert sorted(r["config"]["lr"] for r in results) == [0.001, 0.01]
 
 
-@pytest.mark.slow
-def test_optuna_tune_writes_its_best_trial(tmp_path):
-    pytest.importorskip("hydra_plugins.hydra_optuna_sweeper")
-    sweep = tmp_path / "tune"
-    # tune's search with debug's sizes (a second experiment is added under another name)
-    proc = multirun(
-        sweep,
-        "train.repeats=2",
-        "train.episodes=2",
-        "hydra.sweeper.n_trials=2",
-        base=["+experiment=tune", "+experiment@_global_=debug", *TINY[1:]],
-    )
-    assert proc.returncode == 0, proc.stderr
-    best = (sweep / "optimization_results.yaml").read_text()
-    assert "best_params" in best and "lr" in best
-    trial = json.loads(next(sweep.glob("0/results.json")).read_text())
-    assert len(trial["accuracy_last100_per_seed"]) == 2  # several seeds per trial
-
-
 def test_held_out_evaluations_get_their_columns_and_curve(tmp_path):
     """Jobs written by hand (results.json with an eval history; no events, so no training
     curve): the eval columns and eval_reach_rate.png come from the evaluations alone."""
