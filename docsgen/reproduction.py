@@ -65,27 +65,43 @@ def student_lines() -> list[str]:
         "",
         "Presets of the published settings of other ports that met the project's rubric "
         "(`python train.py +student=<name>`), each on the project template's agent (its quirks "
-        "on) and reward (`reward=linear`). Measured with `pixelreach-reproduce --students`, "
-        "seed 0 only: one run each.",
+        "on) and its port's reward: `reward=linear`, the template's, for S2H-Mobile and "
+        "lwohlhart, who tuned it; a reward mode of its own for each of the other four. Measured "
+        "with `pixelreach-reproduce --students`, seed 0 only: one run each.",
         "",
         *_marked("reproduction-students"),
     ]
-    return lines + ["", *NOT_EXPRESSED, ""]
+    return lines + ["", *NOT_RUN, "", *PORT_REWARDS, ""]
 
 
-# The ports whose published settings pixelreach's parameters cannot express, and why.
-NOT_EXPRESSED = [
+NOT_RUN = [
     "`s2h_gripper` ships as a preset but is not run here: a batch of 256 through an LSTM of 256 "
     "costs ~30x the report's update, hours on a 2-core machine.",
+]
+# The four ports whose rewards are modes of their own (pixelreach/env/reward_<port>.py).
+PORT_REWARDS = [
+    "Four ports' rewards are reward modes of their own, each in one file "
+    "(`pixelreach/env/reward_<port>.py`), set by their presets:",
     "",
-    "Not expressible, so no preset: croomjm's (a reward per touched link, +50 for the gripper "
-    "base and +5 for link2, and a timeout of -1 unlike the ground's -10), mitsunami's (an "
-    "interim reward of WIN(1 - tanh d) minus an x-offset term, and a ground penalty from the "
-    "gripper's and the tube's x), kjames88's (an interim reward quadratic in the distance, "
-    "minus a step cost and a penalty when the distance grew, and wrong-contact penalties per "
-    "link) and luisfelipewb's (+1/-2 on the sign of the low-passed approach, and a timeout "
-    "penalty apart from the loss). Each would need a reward mode of its own; `reward=linear` "
-    "covers the template's reward, which S2H-Mobile and lwohlhart tuned.",
+    "- `+student=croomjm_arm` (`reward=croomjm`): a reward per touched link, +50 for the gripper "
+    "base and +5 for link2, both ending the episode as the arm's wins (other links' touches go "
+    "on), -10 on the ground, -1 at the timeout, the low-passed approach (α 0.3) in between; the "
+    "tube drawn along x each episode. Its accuracy is the share of episodes won with either "
+    "link, the port's arm figure; the port's gripper-base figure is not measured apart.",
+    "- `+student=mitsunami_gripper` (`reward=mitsunami`): 100·WIN for a touch of the "
+    "gripper's base or middle, LOSS/5 for another link's, 10·LOSS + 500·dx on the ground and "
+    "10·LOSS at the timeout (dx: the gripper box's lowest x less the tube box's), and "
+    "WIN(1 − tanh d) − 100·dx while the low-passed approach exceeds 0.01 m a step, "
+    "LOSS − 10 d otherwise (WIN 100, LOSS −100).",
+    "- `+student=kjames88_gripper` (`reward=kjames88`): ±100, −50 for a wrong contact of the "
+    "gripper's middle and −25 for another link's, and (2.5 − d²)/2.5, less 1 when the "
+    "distance grew and 1 for the step, in between; steps of 0.05 rad, episodes of 200 steps.",
+    "- `+student=luisfelipewb_arm` (`reward=luisfelipewb`): +100 on a win, −50 on a loss, "
+    "−10 at the timeout, +1 or −2 on the sign of the low-passed approach (α 0.05).",
+    "",
+    "They read the arm links touching the tube and the two boxes' x, which the env hands every "
+    "reward mode in its `Step` record; `tests/env/test_reward_ports.py` checks each against "
+    "the port's formula on steps worked out by hand.",
 ]
 
 

@@ -10,7 +10,16 @@ from dataclasses import dataclass, field
 from pixelreach import checks
 from pixelreach.camera import CameraSpec, TopCameraSpec
 from pixelreach.camera.view import MAX_PIXELS, MIN_PIXELS
-from pixelreach.env import reward_guarded, workspace  # noqa: F401  (reward=guarded)
+
+# imported for what they register: the reward modes in files of their own, and workspace
+from pixelreach.env import (  # noqa: F401
+    reward_croomjm,
+    reward_guarded,
+    reward_kjames88,
+    reward_luisfelipewb,
+    reward_mitsunami,
+    workspace,
+)
 from pixelreach.env.objective import OBJECTIVES
 from pixelreach.env.registry import CONTROLS, REWARDS, ROBOTS, TASKS
 from pixelreach.env.rewards import Reward  # importing it registers the reward modes

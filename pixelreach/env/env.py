@@ -96,7 +96,8 @@ class PixelReachEnv(gym.Env):
         self._tip, speed = tip, math.sqrt(moved.dot(moved)) / self.cfg.step_seconds
         distance = self.task.distance()
         outcome = self.task.outcome(touch, self._step, distance)
-        reward, terms = self.task.reward(outcome, distance, self._step, self.actuator.effort)
+        effort = self.actuator.effort
+        reward, terms = self.task.reward(outcome, distance, self._step, effort, touch)
         terminated = outcome in self.task.terminal
         truncated = not terminated and self._step >= self.cfg.max_steps
         info = self._info(outcome, distance, speed, terms, touch.limits)

@@ -98,7 +98,7 @@ class PointReach(Task):
             return "win"
         return "timeout" if step >= self.cfg.max_steps else None
 
-    def _reward(self, outcome: str | None, distance: float, step: int) -> tuple[float, dict]:
+    def _reward(self, outcome: str | None, distance: float, step: int, touch) -> tuple[float, dict]:
         return self.reward_fn(outcome, distance, step, absorbing=outcome in self.terminal)
 
     def info(self) -> dict[str, Any]:

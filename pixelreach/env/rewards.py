@@ -57,6 +57,10 @@ class Step:
     prev_distance: float  # ... and before it
     t: int  # the step's number in the episode, 1-based
     absorbing: bool  # the outcome ends the episode in a terminal state (not a truncation)
+    # The tube's tasks also pass what the other ports' rewards read (env/reward_<port>.py):
+    links: frozenset[str] = frozenset()  # arm links touching the tube after the step
+    probe_min_x: float = math.nan  # the probe's box (udacity: gripper_middle's), its lowest x, m
+    tube_min_x: float = math.nan  # the tube's box, its lowest x, metres
 
 
 class RewardMode:
@@ -187,14 +191,26 @@ class Reward:
         self.avg_delta = 0.0
 
     def __call__(
-        self, outcome: str | None, distance: float, t: int, absorbing: bool | None = None
+        self,
+        outcome: str | None,
+        distance: float,
+        t: int,
+        absorbing: bool | None = None,
+        **seen,
     ) -> tuple[float, dict]:
         """Reward of step ``t`` (1-based, the winning step included) that ended ``distance``
         metres from the target with ``outcome`` (None while the episode goes on);
-        ``absorbing``: whether that outcome is terminal (default: TERMINAL, the tube's)."""
+        ``absorbing``: whether that outcome is terminal (default: TERMINAL, the tube's);
+        ``seen``: the rest of the Step (links, probe_min_x, tube_min_x) where the task has it."""
         delta = self.prev_distance - distance  # > 0 when approaching
         self.avg_delta = low_pass(self.avg_delta, delta, self.alpha)
         prev, self.prev_distance = self.prev_distance, distance
         absorbing = outcome in TERMINAL if absorbing is None else absorbing
-        terms = REWARDS[self.mode].terms(self, Step(outcome, distance, prev, t, absorbing))
+        step = Step(outcome, distance, prev, t, absorbing, **seen)
+        terms = REWARDS[self.mode].terms(self, step)
         return float(sum(terms.values())), terms
+
+
+def loss_of(r: Reward) -> float:
+    """The size of a loss where a mode has one: reward_loss, or K when it is null."""
+    return r.k if r.loss is None else r.loss

@@ -76,16 +76,17 @@ class Task:
 
     # -- one step's reward ----------------------------------------------------------------------
     def reward(
-        self, outcome: str | None, distance: float, step: int, effort: float
+        self, outcome: str | None, distance: float, step: int, effort: float, touch: Touch
     ) -> tuple[float, dict]:
-        """The task's reward and its terms, plus the "action" term -action_penalty * effort."""
-        reward, terms = self._reward(outcome, distance, step)
+        """The task's reward and its terms, plus the "action" term -action_penalty * effort;
+        ``touch``: what the step's move ran into."""
+        reward, terms = self._reward(outcome, distance, step, touch)
         if self.cfg.action_penalty:
             terms = {**terms, "action": action_penalty(self.cfg.action_penalty, effort)}
             reward = float(sum(terms.values()))
         return reward, terms
 
-    def _reward(self, outcome, distance, step) -> tuple[float, dict]:
+    def _reward(self, outcome, distance, step, touch) -> tuple[float, dict]:
         raise NotImplementedError
 
 
@@ -189,8 +190,17 @@ class TubeTouch(Task):
             outcome = "timeout"
         return outcome
 
-    def _reward(self, outcome: str | None, distance: float, step: int) -> tuple[float, dict]:
-        return self.reward_fn(outcome, distance, step)
+    def _reward(
+        self, outcome: str | None, distance: float, step: int, touch: Touch
+    ) -> tuple[float, dict]:
+        return self.reward_fn(
+            outcome,
+            distance,
+            step,
+            links=touch.links,
+            probe_min_x=float(self.arm.middle_aabb()[0, 0]),
+            tube_min_x=float(self.world.tube_aabb()[0, 0]),
+        )
 
     def info(self) -> dict[str, Any]:
         return {

@@ -43,10 +43,22 @@ STUDENTS = {
     "lwohlhart_arm": (0.9206, None, "cumulative accuracy, task 1"),
     "lwohlhart_gripper": (0.8297, None, "cumulative accuracy, task 2"),
     "s2h_gripper": (0.8202, 228, "cumulative accuracy, objective 2"),
+    "croomjm_arm": (0.944, 785, "cumulative accuracy, link2 or gripper base (run 2)"),
+    "mitsunami_gripper": (84 / 102, 102, "cumulative accuracy, objective 2"),
+    "kjames88_gripper": (0.88, 100, "cumulative accuracy, task 2"),
+    "luisfelipewb_arm": (0.99, 100, "cumulative accuracy (over 99 %), objective 1"),
 }
 # Run by --students; s2h_gripper's batch 256 through an LSTM of 256 costs ~30x the report's
 # update, hours on this project's 2-core machines, so it ships as a preset only.
-STUDENTS_RUN = ("s2h_arm", "lwohlhart_arm", "lwohlhart_gripper")
+STUDENTS_RUN = (
+    "s2h_arm",
+    "lwohlhart_arm",
+    "lwohlhart_gripper",
+    "croomjm_arm",
+    "mitsunami_gripper",
+    "kjames88_gripper",
+    "luisfelipewb_arm",
+)
 STAGES = {
     "objective1": ["objective=arm", f"seed={SEEDS}", "train.episodes=200"],
     "objective2": ["objective=gripper", f"seed={SEEDS}", "train.episodes=300"],
@@ -54,7 +66,7 @@ STAGES = {
     "lr_original": ["+experiment=lr_study", "+quirks=all"],
     "students": [f"+student={','.join(STUDENTS_RUN)}", "seed=0"],  # with --students only
 }
-JOBS = {"objective1": 5, "objective2": 5, "lr_study": 15, "lr_original": 15, "students": 3}
+JOBS = {"objective1": 5, "objective2": 5, "lr_study": 15, "lr_original": 15, "students": 7}
 
 # The report's Table 3 (objective 2, 5 trials of 100 runs): lr -> (average result, std).
 TABLE3 = {"0.1": (0.726, 0.115), "0.01": (0.198, 0.185), "0.001": (0.402, 0.288)}

@@ -50,7 +50,8 @@ def test_students_are_measured_at_their_reported_episode_and_unrun_ones_say_so()
     assert rows["s2h_arm"]["pixelreach_episodes"] == 100
     assert "pixelreach" not in rows["s2h_gripper"]
     table = render_rows(students_table(list(rows.values())))
-    assert "80.0% at episode 100" in table and table.count("| not run |") == 3
+    assert "80.0% at episode 100" in table
+    assert table.count("| not run |") == len(STUDENTS) - 1  # all but s2h_arm
 
 
 HEAD = [("objective 1 eventually over 95 % (last 100)", "> 95 %", "99.8% ± 0.4%")]

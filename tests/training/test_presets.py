@@ -60,9 +60,10 @@ def test_every_preset_composes_and_validates(override):
     if group == "learner":  # not the report's: Adam, Double DQN with a target network
         assert typed.agent.optimizer == "Adam" and typed.agent.double_dqn
         assert typed.agent.target_update > 0 and typed.agent.lr == typed.lr
-    if group == "student":  # the template's agent and reward, with the student's values
-        assert typed.env.reward == "linear" and typed.agent.lazy_head
-        assert typed.env.objective == name.rpartition("_")[2]
+    if group == "student":  # the template's agent, the template's reward or the port's own
+        port, _, objective = name.rpartition("_")
+        assert typed.env.reward in ("linear", port) and typed.agent.lazy_head
+        assert typed.env.objective == objective
 
 
 def test_the_groups_are_all_there():
