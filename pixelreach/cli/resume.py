@@ -99,14 +99,22 @@ def is_held_elsewhere(run_dir: str | Path) -> bool:
     return False
 
 
-def run_config(run_dir: Path) -> Config | None:
-    """The config a run started with (its .hydra/config.yaml), None if it has none."""
+def started_with(run_dir: Path) -> dict | None:
+    """A run's .hydra/config.yaml as written when it started (null keys unresolved), or None."""
     path = run_dir / ".hydra" / "config.yaml"
     if not path.is_file():
         return None
-    register()  # its interpolations (lr: ${agent_default:lr}) need the resolvers
     saved = OmegaConf.to_container(OmegaConf.load(path), resolve=False)
     saved.pop("hydra", None)
+    return saved
+
+
+def run_config(run_dir: Path) -> Config | None:
+    """The config a run started with (its .hydra/config.yaml), None if it has none."""
+    saved = started_with(run_dir)
+    if saved is None:
+        return None
+    register()  # its interpolations (lr: ${agent_default:lr}) need the resolvers
     return Config.from_dict(saved)
 
 
@@ -252,9 +260,12 @@ def not_this_runs(cfg: Config, location: Path) -> str | None:
     if started is None:
         return None
     mine, theirs = leaves(asdict(cfg)), leaves(asdict(started))
+    # A key the run left null took a default when it started (a robot's env.max_torque, say),
+    # which the checkpoint holds: today's default may differ, and is no evidence of another run.
+    unset = {k for k, v in leaves(started_with(run_dir) or {}).items() if v is None}
     # the agent first: a checkpoint of another agent differs in every agent key
     for key in sorted(set(mine) | set(theirs), key=lambda k: (k != "agent.kind", k)):
-        if key.startswith("train.") or key == "device":
+        if key.startswith("train.") or key == "device" or key in unset:
             continue
         if mine.get(key) != theirs.get(key):
             return (

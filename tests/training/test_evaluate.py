@@ -113,3 +113,19 @@ def test_human_render_without_a_display_is_one_clear_error(run_dir, monkeypatch)
     monkeypatch.delenv("DISPLAY", raising=False)
     with pytest.raises(EvalError, match="render=human: .*DISPLAY is not set"):
         evaluate(EvalConfig(checkpoint=str(run_dir), episodes=1, render="human"))
+
+
+def test_a_robot_default_changed_since_the_run_is_not_another_run(run_dir, monkeypatch):
+    """A key the run left null (env.max_torque: the robot's) took the default of its day, which
+    its checkpoint holds; a later default is no sign of another run's checkpoint."""
+    from pixelreach.cli import resume
+    from pixelreach.sim import ROBOTS
+    from pixelreach.training.policy import load
+
+    own = load(run_dir).cfg
+    monkeypatch.setattr(ROBOTS["udacity"], "max_torque", 25.0)  # a later release's default
+    assert resume.run_config(run_dir).env.max_torque == 25.0 != own.env.max_torque
+    assert resume.not_this_runs(own, run_dir) is None
+    other = OmegaConf.to_object(OmegaConf.structured(own))
+    other.seed += 1  # a key the run set: still another run's
+    assert "seed=1" in resume.not_this_runs(other, run_dir)
