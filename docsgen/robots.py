@@ -85,8 +85,12 @@ def figure(runs: list[Path], path: Path) -> None:
 
     from pixelreach.training.metrics import rolling_accuracy
 
-    fig, axes = plt.subplots(1, len(runs), figsize=(4 * len(runs), 3.2), squeeze=False)
-    for ax, run in zip(axes[0], runs, strict=True):
+    cols = min(4, len(runs))
+    rows = -(-len(runs) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 3.2 * rows), squeeze=False)
+    for ax in axes.flat[len(runs) :]:
+        ax.set_visible(False)
+    for ax, run in zip(axes.flat, runs, strict=False):
         lines = (run / "episodes.csv").read_text().splitlines()
         outcome = lines[0].split(",").index("outcome")
         wins = [line.split(",")[outcome] == "win" for line in lines[1:]]
@@ -99,7 +103,8 @@ def figure(runs: list[Path], path: Path) -> None:
         ax.set_xlabel("training episode")
         ax.set_ylim(0, 1.02)
         ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel("reach rate")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("reach rate")
     axes[0][0].legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
