@@ -229,6 +229,9 @@ def prepare(argv: list[str]) -> list[str]:
     run_dir = Path(str(cfg.hydra.run.dir)).expanduser()
     typed = validated(cfg)
     if shows_only(args):
+        if typed.train.resume:  # its keys are checked against its run's, as when it runs
+            named = resume.named_train_keys(overrides)
+            resumed_overrides(overrides, parsed, resumed_config(typed, named))
         return argv
     try:
         saved = check_run_dir(run_dir, typed, resume.named_train_keys(overrides))
@@ -364,6 +367,17 @@ def refuse_empty_resume(parsed) -> None:
                 )
 
 
+def resumed_config(cfg: Config, named: frozenset[str]) -> Config:
+    """The config of the run ``cfg.train.resume`` names, with the train.* ``named`` here; or
+    Refused in one line."""
+    try:
+        return resume.check(cfg.train.resume, "cpu", cfg.train, named)
+    except (FileNotFoundError, CheckpointError) as err:
+        raise Refused(str(err)) from None
+    except checks.ConfigError as err:  # the run's own train.* with those named here
+        raise Refused(f"bad config: {err}") from None
+
+
 def check_run_dir(run_dir: Path, cfg: Config, named: frozenset[str]) -> Config | None:
     """Refused unless ``run_dir`` can take this run; the resumed run's config, if one is."""
     here = Path.cwd().resolve()
@@ -374,14 +388,7 @@ def check_run_dir(run_dir: Path, cfg: Config, named: frozenset[str]) -> Config |
         )
     if resume.is_held_elsewhere(run_dir):
         raise Refused(f"{run_dir} is in use by another pixelreach process (a run still going)")
-    saved = None
-    if cfg.train.resume:
-        try:
-            saved = resume.check(cfg.train.resume, "cpu", cfg.train, named)
-        except (FileNotFoundError, CheckpointError) as err:
-            raise Refused(str(err)) from None
-        except checks.ConfigError as err:  # the run's own train.* with those named here
-            raise Refused(f"bad config: {err}") from None
+    saved = resumed_config(cfg, named) if cfg.train.resume else None
     if run_dir.exists() and not run_dir.is_dir():
         raise Refused(f"hydra.run.dir={run_dir} is a file, not a directory")
     # run.lock alone is a start that was killed before it wrote anything: free, not a run

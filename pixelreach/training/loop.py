@@ -60,6 +60,7 @@ def train(
     cfg.train when None)."""
     cfg, bundle = resumed(cfg, named)
     run = Run(cfg, run_dir, bundle, quiet=in_sweep)
+    failed = True
     try:
         with StopFlag() as stop:
             run.agent.stop_requested = lambda: stop.raised
@@ -78,9 +79,11 @@ def train(
                     )
         run.save()
         with StopFlag() as stop:
-            return finish(cfg, run_dir, run.prog, run.agent, run.log, stop)
+            results = finish(cfg, run_dir, run.prog, run.agent, run.log, stop)
+        failed = False
+        return results
     finally:
-        run.close()
+        run.close(quiet=failed)  # a failing run's error is the one to report, not a close's
 
 
 def resumed(cfg: Config, named: frozenset[str] | None) -> tuple[Config, dict | None]:
@@ -206,12 +209,18 @@ class Run:
         }
         return checkpoint.save(bundle, self.run_dir / checkpoint.FILENAME)
 
-    def close(self) -> None:
-        self.bar.close()
-        self.log.close()
-        self.env.close()
-        if self.heldout is not None:
-            self.heldout.close()
+    def close(self, quiet: bool = False) -> None:
+        """Close every part, each even if one before it fails to write (a full disk flushing the
+        events); the first such error is raised after, unless ``quiet``."""
+        first = None
+        parts = (self.bar, self.log, self.env, self.heldout)
+        for part in (p for p in parts if p is not None):
+            try:
+                part.close()
+            except OSError as err:
+                first = first or err
+        if first is not None and not quiet:
+            raise first
 
 
 def kept(run_dir: Path, episode: int | None) -> str:

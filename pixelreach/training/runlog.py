@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -27,8 +28,21 @@ BY_STEP = "by_step/"
 LEGACY_BY_STEP = "by_step"  # where runs of earlier versions wrote the step curves
 
 
+def _quiet_writer_errors(args) -> None:
+    """TensorBoard writes its events from a thread of its own. A write error there (a full disk)
+    is the run's own, which the run reports in one line when its checkpoint fails too; the
+    thread's traceback would only repeat it. Every other thread's exception is printed."""
+    if type(args.thread).__name__ == "_AsyncWriterThread" and issubclass(args.exc_type, OSError):
+        return
+    _PRINTED(args)
+
+
+_PRINTED = threading.excepthook
+
+
 class RunLog:
     def __init__(self, run_dir: Path, resumed_at: tuple[int, int] | None = None):
+        threading.excepthook = _quiet_writer_errors
         # A resume at (episode, agent step) first drops the events a killed run wrote after
         # its last checkpoint.
         if resumed_at is not None:

@@ -94,8 +94,10 @@ def checked(monkeypatch):
     return use
 
 
+@pytest.mark.parametrize("flags", [[], ["--cfg", "job"]], ids=["run", "--cfg job"])
 @pytest.mark.parametrize("kind", KINDS)
-def test_a_resume_refuses_another_value_of_its_agents_key(runs, kind, checked):
+def test_a_resume_refuses_another_value_of_its_agents_key(runs, kind, checked, flags):
+    """Under --cfg too: the printing flags check a resume's keys against its run's."""
     run, cfg = runs[kind]
     checked(cfg)
     key = own_key(kind)
@@ -103,7 +105,7 @@ def test_a_resume_refuses_another_value_of_its_agents_key(runs, kind, checked):
     other = not own if isinstance(own, bool) else own + 1 if isinstance(own, int) else own / 2
     before = tree(run)
     with pytest.raises(checks.Refused) as err:
-        checks.prepare([f"train.resume={run}", f"agent.{key}={value(other)}"])
+        checks.prepare([*flags, f"train.resume={run}", f"agent.{key}={value(other)}"])
     assert str(err.value).startswith(
         f"bad config: agent.{key}={other!r} is not honoured by a resume: the run goes on with "
         f"its own agent.{key}={own!r}"
