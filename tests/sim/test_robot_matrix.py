@@ -27,7 +27,12 @@ AGENTS = {  # the agent's tiny preset; SAC and TD3 drive torques
 }
 # The combinations that cannot work, and the bound each refusal names.
 REFUSED = {("state", "dqn_original"): "env.obs='state'"}  # the original saw pixels only
-FAST = {("tube", "dqn", "pixels"), ("point", "sac", "pixels"), ("annulus", "td3", "state")}
+# One case a robot in the default suite, the rest behind slow
+FAST = {
+    ("udacity", "tube", "dqn", "pixels"),
+    ("udacity4", "annulus", "td3", "state"),
+    ("iiwa", "point", "sac", "pixels"),
+}
 
 
 def overrides(robot: str, task: str, agent: str, obs: str) -> list[str]:
@@ -44,7 +49,7 @@ CASES = [
         task,
         agent,
         obs,
-        marks=() if (task, agent, obs) in FAST else pytest.mark.slow,
+        marks=() if (robot, task, agent, obs) in FAST else pytest.mark.slow,
         id=f"{robot}-{task}-{agent}-{obs}",
     )
     for robot in ROBOT_NAMES
