@@ -198,10 +198,11 @@ def test_every_delay_sweep(tmp_path, delay):
 
 
 # The other stop signals: each is honoured as SIGINT and SIGTERM are, in every command. The
-# default suite sends one of them to each command; the slow suite every one, at several delays.
+# default suite sends one of them to evaluate (train and a sweep get SIGINT there: their other
+# signals cost 30 s of its 5 minutes); the slow suite sends every one, at several delays.
 
 
-@pytest.mark.parametrize("sig", slow_but("SIGHUP"))
+@pytest.mark.parametrize("sig", slow_but("none"))
 def test_every_stop_signal_while_training_is_one_line_and_leaves_a_usable_dir(tmp_path, sig):
     train_case(tmp_path, 4.5, sig=sig)
 

@@ -39,7 +39,7 @@ def start_sweep(sweep: Path) -> subprocess.Popen:
 # A signal sent to the group, or to the parent alone (which passes it on to its jobs).
 HOW = [("SIGINT", "group"), ("SIGHUP", "parent"), ("SIGTERM", "parent"), ("SIGHUP", "group")]
 HOW += [(sig, "parent") for sig in OTHERS if sig != "SIGHUP"]
-CHEAP = {("SIGINT", "group"), ("SIGHUP", "parent")}
+CHEAP = {("SIGINT", "group")}  # the parent's forwarding: slow (20 s of the default's 5 min)
 
 
 @pytest.mark.parametrize(
