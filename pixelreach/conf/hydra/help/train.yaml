@@ -17,6 +17,7 @@ template: |-
     ${called_as:} +experiment=debug                     a few seconds' smoke test
     ${called_as:} objective=gripper train.episodes=50   the DQN, gripper objective, shortened
     ${called_as:} +experiment=reach_sac reward=shaped   SAC reaching on the torque arm
+    ${called_as:} +experiment=iiwa_touch                the 7-DoF KUKA iiwa (env.robot=iiwa)
     ${called_as:} -m lr=0.1,0.01,0.001 seed=0,1         a sweep, one job per combination
     ${called_as:} train.resume=<run dir> train.episodes=600   continue a run further
 
