@@ -158,21 +158,31 @@ def bench_env(steps: int = 2000, repeats: int = 5, seed: int = 0, warmup: int = 
         "steps_per_s_aim": results["steps_per_s"] >= ENV_TARGETS["steps_per_s_aim"],
         "step_over_render_max": ratio <= ENV_TARGETS["step_over_render_max"],
     }
+    config = {"env": "PixelReach-v0", "frame": [spec.height, spec.width, 3]}
+    config |= step_config(steps, repeats, warmup, seed)
+    return report("env", config, results, ENV_TARGETS, checks)
+
+
+def step_config(steps: int, repeats: int, warmup: int, seed: int) -> dict:
+    """The settings of an interleaved env.step benchmark, as its report records them."""
     return {
-        "benchmark": "env",
+        "renderer": "tiny",
+        "steps_per_repeat": steps,
+        "repeats": repeats,
+        "warmup": warmup,
+        "seed": seed,
+        "statistic": "median over repeats (ratio: median of per-repeat ratios)",
+    }
+
+
+def report(benchmark: str, config: dict, results: dict, targets: dict, checks: dict) -> dict:
+    """A benchmark's JSON report: what ran, its figures, its targets and the machine."""
+    return {
+        "benchmark": benchmark,
         "time": now(),
-        "config": {
-            "env": "PixelReach-v0",
-            "frame": [spec.height, spec.width, 3],
-            "renderer": "tiny",
-            "steps_per_repeat": steps,
-            "repeats": repeats,
-            "warmup": warmup,
-            "seed": seed,
-            "statistic": "median over repeats (ratio: median of per-repeat ratios)",
-        },
+        "config": config,
         "results": results,
-        "targets": dict(ENV_TARGETS),
+        "targets": dict(targets),
         "pass": checks,
         "machine": machine_info(),
     }

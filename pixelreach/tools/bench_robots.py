@@ -9,7 +9,7 @@ import os
 import statistics
 import time
 
-from pixelreach.tools.bench_env import machine_info, now
+from pixelreach.tools.bench_env import interleave, report, step_config
 
 ROBOT_TARGETS = {
     "steps_per_s_min": 1000.0,  # every robot, one core
@@ -37,14 +37,12 @@ def bench_robots(steps: int = 1000, repeats: int = 5, seed: int = 0, warmup: int
                 env.reset()
         return (time.perf_counter() - t0) / n
 
-    times: dict[str, list[float]] = {n: [] for n in names}
     try:
         for env in envs.values():
             env.reset(seed=seed)
             run(env, warmup)
-        for _ in range(repeats):
-            for name, env in envs.items():
-                times[name].append(run(env, steps))
+        blocks = {name: (lambda env=env: run(env, steps)) for name, env in envs.items()}
+        times = interleave(blocks, repeats)
     finally:
         for env in envs.values():
             env.close()
@@ -64,24 +62,10 @@ def bench_robots(steps: int = 1000, repeats: int = 5, seed: int = 0, warmup: int
         and r["step_over_udacity"] <= ROBOT_TARGETS["step_over_udacity_max"]
         for name, r in results.items()
     }
-    return {
-        "benchmark": "robots",
-        "time": now(),
-        "config": {
-            "frame": [64, 64, 3],
-            "renderer": "tiny",
-            "steps_per_repeat": steps,
-            "repeats": repeats,
-            "warmup": warmup,
-            "seed": seed,
-            "statistic": "median over repeats (ratio: median of per-repeat ratios)",
-        },
-        "results": results,
-        "targets": dict(ROBOT_TARGETS),
-        "pass": checks,
-        "machine": machine_info(),
-        "load_average": os.getloadavg()[0],  # 1 minute, as the last repeat ended: how busy
-    }
+    config = {"frame": [64, 64, 3], **step_config(steps, repeats, warmup, seed)}
+    out = report("robots", config, results, ROBOT_TARGETS, checks)
+    out["load_average"] = os.getloadavg()[0]  # 1 minute, as the last repeat ended: how busy
+    return out
 
 
 def print_robots(report: dict) -> None:
