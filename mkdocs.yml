@@ -49,6 +49,7 @@ nav:
       - The report's claims, and each fix's worth: results-report.md
       - The reproduction, generated: reproduction.md
       - The learning-rate study: lr_study.md
+      - The report's search, particle swarm: results-search.md
       - Harder tasks, held-out: results-heldout.md
       - The 2-D field: task2d.md
       - The 2-D field, the report's cameras and components: task2d-components.md

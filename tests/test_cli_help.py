@@ -52,6 +52,7 @@ def test_evaluate_help_lists_its_own_keys_not_trains_groups():
     assert all(f"{key}:" in proc.stdout for key in OmegaConf.structured(EvalConfig))
 
 
+@pytest.mark.slow  # a subprocess scenario of 8-15 s: the default suite's 5 minutes
 def test_into_a_log_file_the_progress_is_a_line_per_checkpoint_not_redraws(tmp_path):
     proc = run(
         "train.py", "+experiment=debug", "train.progress=true", f"hydra.run.dir={tmp_path / 'r'}"
@@ -72,6 +73,7 @@ def complete(*app: str, line: str) -> set[str]:
     return set(proc.stdout.split())
 
 
+@pytest.mark.slow  # a subprocess scenario of 8-15 s: the default suite's 5 minutes
 def test_tab_completion_offers_the_agents_for_both_spellings():
     """docs/getting-started.md: `python train.py agent=<TAB>` and `pixelreach-train agent=<TAB>`."""
     agents = {"agent=dqn", "agent=sac", "agent=td3"}

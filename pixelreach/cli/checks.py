@@ -53,7 +53,8 @@ class Refused(Exception):
 
 
 class Done(Exception):
-    """The command has nothing to do (a resume of a finished run): one line, exit 0."""
+    """The command has nothing left to do but print this, exit 0: one line for a resume of a
+    finished run, the run's own config for ``--cfg job`` of a resume."""
 
 
 def refuse(err: Refused) -> None:
@@ -230,8 +231,10 @@ def prepare(argv: list[str]) -> list[str]:
     typed = validated(cfg)
     if shows_only(args):
         if typed.train.resume:  # its keys are checked against its run's, as when it runs
-            named = resume.named_train_keys(overrides)
-            resumed_overrides(overrides, parsed, resumed_config(typed, named))
+            saved = resumed_config(typed, resume.named_train_keys(overrides))
+            resumed_overrides(overrides, parsed, saved)
+            if args.cfg == "job":  # what the resume trains: the run's config, not the defaults
+                raise Done(OmegaConf.to_yaml(OmegaConf.structured(saved)).rstrip())
         return argv
     try:
         saved = check_run_dir(run_dir, typed, resume.named_train_keys(overrides))

@@ -30,6 +30,7 @@ def multirun(sweep_dir: Path, *args: str, base=TINY) -> subprocess.CompletedProc
     )
 
 
+@pytest.mark.slow  # a subprocess scenario of 8-15 s: the default suite's 5 minutes
 def test_sweep_with_a_failing_point_is_summarised(tmp_path, capsys):
     sweep = tmp_path / "sweep"
     proc = multirun(sweep, "lr=0.01,0.001,-1", "seed=0")

@@ -55,6 +55,7 @@ def copy_run(run: Path, to: Path) -> Path:
 # -------------------------------------------------- 1. two runs never share a directory
 
 
+@pytest.mark.slow  # a subprocess scenario of 8-15 s: the default suite's 5 minutes
 def test_two_runs_started_together_get_their_own_directories(tmp_path, cli):
     procs = [cli.start("train.py", *TINY, cwd=tmp_path) for _ in range(2)]
     for p in procs:

@@ -47,6 +47,7 @@ def fill(directory: Path) -> None:
             f.flush()
 
 
+@pytest.mark.slow  # a subprocess scenario of 8-15 s: the default suite's 5 minutes
 def test_a_full_disk_at_a_checkpoint_is_one_line_and_keeps_the_last_good_one(tmp_path):
     with tmpfs(tmp_path / "disk", "64m") as disk:
         run = disk / "run"
@@ -75,6 +76,7 @@ def test_a_full_disk_at_a_checkpoint_is_one_line_and_keeps_the_last_good_one(tmp
         assert checkpoint.load(run)["progress"]["episode"] >= 1  # the last good one
 
 
+@pytest.mark.slow  # a subprocess scenario of 8-15 s: the default suite's 5 minutes
 def test_evaluate_checks_a_read_only_run_dir_before_playing(tmp_path):
     with tmpfs(tmp_path / "disk", "64m") as disk:
         run = disk / "run"

@@ -96,6 +96,7 @@ COMMANDS = [
 ]
 
 
+@pytest.mark.slow  # a subprocess scenario of 8-15 s: the default suite's 5 minutes
 def test_every_entry_point_prints_one_line_and_exit_2():
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     procs = [

@@ -13,6 +13,7 @@ from dataclasses import asdict
 from pathlib import Path
 
 import pytest
+import yaml
 
 from pixelreach.cli import checks, resume
 from pixelreach.training import agents
@@ -112,6 +113,19 @@ def test_a_resume_refuses_another_value_of_its_agents_key(runs, kind, checked, f
     )
     assert "\n" not in str(err.value)
     assert tree(run) == before
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_cfg_job_of_a_resume_prints_the_runs_own_config(runs, kind, checked):
+    """What the resume would train: the run's agent and keys, with the train.* named here."""
+    run, cfg = runs[kind]
+    checked(dataclasses.replace(cfg, train=dataclasses.replace(cfg.train, episodes=5)))
+    key = own_key(kind)
+    with pytest.raises(checks.Done) as done:
+        checks.prepare(["--cfg", "job", f"train.resume={run}", "train.episodes=5"])
+    printed = yaml.safe_load(str(done.value))
+    assert printed["agent"]["kind"] == kind and printed["train"]["episodes"] == 5
+    assert printed["agent"][key] == getattr(cfg.agent, key)
 
 
 @pytest.mark.parametrize("kind", KINDS)

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import os
 
+import pytest
+
 from pixelreach.cli import resume
 from pixelreach.training.metrics import window_name
 
@@ -31,6 +33,7 @@ def test_a_released_lock_is_gone_and_a_holder_of_the_old_file_takes_the_new_one(
     assert os.listdir(tmp_path) == []
 
 
+@pytest.mark.slow  # a subprocess scenario of 8-15 s: the default suite's 5 minutes
 def test_a_finished_run_keeps_no_lock_names_its_window_and_an_empty_resume_says_so(tmp_path):
     run = tmp_path / "run"
     proc = run_cli("train.py", *TINY, f"hydra.run.dir={run}")

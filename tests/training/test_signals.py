@@ -160,6 +160,7 @@ def test_a_signal_while_training_is_one_line_and_leaves_a_usable_dir(tmp_path):
     train_case(tmp_path, 4.5)
 
 
+@pytest.mark.slow  # a subprocess scenario of 8-15 s: the default suite's 5 minutes
 def test_a_signal_during_a_long_update_is_answered_within_it(tmp_path):
     """400 updates an agent step: the stop is seen between two of them."""
     run = tmp_path / "run"

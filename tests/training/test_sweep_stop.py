@@ -39,13 +39,10 @@ def start_sweep(sweep: Path) -> subprocess.Popen:
 # A signal sent to the group, or to the parent alone (which passes it on to its jobs).
 HOW = [("SIGINT", "group"), ("SIGHUP", "parent"), ("SIGTERM", "parent"), ("SIGHUP", "group")]
 HOW += [(sig, "parent") for sig in OTHERS if sig != "SIGHUP"]
-CHEAP = {("SIGINT", "group")}  # the parent's forwarding: slow (20 s of the default's 5 min)
 
 
-@pytest.mark.parametrize(
-    "sig, to",
-    [how if how in CHEAP else pytest.param(*how, marks=pytest.mark.slow) for how in HOW],
-)
+@pytest.mark.slow  # each case trains a sweep for ~20 s: the default suite's 5 minutes
+@pytest.mark.parametrize("sig, to", HOW)
 def test_a_signal_stops_the_whole_sweep(sig, to, tmp_path):
     sweep = tmp_path / "sweep"
     proc = start_sweep(sweep)

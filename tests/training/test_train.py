@@ -147,6 +147,7 @@ def test_debug_run_writes_results_events_and_video(tmp_path):
     assert "_hparams_/session_start_info" in hparams
 
 
+@pytest.mark.slow  # a subprocess scenario of 8-15 s: the default suite's 5 minutes
 def test_a_two_camera_run_shows_both_views_in_its_strips_and_videos(tmp_path):
     """The 2-D task's frames are 6 channels (side + top): pictures show them side by side."""
     run_dir = tmp_path / "run"
