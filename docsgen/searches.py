@@ -2,6 +2,7 @@
 and the defaults beside them.
 
     python train.py -m +experiment=tune hydra/sweeper/sampler=<s> hydra.sweep.dir=runs/search_<s>
+        [hydra.sweeper.n_trials=N train.max_minutes=M]
     pixelreach-bench learn --objectives gripper --out runs/fresh_<s>.json -- <its best overrides>
     python -m docsgen.searches runs/search_pso runs/search_cmaes runs/search_tpe \\
         --fresh runs/fresh_pso.json runs/fresh_cmaes.json runs/fresh_tpe.json --docs
@@ -35,9 +36,13 @@ NAMES = {"pso": "PSO (nevergrad)", "cmaes": "CMA-ES (Optuna)", "tpe": "TPE (Optu
 REPORT_MINUTES_PER_100 = 15
 
 
+def hydra_of(search: Path) -> dict:
+    """The search's Hydra config, as its first trial recorded it."""
+    return yaml.safe_load((search / "0" / ".hydra" / "hydra.yaml").read_text())["hydra"]
+
+
 def searched_keys(search: Path) -> set[str]:
-    hydra = yaml.safe_load((search / "0" / ".hydra" / "hydra.yaml").read_text())["hydra"]
-    return set(hydra["sweeper"]["params"])
+    return set(hydra_of(search)["sweeper"]["params"])
 
 
 def trials(search: Path) -> list[dict]:
@@ -71,8 +76,7 @@ def trials(search: Path) -> list[dict]:
 def command_of(search: Path) -> str:
     """The command that ran the search, from its first trial's record of it: the sweep
     directory renamed runs/search_<sampler>, the trial's own values left out."""
-    hydra = yaml.safe_load((search / "0" / ".hydra" / "hydra.yaml").read_text())["hydra"]
-    keys = set(hydra["sweeper"]["params"])
+    hydra, keys = hydra_of(search), searched_keys(search)
     task = [o for o in hydra["overrides"]["task"] if o.split("=", 1)[0] not in keys]
     flags = [
         o
@@ -84,8 +88,7 @@ def command_of(search: Path) -> str:
 
 
 def sampler_of(search: Path) -> str:
-    hydra = yaml.safe_load((search / "0" / ".hydra" / "hydra.yaml").read_text())["hydra"]
-    target = hydra["sweeper"]["sampler"]["_target_"].rsplit(".", 1)[-1]
+    target = hydra_of(search)["sweeper"]["sampler"]["_target_"].rsplit(".", 1)[-1]
     return {"PSOSampler": "pso", "CmaEsSampler": "cmaes", "TPESampler": "tpe"}[target]
 
 
