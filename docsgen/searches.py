@@ -191,10 +191,8 @@ def cost_table(found: list[dict]) -> dict:
     import statistics
 
     def span(values: list[float], fmt: str) -> str:
-        low, mid, high = (
-            fmt.format(v) for v in (min(values), statistics.median(values), max(values))
-        )
-        return mid if low == high else f"{mid} ({low}–{high})"
+        stat = {"min": min(values), "median": statistics.median(values), "max": max(values)}
+        return _range(stat, fmt)
 
     rows = []
     for lstm in ("False", "True"):
