@@ -2,6 +2,8 @@
 
     pixelreach-reproduce --out outputs/reproduce          # the runs, figures and tables' data
     python -m docsgen.reproduction outputs/reproduce      # into docs/ (make reproduce: both)
+    pixelreach-reproduce --stage students --out outputs/students      # the other ports alone
+    python -m docsgen.reproduction --students outputs/students        # their table alone
 
 Copies the run's figures into docs/ and its tables' data into docs/data/, writes the page
 around them and re-renders every page's tables (tables.py). ``--check`` writes nothing and
@@ -67,16 +69,28 @@ def student_lines() -> list[str]:
         "(`python train.py +student=<name>`), each on the project template's agent (its quirks "
         "on) and its port's reward: `reward=linear`, the template's, for S2H-Mobile and "
         "lwohlhart, who tuned it; a reward mode of its own for each of the other four. Measured "
-        "with `pixelreach-reproduce --students`, seed 0 only: one run each.",
+        "with `pixelreach-reproduce --students` (seeds 0–4); the table names the seeds each ran.",
         "",
         *_marked("reproduction-students"),
     ]
-    return lines + ["", *NOT_RUN, "", *PORT_REWARDS, ""]
+    return lines + ["", *NOT_RUN, "", *CHANGED, "", *PORT_REWARDS, ""]
 
 
 NOT_RUN = [
     "`s2h_gripper` ships as a preset but is not run here: a batch of 256 through an LSTM of 256 "
-    "costs ~30x the report's update, hours on a 2-core machine.",
+    "costs ~30x the report's update, hours on a 2-core machine. `croomjm_arm` is not run either: "
+    "its 785 episodes go through an LSTM, which makes about an eighth of the agent steps a second "
+    "of a run without one ([what a search's trial costs](results-search.md#what-a-trial-costs)).",
+]
+# Where this table's seed 0 differs from the one it replaced (seed 0 alone, first committed at
+# 5f0e3f0 on 2026-12-14, its machine not recorded).
+CHANGED = [
+    "Seed 0 does not repeat the figures the first version of this table gave for it (then seed "
+    "0 alone, committed at 5f0e3f0 on 2026-12-14 from a machine it did not record): s2h_arm "
+    "had 100.0 % at episode 100 (97.0 % here) and lwohlhart_gripper 66.0 % at episode 200 "
+    "and 88.0 % last-100 (75.5 % and 84.0 % here); lwohlhart_arm's 99.0 % is the same. The "
+    "code changed in between (269 commits), and which change, or which machine, moved them "
+    "is not known.",
 ]
 # The four ports whose rewards are modes of their own (pixelreach/env/reward_<port>.py).
 PORT_REWARDS = [
@@ -105,8 +119,18 @@ PORT_REWARDS = [
 ]
 
 
-def publish(out: Path) -> None:
-    """The run in ``out`` into docs/: figures, tables' data, the page, every table re-rendered."""
+def publish(out: Path, students_only: bool = False) -> None:
+    """The run in ``out`` into docs/: figures, tables' data, the page, every table re-rendered;
+    with ``students_only``, the students' table alone (``--stage students`` into an out of its
+    own), the others kept as they are."""
+    if students_only:
+        data = out / "data" / "reproduction-students.json"
+        if not data.is_file():
+            raise FileNotFoundError(f"not a finished students stage: no {data}")
+        shutil.copyfile(data, tables.DATA / data.name)
+        PAGE.write_text(page())
+        tables.refresh()
+        return
     wanted = [*(out / n for n in PICTURES), *(out / "data" / f"{t}.json" for t in TABLES)]
     missing = [p for p in wanted if not p.is_file()]
     if missing:
@@ -123,6 +147,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m docsgen.reproduction")
     parser.add_argument("out", type=Path, nargs="?", help="pixelreach-reproduce's --out")
     parser.add_argument("--check", action="store_true", help="fail if the page is stale")
+    parser.add_argument("--students", action="store_true", help="publish the students' table alone")
     args = parser.parse_args(argv)
     if args.check:
         if PAGE.read_text() != page():
@@ -132,7 +157,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.out is None:
         parser.error("the run's directory (pixelreach-reproduce's --out) is needed")
     try:
-        publish(args.out)
+        publish(args.out, students_only=args.students)
     except FileNotFoundError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -235,7 +235,10 @@ def figure(table: dict, path: Path) -> None:
             if so_far is not None:
                 xs.append(row[0])
                 ys.append(so_far)
-        ax.step(xs, ys, where="post", label=column["title"])
+        # equal bests overlap: each search a line style of its own, the later ones thinner
+        style = ("-", "--", ":", "-.")[(k - 1) % 4]
+        width = 3.0 - 0.7 * ((k - 1) % 4)
+        ax.step(xs, ys, where="post", linestyle=style, linewidth=width, label=column["title"])
     ax.set_xlabel("trial")
     ax.set_ylabel("best mean last-100 accuracy so far")
     ax.set_title("objective=gripper, 200 episodes, seeds 1000–1002", fontsize=9)

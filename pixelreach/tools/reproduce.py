@@ -7,10 +7,11 @@ Runs, through the installed training app (Hydra multiruns, two jobs at a time):
   objective2   objective=gripper,  seeds 0-4, 300 episodes (> 95 % after ~200; 80 % overall at 230)
   lr_study     the report's Table 3 with the fixed agent: lr 0.1 / 0.01 / 0.001 x 5 seeds x 100
   lr_original  the same with every quirk of the original agent on (+quirks=all)
-  students     with --students: the other ports' published settings (+student=...), seed 0
+  students     with --students: the other ports' published settings (+student=...), seeds 0-4
 then writes <out>/reproduction.md with its figures, and its tables' data to
-<out>/data/reproduction-*.json (pixelreach.tools.table_data). Every run is seeded, so a second
-run prints the same numbers. (In the repository, ``make reproduce`` also publishes the run into
+<out>/data/reproduction-*.json (pixelreach.tools.table_data). ``--stage students`` into an --out
+of its own writes the students' table alone. Every run is seeded, so a second run prints the
+same numbers. (In the repository, ``make reproduce`` also publishes the run into
 docs/ with ``python -m docsgen.reproduction <out>``.)
 """
 
@@ -31,7 +32,7 @@ from tqdm import tqdm
 
 from pixelreach.tools import args as a
 from pixelreach.tools.bench_env import cpu_name, now
-from pixelreach.tools.reproduce_report import Run, figures, write_report
+from pixelreach.tools.reproduce_report import Run, figures, write_report, write_students
 from pixelreach.training.files import write_json
 from pixelreach.training.metrics import episodes_to, rolling_accuracy
 
@@ -64,9 +65,10 @@ STAGES = {
     "objective2": ["objective=gripper", f"seed={SEEDS}", "train.episodes=300"],
     "lr_study": ["+experiment=lr_study"],
     "lr_original": ["+experiment=lr_study", "+quirks=all"],
-    "students": [f"+student={','.join(STUDENTS_RUN)}", "seed=0"],  # with --students only
+    "students": [f"+student={','.join(STUDENTS_RUN)}", f"seed={SEEDS}"],  # with --students only
 }
-JOBS = {"objective1": 5, "objective2": 5, "lr_study": 15, "lr_original": 15, "students": 7}
+JOBS = {"objective1": 5, "objective2": 5, "lr_study": 15, "lr_original": 15, "students": 35}
+REPORT_STAGES = [n for n in STAGES if n != "students"]  # what the report's own tables read
 
 # The report's Table 3 (objective 2, 5 trials of 100 runs): lr -> (average result, std).
 TABLE3 = {"0.1": (0.726, 0.115), "0.01": (0.198, 0.185), "0.001": (0.402, 0.288)}
@@ -205,19 +207,44 @@ def table3(fixed: list[Run], original: list[Run]) -> list[dict]:
 
 
 def students(runs: list[Run]) -> list[dict]:
-    """Each student preset: the reported figure beside this run's, at the same episode."""
-    measured = {r.overrides["student"]: r for r in runs}
+    """Each student preset: the reported figure beside its seeds', at the same episode, as the
+    median, least and most over the seeds that ran (their count in ``seeds``)."""
+    measured: dict[str, list[Run]] = {}
+    for run in runs:
+        measured.setdefault(run.overrides["student"], []).append(run)
     rows = []
     for name, (value, episodes, what) in STUDENTS.items():
-        run = measured.get(name)
         row = {"preset": name, "reported": value, "episodes": episodes, "what": what}
-        if run is not None:
-            n = episodes or len(run.wins)
-            row["pixelreach"] = cumulative(run, n)
+        seeds = measured.get(name, [])
+        if seeds:
+            n = episodes or min(len(r.wins) for r in seeds)
+            row["pixelreach"] = spread([cumulative(r, n) for r in seeds])
             row["pixelreach_episodes"] = n
-            row["accuracy_last100"] = run.results["accuracy_last100"]
+            row["accuracy_last100"] = spread([r.results["accuracy_last100"] for r in seeds])
+            row["seeds"] = sorted(int(r.overrides.get("seed", 0)) for r in seeds)
         rows.append(row)
     return rows
+
+
+def spread(values: list[float | None]) -> dict | None:
+    """Median, least and most of the values a seed reached (None: it ran short of the episode)."""
+    values = [v for v in values if v is not None]
+    if not values:
+        return None
+    return {"median": float(np.median(values)), "min": min(values), "max": max(values)}
+
+
+def missing_stages(out: Path, stages: list[str]) -> list[str]:
+    """The report's stages that neither run now nor have runs in ``out``; none where the
+    students stage is all there will be (its table is written alone)."""
+    have = set(stages) | {n for n in STAGES if (out / n).is_dir()}
+    missing = [n for n in REPORT_STAGES if n not in have]
+    return [] if have == {"students"} else missing
+
+
+def students_only(out: Path) -> bool:
+    """An --out with the students' runs and none of the report's: their table is written alone."""
+    return (out / "students").is_dir() and not any((out / n).is_dir() for n in REPORT_STAGES)
 
 
 def build_parser() -> a.Parser:
@@ -229,7 +256,7 @@ def build_parser() -> a.Parser:
     parser.add_argument("--out", default="outputs/reproduce", help="where runs and page go")
     parser.add_argument("--reuse", action="store_true", help="only rebuild the page from --out")
     parser.add_argument(
-        "--students", action="store_true", help="also run the student ports' presets (seed 0)"
+        "--students", action="store_true", help="also run the student ports' presets (5 seeds)"
     )
     parser.add_argument(
         "--stage",
@@ -250,12 +277,16 @@ def main(argv: list[str] | None = None) -> int:
     started = time.perf_counter()
     stages = args.stage or [n for n in STAGES if n != "students" or args.students]
     try:  # every argument checked before a stage starts or a file is written
-        if args.reuse:
-            kept = [n for n in STAGES if n != "students" and not (out / n).is_dir()]
-            if kept:
-                raise Refused(f"--reuse: {out} holds no {', '.join(kept)} runs to read")
-        else:
+        if not args.reuse:
             check(stages, args.overrides)
+        missing = missing_stages(out, [] if args.reuse else stages)
+        if missing and args.reuse:
+            raise Refused(f"--reuse: {out} holds no {', '.join(missing)} runs to read")
+        if missing:
+            raise Refused(
+                f"{out} would hold no {', '.join(missing)} runs for the report: "
+                "run them too (--stage), or the students stage alone into an --out of its own"
+            )
     except Refused as err:
         refuse(err)
     if not args.reuse:
@@ -271,6 +302,11 @@ def main(argv: list[str] | None = None) -> int:
                     bar.close()
                     print(f"error: {err}", file=sys.stderr)
                     return 1
+    if students_only(out):
+        ports = students(read_runs(out / "students"))
+        md = write_students(ports, out, now(), cpu_name())
+        print(f"  wrote {md} (the students' table alone) in {time.perf_counter() - started:.0f} s")
+        return 0
     obj1, obj2 = read_runs(out / "objective1"), read_runs(out / "objective2")
     head = headline(obj1, obj2)
     rows = table3(read_runs(out / "lr_study"), read_runs(out / "lr_original"))

@@ -43,15 +43,42 @@ def test_table3_groups_by_lr_and_reads_the_column_both_ways():
 
 
 def test_students_are_measured_at_their_reported_episode_and_unrun_ones_say_so():
-    s2h = Run({"student": "s2h_arm"}, {"accuracy_last100": 0.9}, np.array([0] * 20 + [1] * 180), [])
-    rows = {r["preset"]: r for r in students([s2h])}
+    def seed(n, early_losses, last):
+        wins = np.array([0] * early_losses + [1] * (200 - early_losses))
+        return Run({"student": "s2h_arm", "seed": str(n)}, {"accuracy_last100": last}, wins, [])
+
+    seeds = [seed(2, 20, 0.9), seed(0, 40, 1.0), seed(1, 30, 0.8)]  # 80, 60, 70 % in 100
+    rows = {r["preset"]: r for r in students(seeds)}
     assert set(rows) == set(STUDENTS)
-    assert rows["s2h_arm"]["pixelreach"] == pytest.approx(0.8)  # 80 wins in its first 100
+    assert rows["s2h_arm"]["pixelreach"] == pytest.approx({"median": 0.7, "min": 0.6, "max": 0.8})
     assert rows["s2h_arm"]["pixelreach_episodes"] == 100
+    assert rows["s2h_arm"]["seeds"] == [0, 1, 2]
     assert "pixelreach" not in rows["s2h_gripper"]
     table = render_rows(students_table(list(rows.values())))
-    assert "80.0% at episode 100" in table
+    assert "| 70.0% (60.0%–80.0%) at episode 100 | 90.0% (80.0%–100.0%) | 0, 1, 2 |" in table
     assert table.count("| not run |") == len(STUDENTS) - 1  # all but s2h_arm
+
+
+def test_a_students_stage_alone_writes_and_publishes_its_table_alone(tmp_path, monkeypatch):
+    from pixelreach.tools.reproduce_report import write_students
+
+    one = Run({"student": "kjames88_gripper", "seed": "0"}, {"accuracy_last100": 0.5},
+              np.array([1, 0] * 50), [])  # fmt: skip
+    write_students(students([one]), tmp_path / "out", "2026-12-25", "a CPU")
+    assert [p.name for p in (tmp_path / "out" / "data").iterdir()] == ["reproduction-students.json"]
+    docs = tmp_path / "docs"
+    (docs / "data").mkdir(parents=True)
+    for name in ("reproduction-headline", "reproduction-table3"):  # kept as they are
+        (docs / "data" / f"{name}.json").write_text(json.dumps(
+            {"columns": ["a"], "rows": [[name]]}
+        ))  # fmt: skip
+    monkeypatch.setattr(tables, "DATA", docs / "data")
+    monkeypatch.setattr(tables, "pages", lambda: [docs / "reproduction.md"])
+    monkeypatch.setattr(reproduction, "PAGE", docs / "reproduction.md")
+    assert reproduction.main(["--students", str(tmp_path / "no-run")]) == 2
+    assert reproduction.main(["--students", str(tmp_path / "out")]) == 0
+    page = (docs / "reproduction.md").read_text()
+    assert "| 50.0% at episode 100 | 50.0% | 0 |" in page and "| reproduction-table3 |" in page
 
 
 HEAD = [("objective 1 eventually over 95 % (last 100)", "> 95 %", "99.8% ± 0.4%")]
@@ -123,3 +150,22 @@ def test_the_pipeline_writes_the_page(tmp_path):
     assert len(data["table3"]) == 3 and all(r["fixed_runs"] == 5 for r in data["table3"])
     assert reproduction.publish  # the run is what docsgen.reproduction takes
     assert sorted(p.stem for p in (out / "data").glob("*.json")) == sorted(reproduction.TABLES)
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [["--stage", "lr_study"], ["--stage", "students", "--stage", "objective1"], ["--reuse"]],
+)
+def test_a_run_that_would_leave_the_report_short_is_refused_before_it_starts(
+    tmp_path, capsys, argv
+):
+    from pixelreach.tools.reproduce import main
+
+    out = tmp_path / "out"
+    with pytest.raises(SystemExit) as stop:
+        main(["--out", str(out), *argv])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    said = "holds no" if argv == ["--reuse"] else "would hold no"
+    assert len(err) == 1 and said in err[0] and "lr_original" in err[0], err
+    assert not out.exists()  # nothing written

@@ -44,6 +44,7 @@ template: |-
     iiwa_touch_oracle  iiwa_touch's DQN reading the state, not frames
     iiwa_moving        the iiwa and a tube sliding along x, 3 frames stacked
     iiwa_reach_sac_pixels  SAC on the iiwa's point task from the camera, 7 torques
+    iiwa_reach_sac_oracle  iiwa_reach_sac_pixels's SAC reading the state, not frames
 
   == Configuration groups ==
   $APP_CONFIG_GROUPS
