@@ -193,10 +193,10 @@ def figure(runs: list[Path], path: Path) -> None:
             lines = (run / "episodes.csv").read_text().splitlines()
             outcome = lines[0].split(",").index("outcome")
             wins = [line.split(",")[outcome] == "win" for line in lines[1:]]
-            seed = json.loads((run / "results.json").read_text())["config"]["seed"]
+            results = json.loads((run / "results.json").read_text())
+            seed, history = results["config"]["seed"], results.get("eval_history") or []
             curve = rolling_accuracy(wins, 100)
             ax.plot(np.arange(1, len(wins) + 1), curve, color=colour, lw=1, label=f"seed {seed}")
-            history = json.loads((run / "results.json").read_text()).get("eval_history") or []
             if history:
                 episodes, rates, _ = zip(*history, strict=True)
                 ax.plot(episodes, rates, "o", color=colour, markersize=2.5, alpha=0.7)
