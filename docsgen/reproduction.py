@@ -73,14 +73,25 @@ def student_lines() -> list[str]:
         "",
         *_marked("reproduction-students"),
     ]
-    return lines + ["", *NOT_RUN, "", *CHANGED, "", *PORT_REWARDS, ""]
+    return lines + ["", *APART, "", *NOT_RUN, "", *CHANGED, "", *PORT_REWARDS, ""]
 
 
+# Where a port's preset falls far from what the port reported (seeds 0-4, 2026-12-25).
+APART = [
+    "Two presets fall far from their ports' figures, and why is not known yet. "
+    "`luisfelipewb_arm` splits by seed: seeds 1 and 3 won 99 and 100 of their 100 episodes, "
+    "the port's 99 %, and seeds 0, 2 and 4 won none, every episode a timeout. "
+    "`mitsunami_gripper` loses mostly by touching the tube with a link other than the "
+    "gripper's base or middle (99–101 of 102 episodes on seeds 0, 1 and 3), or on the ground "
+    "(seeds 2 and 4).",
+]
 NOT_RUN = [
-    "`s2h_gripper` ships as a preset but is not run here: a batch of 256 through an LSTM of 256 "
-    "costs ~30x the report's update, hours on a 2-core machine. `croomjm_arm` is not run either: "
-    "its 785 episodes go through an LSTM, which makes about an eighth of the agent steps a second "
-    "of a run without one ([what a search's trial costs](results-search.md#what-a-trial-costs)).",
+    "`s2h_gripper` runs only where its stage is named, `pixelreach-reproduce --stage "
+    "students_slow` (seeds 0-4), never under `--students`: a batch of 256 through an LSTM of 256 "
+    "costs ~30x the report's update, hours a seed on a 2-core machine. It has not been run yet. "
+    "Nor has `croomjm_arm`: its 785 episodes go through an LSTM, which makes about an eighth of "
+    "the agent steps a second of a run without one "
+    "([what a search's trial costs](results-search.md#what-a-trial-costs)).",
 ]
 # Where this table's seed 0 differs from the one it replaced (seed 0 alone, first committed at
 # 5f0e3f0 on 2026-12-14, its machine not recorded).

@@ -2,12 +2,15 @@
 with, with what a frame of each costs.
 
     python -m docsgen.robot_frames docs/robot_frames.png --docs
+    python -m docsgen.robot_frames docs/iiwa_two_cameras.png --two-cameras
 
 Each panel is the 64 x 64 frame the agent gets (upscaled 3x, nearest), the robot at its rest
 pose and the tube at the robot's default place. The last panel renders pybullet_data's
 kuka_iiwa/model.urdf, meshes and all, in the iiwa's place and pose. With ``--docs`` the bare
 render times (TinyRenderer, 64 x 64, median of 5 blocks of 200 frames, interleaved) go to
-docs/data/robot-frames.json.
+docs/data/robot-frames.json. With ``--two-cameras`` the figure is +experiment=iiwa_reach_sac_2cam's
+two frames instead, of one bent pose and the same pose turned about the base: the side view
+barely tells them apart, the top view does.
 """
 
 from __future__ import annotations
@@ -43,6 +46,31 @@ def meshes_in_place(env: PixelReachEnv) -> None:
     sim.call(pybullet.removeBody, arm.body)
 
 
+# The iiwa bent towards a goal in the x-z plane (rad, joints A1-A7), and the same bent pose with
+# its base joint A1 turned out of that plane.
+BENT = (0.0, 0.7, 0.0, -1.0, 0.0, 0.6, 0.0)
+TURNED = (0.6, *BENT[1:])
+
+
+def two_camera_frames(path: Path) -> None:
+    """The side and the top frame of iiwa_reach_sac_2cam at BENT and at TURNED, side by side."""
+    from pixelreach.cli.checks import config_of
+    from pixelreach.training.config import env_kwargs
+
+    env = PixelReachEnv(**env_kwargs(config_of(["+experiment=iiwa_reach_sac_2cam"])))
+    env.reset(seed=0)
+    panels = []
+    for pose in (BENT, TURNED):
+        env.arm.set_angles(pose)
+        panels += [upscale(env.camera.frame(), 3), upscale(env.camera2.frame(), 3)]
+    env.close()
+    gap = np.full((192, 6, 3), 255, np.uint8)
+    row = [p for panel in panels for p in (panel, gap)][:-1]
+    with atomic_path(path) as tmp:
+        write_png(np.concatenate(row, axis=1), tmp)
+    print(f"wrote {path}")
+
+
 def render_ms(env: PixelReachEnv, blocks: int = 5, n: int = 200) -> list[float]:
     cam, spec = env.camera, env.camera.spec
     times = []
@@ -58,7 +86,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("out", type=Path)
     parser.add_argument("--docs", action="store_true", help="write docs/data/robot-frames.json")
+    parser.add_argument(
+        "--two-cameras", action="store_true", help="iiwa_reach_sac_2cam's side and top frames"
+    )
     args = parser.parse_args()
+    if args.two_cameras:
+        two_camera_frames(args.out)
+        return
     envs = {name: PixelReachEnv(robot=name, dof=max(ROBOTS[name].controlled)) for name in SHOWN}
     envs["iiwa meshes"] = PixelReachEnv(robot="iiwa", dof=7)
     frames = {}

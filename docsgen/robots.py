@@ -65,6 +65,8 @@ TARGETS = {
     "iiwa_touch": ("to_90", 1500, 20, "last-100 ≥ 90 % within 1,500 episodes, 20 min"),
     "iiwa_moving": ("heldout", 0.85, None, "≥ 85 % held-out within 3,000 episodes"),
     "iiwa_reach_sac_pixels": ("heldout", 0.90, 60, "≥ 90 % held-out within 60 min"),
+    # the same task and bar, seen by a second camera from above
+    "iiwa_reach_sac_2cam": ("heldout", 0.90, 60, "≥ 90 % held-out within 60 min"),
 }
 SEEDS_FOR_A_VERDICT = 5
 
@@ -79,6 +81,12 @@ def task_of(env: dict) -> str:
     else:
         where = "randomized on the line" if env["target_randomize"] else "fixed"
     return f"tube {where}, objective {env['objective']}"
+
+
+def seen(env: dict) -> str:
+    """The observation: the state, or pixels of one camera or of two."""
+    two = env["obs"] == "pixels" and env.get("camera2") is not None
+    return "pixels, 2 cameras" if two else env["obs"]
 
 
 def preset_of(run: Path) -> str:
@@ -102,7 +110,7 @@ def row(run: Path) -> list:
         cfg["env"]["robot"],
         cfg["env"]["dof"],
         task_of(cfg["env"]),
-        f"{kind}, {cfg['env']['obs']}",
+        f"{kind}, {seen(cfg['env'])}",
         heldout,
         f"{results['accuracy_last100']:.2f}",
         results["episodes_to_90"] or "—",
@@ -129,13 +137,31 @@ def _stat(values: list[float], fmt: str) -> str:
 
 
 def verdict(preset: str, heldout: list[float], to_90: list, minutes: list[float]) -> str:
-    """Met or not met by the median of the seeds, against the preset's bar; fewer seeds than
-    SEEDS_FOR_A_VERDICT settle nothing. A seed that never reached 90 % counts as never."""
+    """Met or not met by the median of the seeds, against the preset's bar. With fewer seeds
+    than SEEDS_FOR_A_VERDICT, a verdict only where the missing seeds could not change it, at
+    their best (held-out 1.0, 90 % at once, no time) or at their worst (0.0, never, endless).
+    A seed that never reached 90 % counts as never."""
     if preset not in TARGETS:
         return "no target"
+    missing = SEEDS_FOR_A_VERDICT - len(minutes)
+    if missing <= 0:
+        return _judged(preset, heldout, to_90, minutes)
+    best = _judged(
+        preset, heldout + [1.0] * missing, to_90 + [0] * missing, minutes + [0.0] * missing
+    )
+    worst = _judged(
+        preset, heldout + [0.0] * missing, to_90 + [None] * missing, minutes + [np.inf] * missing
+    )
+    seeds = f"{len(minutes)} of {SEEDS_FOR_A_VERDICT} seeds"
+    if best.startswith("not met"):
+        return f"not met, decided on {seeds}: no other seeds could lift the median"
+    if worst == "met":
+        return f"met, decided on {seeds}: no other seeds could sink the median"
+    return f"not judged: {seeds}"
+
+
+def _judged(preset: str, heldout: list[float], to_90: list, minutes: list[float]) -> str:
     measure, bar, bound, _ = TARGETS[preset]
-    if len(minutes) < SEEDS_FOR_A_VERDICT:
-        return f"not judged: {len(minutes)} of {SEEDS_FOR_A_VERDICT} seeds"
     if measure == "heldout":
         ok = bool(heldout) and float(np.median(heldout)) >= bar
     else:
@@ -160,7 +186,7 @@ def summary_row(preset: str, curriculum: bool, runs: list[Path]) -> list:
         cfg["env"]["robot"],
         cfg["env"]["dof"],
         task_of(cfg["env"]),
-        f"{cfg['agent'].get('kind', 'dqn')}, {cfg['env']['obs']}",
+        f"{cfg['agent'].get('kind', 'dqn')}, {seen(cfg['env'])}",
         TARGETS[preset][3] if preset in TARGETS else "—",
         ", ".join(str(r["config"]["seed"]) for r in results),
         _stat(heldout, "{:.2f}"),

@@ -54,7 +54,20 @@ def test_runs_group_by_preset_and_curriculum_in_the_order_they_come(tmp_path):
     [
         ([0.9, 0.9, 0.85, 0.5, 0.2], [10] * 5, "met"),  # the median is 0.85: on the bar
         ([0.9, 0.9, 0.8, 0.5, 0.2], [10] * 5, "not met"),
-        ([0.9, 0.9, 0.9, 0.5], [10] * 4, "not judged: 4 of 5 seeds"),
+        ([0.9, 0.9, 0.5, 0.5], [10] * 4, "not judged: 4 of 5 seeds"),  # 0.9 or 0.5 with a 5th
+        # what the missing seeds cannot change: a 4th and 5th at 1.0 leave the median at 0.68,
+        # and a 4th and 5th at 0.0 leave it at 0.9
+        (
+            [0.12, 0.32, 0.68],
+            [60] * 3,
+            "not met, decided on 3 of 5 seeds: no other seeds could lift the median",
+        ),
+        (
+            [0.9, 0.9, 0.95],
+            [10] * 3,
+            "met, decided on 3 of 5 seeds: no other seeds could sink the median",
+        ),
+        ([], [], "not judged: 0 of 5 seeds"),
     ],
 )
 def test_the_verdict_is_the_median_of_five_seeds_against_the_bar(heldout, minutes, expected):
@@ -69,6 +82,14 @@ def test_minutes_over_the_bound_fail_a_met_bar_and_never_counts_as_never():
         "not met"
     )
     assert robots.verdict("iiwa_touch_oracle", [1.0], [600], [12]) == "no target"
+    # four seeds over the bound: a fifth of no time cannot bring the median minutes under it
+    assert robots.verdict("iiwa_touch", [1.0] * 4, [600] * 4, [25] * 4).startswith(
+        "not met, decided"
+    )
+    assert robots.verdict("iiwa_touch", [1.0] * 3, [600] * 3, [12] * 3).startswith("met, decided")
+    assert (
+        robots.verdict("iiwa_touch", [1.0] * 2, [600] * 2, [12] * 2) == "not judged: 2 of 5 seeds"
+    )
 
 
 def test_a_summary_row_gives_median_range_and_the_seeds_that_got_there(tmp_path):

@@ -8,18 +8,18 @@ Runs, through the installed training app (Hydra multiruns, two jobs at a time):
   lr_study     the report's Table 3 with the fixed agent: lr 0.1 / 0.01 / 0.001 x 5 seeds x 100
   lr_original  the same with every quirk of the original agent on (+quirks=all)
   students     with --students: the other ports' published settings (+student=...), seeds 0-4
+  students_slow  only as --stage students_slow: S2H-Mobile's objective 2 (+student=s2h_gripper),
+               seeds 0-4, hours a seed
 then writes <out>/reproduction.md with its figures, and its tables' data to
-<out>/data/reproduction-*.json (pixelreach.tools.table_data). ``--stage students`` into an --out
-of its own writes the students' table alone. Every run is seeded, so a second run prints the
-same numbers. (In the repository, ``make reproduce`` also publishes the run into
-docs/ with ``python -m docsgen.reproduction <out>``.)
+<out>/data/reproduction-*.json (pixelreach.tools.table_data). ``--stage students`` (or
+students_slow) into an --out of its own writes the students' table alone. Every run is seeded,
+so a second run prints the same numbers. (In the repository, ``make reproduce`` also publishes
+the run into docs/ with ``python -m docsgen.reproduction <out>``.)
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
-import json
 import shutil
 import subprocess
 import sys
@@ -27,48 +27,35 @@ import time
 from pathlib import Path
 
 import numpy as np
-import yaml
 from tqdm import tqdm
 
 from pixelreach.tools import args as a
 from pixelreach.tools.bench_env import cpu_name, now
-from pixelreach.tools.reproduce_report import Run, figures, write_report, write_students
+from pixelreach.tools.reproduce_report import figures, write_report
+from pixelreach.tools.reproduce_runs import Run, at, cumulative, read_runs
+from pixelreach.tools.students import STUDENTS_RUN, STUDENTS_SLOW, students, write_students
 from pixelreach.training.files import write_json
-from pixelreach.training.metrics import episodes_to, rolling_accuracy
+from pixelreach.training.metrics import episodes_to
 
 SEEDS = "0,1,2,3,4"
-# Other ports of the project that met its rubric (conf/student): preset -> (their reported
-# result, its episode count or None where the text gives none, what they measured).
-STUDENTS = {
-    "s2h_arm": (0.980, 100, "cumulative accuracy, objective 1"),
-    "lwohlhart_arm": (0.9206, None, "cumulative accuracy, task 1"),
-    "lwohlhart_gripper": (0.8297, None, "cumulative accuracy, task 2"),
-    "s2h_gripper": (0.8202, 228, "cumulative accuracy, objective 2"),
-    "croomjm_arm": (0.944, 785, "cumulative accuracy, link2 or gripper base (run 2)"),
-    "mitsunami_gripper": (84 / 102, 102, "cumulative accuracy, objective 2"),
-    "kjames88_gripper": (0.88, 100, "cumulative accuracy, task 2"),
-    "luisfelipewb_arm": (0.99, 100, "cumulative accuracy (over 99 %), objective 1"),
-}
-# Run by --students; s2h_gripper's batch 256 through an LSTM of 256 costs ~30x the report's
-# update, hours on this project's 2-core machines, so it ships as a preset only.
-STUDENTS_RUN = (
-    "s2h_arm",
-    "lwohlhart_arm",
-    "lwohlhart_gripper",
-    "croomjm_arm",
-    "mitsunami_gripper",
-    "kjames88_gripper",
-    "luisfelipewb_arm",
-)
 STAGES = {
     "objective1": ["objective=arm", f"seed={SEEDS}", "train.episodes=200"],
     "objective2": ["objective=gripper", f"seed={SEEDS}", "train.episodes=300"],
     "lr_study": ["+experiment=lr_study"],
     "lr_original": ["+experiment=lr_study", "+quirks=all"],
     "students": [f"+student={','.join(STUDENTS_RUN)}", f"seed={SEEDS}"],  # with --students only
+    "students_slow": [f"+student={','.join(STUDENTS_SLOW)}", f"seed={SEEDS}"],  # named only
 }
-JOBS = {"objective1": 5, "objective2": 5, "lr_study": 15, "lr_original": 15, "students": 35}
-REPORT_STAGES = [n for n in STAGES if n != "students"]  # what the report's own tables read
+JOBS = {
+    "objective1": 5,
+    "objective2": 5,
+    "lr_study": 15,
+    "lr_original": 15,
+    "students": 35,
+    "students_slow": 5,
+}
+STUDENT_STAGES = ("students", "students_slow")  # read into the students' table
+REPORT_STAGES = [n for n in STAGES if n not in STUDENT_STAGES]  # what the report's tables read
 
 # The report's Table 3 (objective 2, 5 trials of 100 runs): lr -> (average result, std).
 TABLE3 = {"0.1": (0.726, 0.115), "0.01": (0.198, 0.185), "0.001": (0.402, 0.288)}
@@ -112,21 +99,6 @@ def check(stages: list[str], extra: list[str]) -> None:
             raise Refused(f"stage {name}: {err}") from None
 
 
-def read_runs(sweep: Path) -> list[Run]:
-    runs = []
-    for job in sorted(p for p in sweep.iterdir() if (p / "results.json").is_file()):
-        overrides = {}
-        for item in yaml.safe_load((job / ".hydra" / "overrides.yaml").read_text()) or []:
-            key, _, value = item.partition("=")
-            overrides[key.lstrip("+")] = value
-        with open(job / "episodes.csv") as f:
-            rows = list(csv.DictReader(f))
-        wins = np.array([r["outcome"] == "win" for r in rows])
-        epsilon = np.array([float(r["exploration"]) for r in rows])
-        runs.append(Run(overrides, json.loads((job / "results.json").read_text()), wins, epsilon))
-    return runs
-
-
 def mean_std(values) -> tuple[float, float, int]:
     values = [v for v in values if v is not None]
     if not values:
@@ -139,14 +111,6 @@ def fmt(stat: tuple[float, float, int], pct: bool = True) -> str:
     if n == 0:
         return "never"
     return f"{m:.1%} ± {s:.1%}" if pct else f"{m:.0f} ± {s:.0f} (n={n})"
-
-
-def at(run: Run, n: int, window: int = 100) -> float | None:
-    return float(rolling_accuracy(list(run.wins), window)[n - 1]) if len(run.wins) >= n else None
-
-
-def cumulative(run: Run, n: int) -> float | None:
-    return float(run.wins[:n].mean()) if len(run.wins) >= n else None
 
 
 def headline(obj1: list[Run], obj2: list[Run]) -> list[tuple[str, str, str]]:
@@ -206,45 +170,29 @@ def table3(fixed: list[Run], original: list[Run]) -> list[dict]:
     return rows
 
 
-def students(runs: list[Run]) -> list[dict]:
-    """Each student preset: the reported figure beside its seeds', at the same episode, as the
-    median, least and most over the seeds that ran (their count in ``seeds``)."""
-    measured: dict[str, list[Run]] = {}
-    for run in runs:
-        measured.setdefault(run.overrides["student"], []).append(run)
-    rows = []
-    for name, (value, episodes, what) in STUDENTS.items():
-        row = {"preset": name, "reported": value, "episodes": episodes, "what": what}
-        seeds = measured.get(name, [])
-        if seeds:
-            n = episodes or min(len(r.wins) for r in seeds)
-            row["pixelreach"] = spread([cumulative(r, n) for r in seeds])
-            row["pixelreach_episodes"] = n
-            row["accuracy_last100"] = spread([r.results["accuracy_last100"] for r in seeds])
-            row["seeds"] = sorted(int(r.overrides.get("seed", 0)) for r in seeds)
-        rows.append(row)
-    return rows
-
-
-def spread(values: list[float | None]) -> dict | None:
-    """Median, least and most of the values a seed reached (None: it ran short of the episode)."""
-    values = [v for v in values if v is not None]
-    if not values:
-        return None
-    return {"median": float(np.median(values)), "min": min(values), "max": max(values)}
-
-
 def missing_stages(out: Path, stages: list[str]) -> list[str]:
     """The report's stages that neither run now nor have runs in ``out``; none where the
-    students stage is all there will be (its table is written alone)."""
+    students' stages are all there will be (their table is written alone)."""
     have = set(stages) | {n for n in STAGES if (out / n).is_dir()}
     missing = [n for n in REPORT_STAGES if n not in have]
-    return [] if have == {"students"} else missing
+    return [] if have and have <= set(STUDENT_STAGES) else missing
 
 
 def students_only(out: Path) -> bool:
     """An --out with the students' runs and none of the report's: their table is written alone."""
-    return (out / "students").is_dir() and not any((out / n).is_dir() for n in REPORT_STAGES)
+    has_students = any((out / n).is_dir() for n in STUDENT_STAGES)
+    return has_students and not any((out / n).is_dir() for n in REPORT_STAGES)
+
+
+def student_runs(out: Path) -> list[Run]:
+    """The runs of both students' stages that ``out`` holds."""
+    return [run for n in STUDENT_STAGES if (out / n).is_dir() for run in read_runs(out / n)]
+
+
+def chosen_stages(args: argparse.Namespace) -> list[str]:
+    """The stages named by --stage, else the report's and, with --students, the students':
+    students_slow runs only when named."""
+    return args.stage or [*REPORT_STAGES, *(["students"] if args.students else [])]
 
 
 def build_parser() -> a.Parser:
@@ -275,7 +223,7 @@ def main(argv: list[str] | None = None) -> int:
 
     out = Path(args.out)
     started = time.perf_counter()
-    stages = args.stage or [n for n in STAGES if n != "students" or args.students]
+    stages = chosen_stages(args)
     try:  # every argument checked before a stage starts or a file is written
         if not args.reuse:
             check(stages, args.overrides)
@@ -303,7 +251,7 @@ def main(argv: list[str] | None = None) -> int:
                     print(f"error: {err}", file=sys.stderr)
                     return 1
     if students_only(out):
-        ports = students(read_runs(out / "students"))
+        ports = students(student_runs(out))
         md = write_students(ports, out, now(), cpu_name())
         print(f"  wrote {md} (the students' table alone) in {time.perf_counter() - started:.0f} s")
         return 0
@@ -311,7 +259,7 @@ def main(argv: list[str] | None = None) -> int:
     head = headline(obj1, obj2)
     rows = table3(read_runs(out / "lr_study"), read_runs(out / "lr_original"))
     pictures = figures(obj1, obj2, rows, out)
-    ports = students(read_runs(out / "students") if (out / "students").is_dir() else [])
+    ports = students(student_runs(out))
     md = write_report(head, rows, ports, pictures, out, now(), cpu_name())
     write_json(
         {

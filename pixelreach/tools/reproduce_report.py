@@ -4,35 +4,19 @@ docs/reproduction.md, is published from them by ``python -m docsgen.reproduction
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from pixelreach.tools.reproduce_runs import SOURCE, Run
+from pixelreach.tools.students import TITLE as STUDENTS_TITLE
+from pixelreach.tools.students import students_table
 from pixelreach.tools.table_data import render_rows, rows_table, write
 from pixelreach.training.files import atomic_path, write_text
 from pixelreach.training.metrics import rolling_accuracy
 
-# How the committed tables were made: the runs, then their publication into docs/.
-SOURCE = (
-    "pixelreach-reproduce{flags} --out outputs/reproduce, then "
-    "python -m docsgen.reproduction outputs/reproduce (make reproduce)"
-)
-ALONE = (
-    "pixelreach-reproduce --stage students --out outputs/students, then "
-    "python -m docsgen.reproduction --students outputs/students"
-)
-
 # The report's three phases of objective 2's moving-average curve (episodes).
 PHASES = ((1, 45, "exploration"), (45, 100, "transition"), (100, None, "plateau"))
-
-
-@dataclass
-class Run:
-    overrides: dict[str, str]
-    results: dict
-    wins: np.ndarray  # per episode
-    epsilon: np.ndarray  # ε at each episode's end
 
 
 def curve_band(runs: list[Run], fn) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -168,45 +152,7 @@ def table3_table(rows: list[dict]) -> dict:
     )
 
 
-def students_table(ports: list[dict], alone: bool = False) -> dict:
-    rows = []
-    for r in ports:
-        at = f" at episode {r['episodes']}" if r["episodes"] else " (episodes not stated)"
-        ours, last, seeds = "not run", "", ""
-        if "seeds" in r:
-            ours = f"{_spread(r['pixelreach'])} at episode {r['pixelreach_episodes']}"
-            last, seeds = _spread(r["accuracy_last100"]), ", ".join(map(str, r["seeds"]))
-        rows.append([r["preset"], f"{r['reported']:.1%}{at}, {r['what']}", ours, last, seeds])
-    return rows_table(
-        [
-            "preset",
-            "they report",
-            "pixelreach, median (range) over its seeds (same measure)",
-            "last-100 at the end",
-            "seeds",
-        ],
-        rows,
-        source=ALONE if alone else SOURCE.format(flags=" --students") + ": students",
-    )
-
-
-def _spread(stat: dict | None) -> str:
-    """Median (least–most) as percentages; one seed, or all alike, the one figure."""
-    if stat is None:
-        return "—"
-    low, mid, high = (f"{stat[k]:.1%}" for k in ("min", "median", "max"))
-    return mid if low == high else f"{mid} ({low}–{high})"
-
-
-def write_students(ports: list[dict], out: Path, when: str, machine: str) -> Path:
-    """The students' table alone (an --out that ran no other stage): its data and a page."""
-    table = students_table(ports, alone=True)
-    write({**table, "when": when, "machine": machine}, out / "data" / "reproduction-students.json")
-    text = f"# {TITLES[2]}\n\n{render_rows(table)}\n"
-    return write_text(text, out / "reproduction.md")
-
-
-TITLES = ("The report's results", "Table 3, under both readings", "Other ports' settings")
+TITLES = ("The report's results", "Table 3, under both readings", STUDENTS_TITLE)
 
 
 def data(head: list[tuple[str, str, str]], rows: list[dict], ports: list[dict]) -> dict:

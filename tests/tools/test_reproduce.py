@@ -8,8 +8,10 @@ import numpy as np
 import pytest
 
 from docsgen import reproduction, tables
-from pixelreach.tools.reproduce import STUDENTS, TABLE3, cumulative, headline, students, table3
-from pixelreach.tools.reproduce_report import Run, students_table, write_report
+from pixelreach.tools.reproduce import TABLE3, headline, table3
+from pixelreach.tools.reproduce_report import write_report
+from pixelreach.tools.reproduce_runs import Run, cumulative
+from pixelreach.tools.students import STUDENTS, students, students_table
 from pixelreach.tools.table_data import render_rows
 
 
@@ -60,7 +62,7 @@ def test_students_are_measured_at_their_reported_episode_and_unrun_ones_say_so()
 
 
 def test_a_students_stage_alone_writes_and_publishes_its_table_alone(tmp_path, monkeypatch):
-    from pixelreach.tools.reproduce_report import write_students
+    from pixelreach.tools.students import write_students
 
     one = Run({"student": "kjames88_gripper", "seed": "0"}, {"accuracy_last100": 0.5},
               np.array([1, 0] * 50), [])  # fmt: skip
@@ -169,3 +171,34 @@ def test_a_run_that_would_leave_the_report_short_is_refused_before_it_starts(
     said = "holds no" if argv == ["--reuse"] else "would hold no"
     assert len(err) == 1 and said in err[0] and "lr_original" in err[0], err
     assert not out.exists()  # nothing written
+
+
+def _job(sweep, name: str, student: str, seed: int, wins: list[int]) -> None:
+    """A finished job of a students' stage: its overrides, episodes and results."""
+    job = sweep / name
+    (job / ".hydra").mkdir(parents=True)
+    (job / ".hydra" / "overrides.yaml").write_text(f"- +student={student}\n- seed={seed}\n")
+    rows = "".join(f"{'win' if w else 'timeout'},0.1\n" for w in wins)
+    (job / "episodes.csv").write_text("outcome,exploration\n" + rows)
+    (job / "results.json").write_text(json.dumps({"accuracy_last100": sum(wins) / len(wins)}))
+
+
+def test_the_slow_students_stage_runs_only_when_named_and_joins_the_students_table(tmp_path):
+    from pixelreach.tools import reproduce
+
+    def stages(*argv: str) -> list[str]:
+        return reproduce.chosen_stages(reproduce.build_parser().parse_args(list(argv)))
+
+    assert stages() == reproduce.REPORT_STAGES and "students_slow" not in stages("--students")
+    assert stages("--stage", "students_slow") == ["students_slow"]
+    out = tmp_path / "out"
+    assert reproduce.missing_stages(out, ["students_slow"]) == []  # its table alone
+    assert reproduce.missing_stages(out, ["students_slow", "objective1"]) != []
+    _job(out / "students_slow", "0", "s2h_gripper", 0, [1, 0] * 114)
+    assert reproduce.students_only(out)
+    _job(out / "students", "0", "s2h_arm", 3, [1] * 100)
+    rows = {r["preset"]: r for r in students(reproduce.student_runs(out))}
+    assert rows["s2h_gripper"]["seeds"] == [0] and rows["s2h_arm"]["seeds"] == [3]
+    assert rows["s2h_gripper"]["pixelreach"]["median"] == pytest.approx(0.5)  # at episode 228
+    (out / "objective1").mkdir()
+    assert not reproduce.students_only(out)

@@ -45,6 +45,7 @@ template: |-
     iiwa_moving        the iiwa and a tube sliding along x, 3 frames stacked
     iiwa_reach_sac_pixels  SAC on the iiwa's point task from the camera, 7 torques
     iiwa_reach_sac_oracle  iiwa_reach_sac_pixels's SAC reading the state, not frames
+    iiwa_reach_sac_2cam    iiwa_reach_sac_pixels with a top camera beside the side one
 
   == Configuration groups ==
   $APP_CONFIG_GROUPS
