@@ -9,7 +9,8 @@ the training last-100 accuracy at the end and the first episode it reached 90 %,
 episodes and minutes the run had, and what stopped it. With ``--docs`` the table
 goes to docs/data/robots-results.json, and the summary to docs/data/robots-summary.json: one
 row per preset and curriculum setting, median (range) over its seeds, with the preset's target
-and whether the median meets it (a verdict only on 5 seeds or more). ``--figure`` draws the
+and whether the median meets it (a verdict on 5 seeds, or on fewer where the missing seeds
+could not change it). ``--figure`` draws the
 learning curves (last-100 accuracy over training episodes) with the held-out evaluations on
 them, one panel per summary row and one line per seed.
 """
@@ -265,8 +266,9 @@ def main() -> None:
             [summary_row(*key, members) for key, members in groups(args.runs).items()],
             source=table["source"],
             machine=args.machine,
-            note=f"Verdicts need {SEEDS_FOR_A_VERDICT} seeds; a seed that never reached 90 % "
-            "counts as never in the median of episodes to 90 %. " + args.note,
+            note=f"Verdicts need {SEEDS_FOR_A_VERDICT} seeds, or fewer where the missing seeds "
+            "could not change the median at their best or their worst; a seed that never "
+            "reached 90 % counts as never in the median of episodes to 90 %. " + args.note,
         )
         data = Path(__file__).resolve().parents[1] / "docs" / "data"
         for name, content in (("robots-results", table), ("robots-summary", summary)):
