@@ -76,14 +76,33 @@ def student_lines() -> list[str]:
     return lines + ["", *APART, "", *NOT_RUN, "", *CHANGED, "", *PORT_REWARDS, ""]
 
 
-# Where a port's preset falls far from what the port reported (seeds 0-4, 2026-12-25).
+# Where a port's preset falls far from what the port reported (seeds 0-4, 2026-12-25), and what
+# a reading of the port's plugin against the preset found.
 APART = [
-    "Two presets fall far from their ports' figures, and why is not known yet. "
-    "`luisfelipewb_arm` splits by seed: seeds 1 and 3 won 99 and 100 of their 100 episodes, "
-    "the port's 99 %, and seeds 0, 2 and 4 won none, every episode a timeout. "
-    "`mitsunami_gripper` loses mostly by touching the tube with a link other than the "
-    "gripper's base or middle (99–101 of 102 episodes on seeds 0, 1 and 3), or on the ground "
-    "(seeds 2 and 4).",
+    "`luisfelipewb_arm` splits by seed, and why is not known. Seeds 1 and 3 win from their "
+    "first or second episode (99 and 100 of 100, the port's 99 %); seeds 0, 2 and 4 win none, "
+    "every episode a timeout. The port's agent is the template's, whose head stays out of the "
+    "optimizer (`lazy_head`, on here as there); with the head trained instead "
+    "(`agent.lazy_head=false`, a probe, not the port's setting) seed 0 still won none, seed 2 "
+    "won 18 of 100 and seed 4 won 7, so the frozen head explains the split at most in part. The "
+    "port reported one run. Its reward keeps the low-passed approach in single precision, as "
+    "the port's C++ `float` did: a stalled arm stops earning +1 a step after 34 steps, where "
+    "double precision paid it to the episode's end. That changed no seed's outcomes (the "
+    "table's runs are after the change; before it, on 2026-12-25 at commit 4f23e11, seeds 0–4 "
+    "had the same wins and timeouts).",
+    "",
+    "`mitsunami_gripper` falls far from its port's figure, and why is not known. It loses "
+    "mostly by touching the tube with a link other than the gripper's base or middle (99–101 "
+    "of 102 episodes on seeds 0, 1 and 3, 16–98 steps in, the gripper's box still 0.12–0.23 m "
+    "from the tube), or on the ground (seeds 2 and 4). Every setting of the port's plugin was "
+    "checked against the preset and agrees: the reward's terms and thresholds, the low pass, "
+    "the ground's height, the links that win, a wrong link ending the episode, the agent's "
+    "settings. What differs is what the port kept of the template, as every port did: 6 "
+    "actions of which 2 did nothing (4 here), a timeout after 101 actions (100 here), each "
+    "joint set to its new position and the physics then run with the joints passive (here "
+    "the joints sweep there, stopped by the first contact), and a tube spawned half below the "
+    "ground ([the original](original.md)). Which of these, if any, gave the port its 82 % on "
+    "its one run is not known.",
 ]
 NOT_RUN = [
     "`s2h_gripper` runs only where its stage is named, `pixelreach-reproduce --stage "

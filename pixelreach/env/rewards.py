@@ -15,6 +15,8 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
+import numpy as np
+
 from pixelreach.env.registry import REWARDS
 
 OUTCOMES = ("win", "wrong_contact", "ground", "timeout")
@@ -65,9 +67,12 @@ class Step:
 
 class RewardMode:
     """One reward mode: ``terms(r, step)`` reads the parameters and low-pass state of ``r``, a
-    Reward. ``needs_tube``: defined only for tasks with the tube (its contacts and losses)."""
+    Reward. ``needs_tube``: defined only for tasks with the tube (its contacts and losses).
+    ``float32_average``: the low-passed approach kept in single precision, as a port that
+    tests its sign kept it (a C++ ``float``)."""
 
     needs_tube: ClassVar[bool] = False
+    float32_average: ClassVar[bool] = False
 
     @classmethod
     def suits(cls, task) -> bool:
@@ -204,10 +209,13 @@ class Reward:
         ``seen``: the rest of the Step (links, probe_min_x, tube_min_x) where the task has it."""
         delta = self.prev_distance - distance  # > 0 when approaching
         self.avg_delta = low_pass(self.avg_delta, delta, self.alpha)
+        mode = REWARDS[self.mode]
+        if mode.float32_average:
+            self.avg_delta = float(np.float32(self.avg_delta))
         prev, self.prev_distance = self.prev_distance, distance
         absorbing = outcome in TERMINAL if absorbing is None else absorbing
         step = Step(outcome, distance, prev, t, absorbing, **seen)
-        terms = REWARDS[self.mode].terms(self, step)
+        terms = mode.terms(self, step)
         return float(sum(terms.values())), terms
 
 

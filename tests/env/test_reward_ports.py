@@ -79,6 +79,16 @@ def test_luisfelipewb_pays_the_sign_of_the_approach():
     assert steps(r, 1.0, ("timeout", 0.2, {})) == [{"timeout": -10.0}]
 
 
+def test_luisfelipewb_stops_paying_a_stalled_arm_as_its_float_did():
+    """One step 4 cm closer, then a stall: <d> = 0.95 x 0.04 = 0.038, then 0.038 x 0.05^k. In
+    a C++ float that is 63 steps of the smallest subnormal (2^-149) at k = 32, 3 at k = 33
+    and 0 at k = 34; in double precision it stays positive for about 250 steps."""
+    r = Reward(mode="luisfelipewb", k=100.0, loss=50.0, alpha=0.05)
+    moves = [(None, 0.96, {})] * 36
+    paid = [t["approach"] for t in steps(r, 1.0, *moves)]
+    assert paid == [1.0] * 34 + [-2.0] * 2  # the approach, 33 stalled steps, then FARTHER
+
+
 @pytest.mark.parametrize(
     ("actions", "link", "paid"), [([0], "link2", 5.0), ([0, 2], "gripperbase", 50.0)]
 )
