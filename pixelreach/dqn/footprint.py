@@ -11,7 +11,7 @@ from pixelreach.budget import Footprint, Part, forward_flops, on_meta
 from pixelreach.dqn.config import DQNConfig
 from pixelreach.dqn.network import QNetwork
 from pixelreach.dqn.state_network import StateQNetwork
-from pixelreach.rl.replay import replay_nbytes
+from pixelreach.rl.replay_size import replay_nbytes
 
 FLOAT = 4  # bytes of a float32
 

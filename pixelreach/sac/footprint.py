@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from pixelreach.budget import Footprint, Part, forward_flops, on_meta
-from pixelreach.rl.replay import replay_nbytes
+from pixelreach.rl.replay_size import replay_nbytes
 from pixelreach.sac.actor_critic import TwinQ
 from pixelreach.sac.config import OffPolicyConfig
 from pixelreach.sac.encoder import PixelEncoder

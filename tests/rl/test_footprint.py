@@ -7,7 +7,8 @@ import pytest
 import torch
 
 from pixelreach.cli.checks import config_of
-from pixelreach.rl.replay import ReplayMemory, replay_nbytes
+from pixelreach.rl.replay import ReplayMemory
+from pixelreach.rl.replay_size import replay_nbytes
 from pixelreach.sac.footprint import footprint
 
 TARGET = 0.6e9  # bytes

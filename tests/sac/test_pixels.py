@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import torch
 
-from pixelreach.rl.replay import slots_for
+from pixelreach.rl.replay_size import slots_for
 from pixelreach.rl.stacks import row_batch
 from pixelreach.sac.config import SACConfig
 
